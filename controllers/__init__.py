@@ -1,0 +1,1 @@
+"""controllers: generalized-multiple-scales analysis and control design for slowly varying systems."""

@@ -30,9 +30,9 @@ from scipy.interpolate import CubicSpline
 from hypergym import units
 
 __all__ = [
+    "USSA1976",
     "Atmosphere",
     "ExponentialAtmosphere",
-    "USSA1976",
     "betts_exponential",
     "ussa1976",
 ]
@@ -63,8 +63,15 @@ def _check_altitude(h: ArrayLike, h_min: float, h_max: float, name: str) -> Floa
 class Atmosphere(Protocol):
     """What every atmosphere model provides (SI units, geometric altitude ``h`` in m)."""
 
-    h_min: float
-    h_max: float
+    @property
+    def h_min(self) -> float:
+        """Lowest altitude of the model (m)."""
+        ...
+
+    @property
+    def h_max(self) -> float:
+        """Highest altitude of the model (m)."""
+        ...
 
     def density(self, h: ArrayLike) -> FloatArray:
         """Density (kg/m^3)."""
@@ -168,7 +175,7 @@ class ExponentialAtmosphere:
     """
 
     rho0: float = units.slug_per_ft3_to_kg_per_m3(0.002378)
-    scale_height: float = units.ft_to_m(23_800.0)
+    scale_height: float = 23_800.0 * units.FT
     h_min: float = 0.0
     h_max: float = 400_000.0
     g0: float = field(default=units.G0, repr=False)

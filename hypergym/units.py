@@ -36,14 +36,14 @@ BTU_PER_FT2_S = 1055.05585262 / FT**2
 """One Btu/(ft^2 s) (W/m^2), international-table Btu."""
 
 
-def ft_to_m(x: ArrayLike) -> float | NDArray[np.float64]:
+def ft_to_m(x: ArrayLike) -> NDArray[np.float64]:
     """Convert feet to metres."""
-    return np.asarray(x, dtype=float) * FT if np.ndim(x) else float(x) * FT  # type: ignore[arg-type]
+    return np.asarray(x, dtype=float) * FT
 
 
-def m_to_ft(x: ArrayLike) -> float | NDArray[np.float64]:
+def m_to_ft(x: ArrayLike) -> NDArray[np.float64]:
     """Convert metres to feet."""
-    return np.asarray(x, dtype=float) / FT if np.ndim(x) else float(x) / FT  # type: ignore[arg-type]
+    return np.asarray(x, dtype=float) / FT
 
 
 def slug_per_ft3_to_kg_per_m3(x: float) -> float:
@@ -56,11 +56,11 @@ def slug_ft2_to_kg_m2(x: float) -> float:
     return float(x) * SLUG * FT**2
 
 
-def deg(x: ArrayLike) -> float | NDArray[np.float64]:
+def deg(x: ArrayLike) -> NDArray[np.float64]:
     """Convert degrees to radians."""
-    return np.deg2rad(x) if np.ndim(x) else float(np.deg2rad(x))  # type: ignore[arg-type]
+    return np.deg2rad(np.asarray(x, dtype=float))
 
 
-def rad_to_deg(x: ArrayLike) -> float | NDArray[np.float64]:
+def rad_to_deg(x: ArrayLike) -> NDArray[np.float64]:
     """Convert radians to degrees."""
-    return np.rad2deg(x) if np.ndim(x) else float(np.rad2deg(x))  # type: ignore[arg-type]
+    return np.rad2deg(np.asarray(x, dtype=float))

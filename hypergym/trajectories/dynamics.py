@@ -1,4 +1,4 @@
-"""Three-degree-of-freedom point-mass entry dynamics over a spherical, non-rotating planet.
+r"""Three-degree-of-freedom point-mass entry dynamics over a spherical, non-rotating planet.
 
 State (SI, radians): ``[h, lon, lat, v, gamma, psi, xi]``
 
@@ -17,16 +17,17 @@ velocity towards the north for an eastward heading, as in Betts' example).
 
 .. math::
 
-    \\dot h = v \\sin\\gamma, \\quad
-    \\dot\\phi = \\frac{v \\cos\\gamma \\sin\\psi}{r \\cos\\theta}, \\quad
-    \\dot\\theta = \\frac{v \\cos\\gamma \\cos\\psi}{r}, \\quad
-    \\dot v = -\\frac{D}{m} - g \\sin\\gamma,
+    \dot h = v \sin\gamma, \quad
+    \dot\phi = \frac{v \cos\gamma \sin\psi}{r \cos\theta}, \quad
+    \dot\theta = \frac{v \cos\gamma \cos\psi}{r}, \quad
+    \dot v = -\frac{D}{m} - g \sin\gamma,
 
-    \\dot\\gamma = \\frac{L \\cos\\sigma}{m v} + \\cos\\gamma\\left(\\frac{v}{r} - \\frac{g}{v}\\right),
-    \\quad
-    \\dot\\psi = \\frac{L \\sin\\sigma}{m v \\cos\\gamma}
-                 + \\frac{v \\cos\\gamma \\sin\\psi \\tan\\theta}{r},
-    \\quad L \\dot\\xi = v,
+    \dot\gamma = \frac{L \cos\sigma}{m v}
+                 + \cos\gamma\left(\frac{v}{r} - \frac{g}{v}\right),
+    \quad
+    \dot\psi = \frac{L \sin\sigma}{m v \cos\gamma}
+                 + \frac{v \cos\gamma \sin\psi \tan\theta}{r},
+    \quad L \dot\xi = v,
 
 with ``r = R + h``, ``g = mu / r^2``, ``L = q S C_L``, ``D = q S C_D``, ``q = rho v^2 / 2``.
 

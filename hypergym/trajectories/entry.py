@@ -19,7 +19,7 @@ from hypergym import units
 from hypergym.atmosphere import Atmosphere, betts_exponential, ussa1976
 from hypergym.trajectories.dynamics import Planet, betts_earth
 from hypergym.trajectories.profile import EntryProfile
-from hypergym.trajectories.simulate import EndConditions, simulate_entry
+from hypergym.trajectories.simulate import EndConditions, Guidance, simulate_entry
 from hypergym.vehicles import Vehicle, shuttle_alpha_schedule, shuttle_orbiter
 
 __all__ = [
@@ -32,17 +32,17 @@ __all__ = [
 
 @dataclass(frozen=True)
 class QEGGuidance:
-    """Quasi-equilibrium-glide bank modulation with a Mach-scheduled angle of attack.
+    r"""Quasi-equilibrium-glide bank modulation with a Mach-scheduled angle of attack.
 
     The vertical lift needed to follow a reference flight-path angle is
 
     .. math::
 
-        \\frac{L}{m}\\cos\\sigma = \\left(g - \\frac{v^2}{r}\\right)\\cos\\gamma
-            + k_\\gamma v (\\gamma_{ref} - \\gamma),
-        \\qquad
-        \\gamma_{ref} = \\arcsin\\frac{\\dot h_{eq}}{v} + k_h \\frac{H_s}{v}
-            \\ln\\frac{\\rho}{\\rho_{eq}(v)},
+        \frac{L}{m}\cos\sigma = \left(g - \frac{v^2}{r}\right)\cos\gamma
+            + k_\gamma v (\gamma_{ref} - \gamma),
+        \qquad
+        \gamma_{ref} = \arcsin\frac{\dot h_{eq}}{v} + k_h \frac{H_s}{v}
+            \ln\frac{\rho}{\rho_{eq}(v)},
 
     where the equilibrium-glide density is ``rho_eq = 2 m (g - v^2/r) / (S C_L v^2 cos
     sigma_ref)``, ``H_s = -rho / rho'`` is the local density scale height and ``h_eq' =
@@ -148,17 +148,17 @@ def shuttle_entry(
     -------
     EntryProfile
     """
-    vehicle = vehicle or shuttle_orbiter()
-    atmosphere = atmosphere or ussa1976()
-    planet = planet or betts_earth()
-    guidance = QEGGuidance(vehicle, atmosphere, planet, bank_ref=bank_ref)
+    veh = vehicle or shuttle_orbiter()
+    atm: Atmosphere = atmosphere or ussa1976()
+    pl = planet or betts_earth()
+    guidance = QEGGuidance(veh, atm, pl, bank_ref=bank_ref)
     y0 = np.array([altitude, 0.0, 0.0, velocity, flight_path_angle, heading, 0.0])
     return simulate_entry(y0, guidance, EndConditions(mach=final_mach, floor=1000.0),
-                          vehicle, atmosphere, planet, name="Shuttle entry (QEG)",
+                          veh, atm, pl, name="Shuttle entry (QEG)",
                           rtol=rtol, n_samples=n_samples)
 
 
-def _constant_controls(alpha: float, bank: float):  # type: ignore[no-untyped-def]
+def _constant_controls(alpha: float, bank: float) -> Guidance:
     def guidance(t: float, y: NDArray[np.float64]) -> tuple[float, float]:
         return alpha, bank
     return guidance
@@ -202,13 +202,13 @@ def steep_ballistic_entry(
     """
     if not flight_path_angle < 0:
         raise ValueError(f"flight_path_angle {flight_path_angle!r} rad must be negative")
-    vehicle = vehicle or shuttle_orbiter()
-    atmosphere = atmosphere or betts_exponential()
-    planet = planet or betts_earth()
+    veh = vehicle or shuttle_orbiter()
+    atm: Atmosphere = atmosphere or betts_exponential()
+    pl = planet or betts_earth()
     y0 = np.array([altitude, 0.0, 0.0, velocity, flight_path_angle, np.pi / 2, 0.0])
     return simulate_entry(y0, _constant_controls(alpha, 0.0),
-                          EndConditions(altitude=final_altitude, floor=0.0), vehicle,
-                          atmosphere, planet, name="steep ballistic entry", lift_on=False,
+                          EndConditions(altitude=final_altitude, floor=0.0), veh,
+                          atm, pl, name="steep ballistic entry", lift_on=False,
                           gravity_on=gravity, n_samples=n_samples)
 
 
@@ -244,10 +244,10 @@ def shallow_glide_entry(
     n_samples : int
         Samples of the returned profile.
     """
-    vehicle = vehicle or shuttle_orbiter()
-    atmosphere = atmosphere or betts_exponential()
-    planet = planet or betts_earth()
+    veh = vehicle or shuttle_orbiter()
+    atm: Atmosphere = atmosphere or betts_exponential()
+    pl = planet or betts_earth()
     y0 = np.array([altitude, 0.0, 0.0, velocity, flight_path_angle, np.pi / 2, 0.0])
     return simulate_entry(y0, _constant_controls(alpha, bank),
-                          EndConditions(velocity=final_velocity, floor=1000.0), vehicle,
-                          atmosphere, planet, name="shallow glide entry", n_samples=n_samples)
+                          EndConditions(velocity=final_velocity, floor=1000.0), veh,
+                          atm, pl, name="shallow glide entry", n_samples=n_samples)

@@ -32,17 +32,19 @@ Sources (see ``../shared/docs/vehicle-data.md``; none of this is authoritative f
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
 from hypergym import units
 from hypergym.vehicles.aero import PolynomialInAlphaDeg, UncertainParameter
 from hypergym.vehicles.vehicle import Vehicle, replace_fields
 
 __all__ = [
-    "BettsHeating",
     "SHUTTLE_ALPHA_SCHEDULE",
+    "BettsHeating",
     "shuttle_alpha_schedule",
     "shuttle_orbiter",
 ]
@@ -60,11 +62,19 @@ SHUTTLE_ALPHA_SCHEDULE: tuple[tuple[float, float], ...] = (
 def shuttle_alpha_schedule(mach: Any) -> Any:
     """Angle of attack (rad) of the Shuttle entry schedule at Mach number ``mach``.
 
-    Linear in Mach between the tabulated points of :data:`SHUTTLE_ALPHA_SCHEDULE`, held
-    constant outside them (40 deg above Mach 12, 15 deg below Mach 2.5).
+    A monotone cubic (PCHIP) through the tabulated points of :data:`SHUTTLE_ALPHA_SCHEDULE`,
+    so alpha and its Mach derivative are continuous (the linear models along the entry
+    differentiate the nominal); held constant outside them (40 deg above Mach 12, 15 deg
+    below Mach 2.5).
     """
+    m = np.clip(mach, SHUTTLE_ALPHA_SCHEDULE[0][0], SHUTTLE_ALPHA_SCHEDULE[-1][0])
+    return np.deg2rad(_schedule()(m))
+
+
+@cache
+def _schedule() -> PchipInterpolator:
     m, a = np.array(SHUTTLE_ALPHA_SCHEDULE).T
-    return np.deg2rad(np.interp(mach, m, a))
+    return PchipInterpolator(m, a)
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""The vehicle data every model reads: a frozen dataclass of mass, geometry, inertia and aerodynamics.
+"""The vehicle data every model reads: mass, geometry, inertia and aerodynamics.
 
 All fields are SI (kg, m, kg m^2, rad). Conversions from the sources' feet, slugs and degrees
 happen in the factory functions (for example :func:`hypergym.vehicles.shuttle_orbiter`), never
@@ -89,13 +89,13 @@ class Vehicle:
                 raise ValueError(f"vehicle field {name}={v!r} must be a positive finite number")
         if not np.isfinite(self.Ixz):
             raise ValueError(f"vehicle field Ixz={self.Ixz!r} must be finite")
-        I = (self.Ixx, self.Iyy, self.Izz)
+        inertia = (self.Ixx, self.Iyy, self.Izz)
         names = ("Ixx", "Iyy", "Izz")
         for i in range(3):
-            others = sum(I) - I[i]
-            if I[i] > others * (1 + 1e-12):
+            others = sum(inertia) - inertia[i]
+            if inertia[i] > others * (1 + 1e-12):
                 raise ValueError(
-                    f"inertia {names[i]}={I[i]:.6g} kg m^2 exceeds the sum of the other two "
+                    f"inertia {names[i]}={inertia[i]:.6g} kg m^2 exceeds the sum of the other two "
                     f"({others:.6g}): it breaks the rigid-body triangle inequality"
                 )
         if self.Ixz**2 >= self.Ixx * self.Izz:
