@@ -12,22 +12,26 @@ import argparse
 import json
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hypergym import __version__, units
 
+if TYPE_CHECKING:
+    from hypergym.trajectories import EntryProfile
+
 __all__ = ["main"]
 
 
-def _summary_rows(profiles: Sequence[object]) -> list[list[object]]:
+def _summary_rows(profiles: Sequence[EntryProfile]) -> list[list[object]]:
     rows: list[list[object]] = []
     for p in profiles:
-        s = p.summary()  # type: ignore[attr-defined]
+        s = p.summary()
         rows.append([
-            p.name,  # type: ignore[attr-defined]
+            p.name,
             round(s["time_of_flight_s"], 2),
             round(s["peak_heat_rate_W_m2"] / units.BTU_PER_FT2_S, 2),
             round(s["peak_load_factor"], 3),
@@ -40,36 +44,41 @@ def _summary_rows(profiles: Sequence[object]) -> list[list[object]]:
     return rows
 
 
+def _trajectory_stages(args: argparse.Namespace) -> list[tuple[str, Callable[[], EntryProfile]]]:
+    from hypergym.trajectories import betts_max_crossrange, min_heat_load_entry, shuttle_entry
+
+    nodes = {} if args.nodes is None else {"n_nodes": args.nodes}
+    stages: list[tuple[str, Callable[[], EntryProfile]]] = [
+        ("Shuttle entry (QEG guidance)", shuttle_entry)]
+    if args.optimal == "min-heat":
+        stages.append(("minimum heat load (CasADi/IPOPT)",
+                       lambda: min_heat_load_entry(**nodes)))
+    elif args.optimal != "none":
+        limit = None if args.optimal == "max-crossrange" else args.heating_limit
+        stages.append((f"Betts max crossrange, heating limit {limit} (CasADi/IPOPT)",
+                       lambda: betts_max_crossrange(heating_limit=limit, **nodes)))
+    return stages
+
+
 def _cmd_trajectory(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from hypergym.reporting import format_table, plot_profiles
-    from hypergym.trajectories import shuttle_entry
 
-    stages: list[tuple[str, object]] = [("Shuttle entry (QEG guidance)", shuttle_entry)]
-    if args.optimal != "none":
-        from hypergym.trajectories import optimal
-
-        limit = None if args.optimal == "max-crossrange" else args.heating_limit
-        if args.optimal == "min-heat":
-            stages.append(("minimum heat load (CasADi/IPOPT)",
-                           lambda: optimal.min_heat_load_entry(n_nodes=args.nodes)))
-        else:
-            stages.append((f"Betts max crossrange, heating limit {limit} (CasADi/IPOPT)",
-                           lambda: optimal.betts_max_crossrange(heating_limit=limit,
-                                                                n_nodes=args.nodes)))
-    profiles = []
-    timings = []
-    with tqdm(stages, desc="trajectories", unit="profile", disable=args.quiet) as bar:
+    if args.nodes is not None and args.nodes < 5:
+        raise ValueError(f"--nodes {args.nodes} is too small: use at least 5")
+    profiles: list[EntryProfile] = []
+    timings: list[float] = []
+    with tqdm(_trajectory_stages(args), desc="trajectories", unit="profile",
+              disable=args.quiet) as bar:
         for label, make in bar:
             bar.set_postfix_str(label)
             t0 = time.perf_counter()
-            profiles.append(make())  # type: ignore[operator]
+            profiles.append(make())
             timings.append(time.perf_counter() - t0)
     header = ["profile", "t_f (s)", "peak heat (Btu/ft2/s)", "peak load (g)", "h_f (ft)",
               "v_f (ft/s)", "Mach_f", "latitude_f (deg)", "xi_f"]
-    rows = _summary_rows(profiles)
-    print(format_table(header, rows))
+    print(format_table(header, _summary_rows(profiles)))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     fig = plot_profiles(profiles, out / "trajectory.png")

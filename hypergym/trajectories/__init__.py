@@ -14,18 +14,30 @@ from hypergym.trajectories.entry import (
     shuttle_entry,
     steep_ballistic_entry,
 )
+from hypergym.trajectories.optimal import (
+    BETTS_HEAT_LIMITED,
+    BETTS_UNCONSTRAINED,
+    EntryEndpoints,
+    betts_max_crossrange,
+    min_heat_load_entry,
+)
 from hypergym.trajectories.profile import EntryProfile
 from hypergym.trajectories.simulate import EndConditions, Guidance, simulate_entry
 
 __all__ = [
+    "BETTS_HEAT_LIMITED",
+    "BETTS_UNCONSTRAINED",
     "STATE_NAMES",
     "EndConditions",
+    "EntryEndpoints",
     "EntryProfile",
     "Guidance",
     "Planet",
     "QEGGuidance",
     "betts_earth",
+    "betts_max_crossrange",
     "entry_rhs",
+    "min_heat_load_entry",
     "point_mass_rates",
     "shallow_glide_entry",
     "shuttle_entry",
