@@ -41,7 +41,7 @@ def unstable_steep_entry(request):
 
 
 def test_amplitude_grows_past_predicted_point_and_not_before(unstable_steep_entry):
-    p, m, _ = unstable_steep_entry
+    _, m, _ = unstable_steep_entry
     crit = amplitude_criterion(m.xi, m.omega1, m.omega0)
     assert crit.onsets.size == 1
     onset = crit.onsets[0]

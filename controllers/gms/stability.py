@@ -1,5 +1,6 @@
-r"""Stability of slowly varying oscillations: the amplitude-decay criterion and the critical
-altitude of a steep entry (R section 6).
+r"""Stability of slowly varying oscillations (R section 6).
+
+The amplitude-decay criterion, and the critical altitude of a steep entry.
 
 For ``y'' + omega_1 y' + omega_0 y = 0`` the Liouville substitution
 ``y = z exp(-1/2 int omega_1)`` gives ``z'' + Omega z = 0`` with

@@ -1,0 +1,55 @@
+r"""Generalized multiple scales (GMS) analysis of slowly varying linear systems.
+
+Second-order equations :math:`y'' + \omega_1(x) y' + \omega_0(x) y = f(x)` (theory.md
+section 2): clocks, fast and slow x fast solutions, Olver-type error bounds, turning points and
+forced response, all by vectorised quadrature on a grid (no ODE integration).
+
+>>> import numpy as np
+>>> from controllers.gms import solve_second_order, sine_like
+>>> x = np.linspace(0.0, 2.0, 2001)
+>>> w1, w0 = np.zeros_like(x), 400.0 * np.exp(x)
+>>> sol = solve_second_order(x, w1, w0, *sine_like(x, w1, w0))
+>>> bool(sol.valid.all()), sol.warnings
+(True, ())
+"""
+
+from controllers.gms.bounds import error_control, error_control_density, slowness, validity
+from controllers.gms.clock import (
+    clock,
+    discriminant,
+    gms_slow_factor,
+    liouville_invariant,
+)
+from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
+from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
+from controllers.gms.stability import (
+    AmplitudeCriterion,
+    SteepEntryStability,
+    amplitude_criterion,
+    steep_entry_stability,
+)
+from controllers.gms.turning_points import first_sign_change, locate_sign_changes
+
+__all__ = [
+    "AmplitudeCriterion",
+    "GMSSolution",
+    "SteepEntryStability",
+    "amplitude_criterion",
+    "clock",
+    "cosine_like",
+    "cumulative_exp_integral",
+    "discriminant",
+    "error_control",
+    "error_control_density",
+    "first_sign_change",
+    "gms_slow_factor",
+    "liouville_invariant",
+    "locate_sign_changes",
+    "particular_solution",
+    "resonance_measure",
+    "sine_like",
+    "slowness",
+    "solve_second_order",
+    "steep_entry_stability",
+    "validity",
+]
