@@ -1,1 +1,1 @@
-"""controllers: generalized-multiple-scales analysis and control design for slowly varying systems."""
+"""controllers: generalized-multiple-scales analysis and control of slowly varying plants."""
