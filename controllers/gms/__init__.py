@@ -22,6 +22,13 @@ from controllers.gms.clock import (
 )
 from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
 from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
+from controllers.gms.sensitivity import (
+    PITCH_PARAMETERS,
+    GMSSensitivity,
+    gms_sensitivity,
+    initial_condition_derivatives,
+    pitch_coefficient_derivatives,
+)
 from controllers.gms.stability import (
     AmplitudeCriterion,
     SteepEntryStability,
@@ -31,7 +38,9 @@ from controllers.gms.stability import (
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 
 __all__ = [
+    "PITCH_PARAMETERS",
     "AmplitudeCriterion",
+    "GMSSensitivity",
     "GMSSolution",
     "SteepEntryStability",
     "amplitude_criterion",
@@ -42,10 +51,13 @@ __all__ = [
     "error_control",
     "error_control_density",
     "first_sign_change",
+    "gms_sensitivity",
     "gms_slow_factor",
+    "initial_condition_derivatives",
     "liouville_invariant",
     "locate_sign_changes",
     "particular_solution",
+    "pitch_coefficient_derivatives",
     "resonance_measure",
     "sine_like",
     "slowness",

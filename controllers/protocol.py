@@ -1,0 +1,37 @@
+"""The one interface every controller implements.
+
+A controller is reset at the start of an episode with the nominal profile and a seed, then
+asked for an action at each control step. GMS-scheduled, frozen-scheduled, time-varying LQR
+and learned policies all implement it, so they run in the same loop and the same
+environments.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["Controller"]
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A feedback law ``u = act(obs, t)``.
+
+    ``reset(profile, seed)`` starts an episode along ``profile`` (an
+    :class:`~hypergym.trajectories.EntryProfile` or another nominal); ``act(obs, t)`` maps an
+    environment observation (or a true state, for analysis loops) at time ``t`` (s) to the
+    environment's normalised action.
+    """
+
+    name: str
+
+    def reset(self, profile: Any = None, seed: int | None = None) -> None:
+        """Start an episode along ``profile`` with randomness seeded by ``seed``."""
+        ...
+
+    def act(self, obs: NDArray[np.floating[Any]], t: float) -> NDArray[np.float32]:
+        """Return the action for observation ``obs`` at time ``t`` (s)."""
+        ...
