@@ -1,0 +1,77 @@
+"""Time-varying LQR against python-control's LQR and against perturbed gains."""
+
+import control
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from controllers.design import continuous_tvlqr, discrete_tvlqr
+
+
+def _zoh(A, B, dt):
+    n, m = B.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A, B
+    E = expm(M * dt)
+    return E[:n, :n], E[:n, n:]
+
+
+def _ltv(t):
+    A = np.array([[-0.2, 1.0], [-(1.0 + 0.5 * np.sin(0.01 * t)), -0.1]])
+    B = np.array([[0.0], [0.5 + 0.2 * np.cos(0.02 * t)]])
+    return A, B
+
+
+Q, R, DT = np.diag([4.0, 1.0]), np.array([[0.5]]), 0.1
+
+
+def test_far_from_horizon_equals_dlqr_and_lqr():
+    A, B = _ltv(0.0)
+    A[1, 0] = -1.0
+    B[1, 0] = 0.5
+    F, G = _zoh(A, B, DT)
+    N = 2000
+    sol = discrete_tvlqr(np.repeat(F[None], N, 0), np.repeat(G[None], N, 0), Q, R, DT)
+    K_inf, P_inf, _ = control.dlqr(F, G, Q * DT, R * DT)
+    np.testing.assert_allclose(sol.K[0], K_inf, rtol=1e-9)
+    np.testing.assert_allclose(sol.P[0], P_inf, rtol=1e-9)
+    cont = continuous_tvlqr(lambda t: A, lambda t: B, Q, R, np.linspace(0, 200, 401))
+    K_c, _, _ = control.lqr(A, B, Q, R)
+    np.testing.assert_allclose(cont.K[0], K_c, rtol=1e-6)
+    # the sampled optimum tends to the continuous one as dt -> 0: O(dt) here
+    assert np.max(np.abs(sol.K[0] - K_c)) < 0.1 * np.max(np.abs(K_c))
+
+
+def test_no_other_gain_sequence_does_better():
+    N = 600
+    ts = DT * np.arange(N)
+    mats = [_zoh(*_ltv(t + DT / 2), DT) for t in ts]
+    Phi, Gam = np.stack([m[0] for m in mats]), np.stack([m[1] for m in mats])
+    sol = discrete_tvlqr(Phi, Gam, Q, R, DT)
+    x0 = np.array([1.0, -0.5])
+
+    def cost(K):
+        x, J = x0.copy(), 0.0
+        for k in range(N):
+            u = -K[k] @ x
+            J += DT * (x @ Q @ x + u @ R @ u)
+            x = Phi[k] @ x + Gam[k] @ u
+        return J
+
+    J_opt = cost(sol.K)
+    assert J_opt == pytest.approx(sol.cost(x0), rel=1e-10)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        assert cost(sol.K * (1 + 0.2 * rng.standard_normal(sol.K.shape))) > J_opt
+    frozen = np.repeat(sol.K[:1], N, 0)
+    assert cost(frozen) > J_opt
+
+
+def test_bad_weights():
+    F, G = _zoh(*_ltv(0.0), DT)
+    with pytest.raises(ValueError, match="positive definite"):
+        discrete_tvlqr(F[None], G[None], Q, np.array([[0.0]]), DT)
+    with pytest.raises(ValueError, match="Q must be"):
+        discrete_tvlqr(F[None], G[None], np.eye(3), R, DT)
+    with pytest.raises(ValueError, match="dt"):
+        discrete_tvlqr(F[None], G[None], Q, R, -1.0)
