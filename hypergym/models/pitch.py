@@ -65,6 +65,7 @@ The full five-state perturbation model, the Jacobian of the planar equations, is
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -104,6 +105,8 @@ class PitchModel:
         ``m L^2 / I_y`` and ``(I_x - I_z) / I_y`` (-).
     Z, M_alpha, M_q, M_delta : ndarray
         Time-domain coefficients.
+    compression : float
+        Time-compression factor applied by :meth:`time_compressed` (1 for the real flight).
     """
 
     profile: EntryProfile
@@ -120,6 +123,7 @@ class PitchModel:
     M_alpha: FloatArray
     M_q: FloatArray
     M_delta: FloatArray
+    compression: float = 1.0
 
     @property
     def vehicle(self) -> Vehicle:
@@ -148,6 +152,28 @@ class PitchModel:
         out = np.zeros((*tt.shape, 2, 1))
         out[..., 1, 0] = self._splines["M_delta"](tt)
         return out
+
+    def time_compressed(self, factor: float) -> PitchModel:
+        """The same coefficient histories flown ``factor`` times faster.
+
+        ``t -> t_0 + (t - t_0) / factor``: the coefficients vary ``factor`` times faster (the
+        slowness parameter eps grows by ``factor``) while their values are unchanged. The
+        distance-domain coefficients (``omega1``, ``omega0``, ``f``, ``b``) describe the
+        uncompressed flight only and are NaN in the result, so they cannot be used by mistake.
+
+        Parameters
+        ----------
+        factor : float
+            Compression factor, positive (1 returns an equal model).
+        """
+        if not (np.isfinite(factor) and factor > 0):
+            raise ValueError(f"time-compression factor {factor!r} must be positive")
+        if factor == 1.0:
+            return self
+        nan = np.full_like(self.xi, np.nan)
+        t = self.t[0] + (self.t - self.t[0]) / factor
+        return dataclasses.replace(self, t=t, omega1=nan, omega0=nan, f=nan, b=nan,
+                                   compression=self.compression * factor)
 
     def omega0_restated(self) -> FloatArray:
         """``omega_0`` as restated in theory section 1 (for comparison; 1/xi^2)."""
@@ -233,8 +259,6 @@ def reentry_pitch(profile: EntryProfile, vehicle: Vehicle | None = None,
 
 
 def _with_vehicle(profile: EntryProfile, vehicle: Vehicle) -> EntryProfile:
-    import dataclasses
-
     return dataclasses.replace(profile, vehicle=vehicle)
 
 
