@@ -35,6 +35,7 @@ from controllers.gms.stability import (
     amplitude_criterion,
     steep_entry_stability,
 )
+from controllers.gms.transfer import GMSTransferFunction, dominant_tf, series_frequency_response
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 
 __all__ = [
@@ -48,6 +49,7 @@ __all__ = [
     "cosine_like",
     "cumulative_exp_integral",
     "discriminant",
+    "dominant_tf",
     "error_control",
     "error_control_density",
     "first_sign_change",
@@ -59,6 +61,7 @@ __all__ = [
     "particular_solution",
     "pitch_coefficient_derivatives",
     "resonance_measure",
+    "series_frequency_response",
     "sine_like",
     "slowness",
     "solve_second_order",
