@@ -21,6 +21,8 @@ from controllers.gms.clock import (
     liouville_invariant,
 )
 from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
+from controllers.gms.higher_order import GMSLinearSolution, solve_linear
+from controllers.gms.modes import TurningPoint, find_turning_points, label_modes, track_clocks
 from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
 from controllers.gms.sensitivity import (
     PITCH_PARAMETERS,
@@ -37,25 +39,32 @@ from controllers.gms.stability import (
 )
 from controllers.gms.transfer import GMSTransferFunction, dominant_tf, series_frequency_response
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
+from controllers.gms.vector import eigensystem
 
 __all__ = [
     "PITCH_PARAMETERS",
     "AmplitudeCriterion",
+    "GMSLinearSolution",
     "GMSSensitivity",
     "GMSSolution",
+    "GMSTransferFunction",
     "SteepEntryStability",
+    "TurningPoint",
     "amplitude_criterion",
     "clock",
     "cosine_like",
     "cumulative_exp_integral",
     "discriminant",
     "dominant_tf",
+    "eigensystem",
     "error_control",
     "error_control_density",
+    "find_turning_points",
     "first_sign_change",
     "gms_sensitivity",
     "gms_slow_factor",
     "initial_condition_derivatives",
+    "label_modes",
     "liouville_invariant",
     "locate_sign_changes",
     "particular_solution",
@@ -64,7 +73,9 @@ __all__ = [
     "series_frequency_response",
     "sine_like",
     "slowness",
+    "solve_linear",
     "solve_second_order",
     "steep_entry_stability",
+    "track_clocks",
     "validity",
 ]
