@@ -1,0 +1,339 @@
+r"""Pitch-loop state feedback along a re-entry: frozen gain scheduling and GMS scheduling.
+
+Both designs use one structure, ``delta_e = -k_alpha(t) d_alpha - k_q(t) d_q`` (rad), on the
+plant of :func:`hypergym.models.reentry_pitch`,
+
+.. math::
+
+    \dot a = dq - Z a, \qquad \dot{dq} = M_\alpha a + M_q\,dq + M_\delta\,\delta_e .
+
+With the loop closed, ``m_alpha = M_alpha - M_delta k_alpha`` and ``m_q = M_q - M_delta k_q``,
+eliminating ``dq = a' + Z a`` gives the closed-loop angle-of-attack equation
+
+.. math::
+
+    \ddot a + \underbrace{(Z - m_q)}_{\omega_1}\dot a
+            + \underbrace{(\dot Z - m_\alpha - m_q Z)}_{\omega_0} a = 0 ,
+
+whose GMS (Liouville-Green) envelope is ``Omega^{-1/4} exp(-1/2 int omega_1)`` with
+``Omega = omega_0 - omega_1^2/4 - omega_1'/2`` (theory section 2).
+
+Specification (:class:`PitchSpec`): damping ratio ``zeta``, natural frequency
+``omega_n(t) = max(omega_min, kappa * omega_open(t))`` scheduled with the open-loop
+short-period frequency ``omega_open = sqrt(max(-M_alpha - Z M_q, 0))``, and the envelope decay
+rate ``sigma = zeta omega_n`` (the envelope must follow ``exp(-int sigma dt)``).
+
+* **Frozen gain scheduling** (R 9.2, the baseline): at ``N`` frozen times, place the poles of
+  the frozen ``A(t_i) - B(t_i) K`` at ``s^2 + 2 zeta omega_n s + omega_n^2`` (LTI pole
+  placement), then interpolate the gains between the points (``"linear"``, ``"nearest"`` or
+  ``"cubic"``), as python-control's ``create_statefbk_iosystem(..., gainsched=...)`` does.
+  It ignores ``Z'`` and the envelope's slow factor, so its achieved envelope departs from the
+  specification as the variation speeds up.
+* **GMS scheduling** (R 9.2 steps 4-8). Zeroth order: place the clocks of the LTV equation
+  above, ``omega_1 = 2 zeta omega_n``, ``omega_0 = omega_n^2`` (this already carries
+  ``Z'``, which the frozen plant lacks). First order: the envelope then decays at
+  ``sigma + Omega'/(4 Omega)``, so redesign with
+
+  .. math::
+
+      \omega_1 = 2\sigma - \frac{\Omega_d'}{2\Omega_d}, \qquad
+      \omega_0 = \Omega_d + \frac{\omega_1^2}{4} + \frac{\omega_1'}{2},
+      \qquad \Omega_d = \omega_n^2 (1 - \zeta^2),
+
+  which makes ``Omega = Omega_d`` and the envelope decay at exactly ``sigma`` to first order.
+  The gains follow analytically from the plant's coefficient functions and their time
+  derivatives (splines of the model): ``k_q = (omega_1 - Z + M_q) / M_delta``,
+  ``k_alpha = (M_alpha - Z' + omega_0 + m_q Z) / M_delta``. They are functions of the slow
+  variable, not a table.
+
+:func:`predicted_envelope` is the GMS closed-loop analysis of any such gain law;
+:func:`simulate_pitch_loop` the plain simulation loop (exact ZOH, held input, optional
+saturation) against which it is checked.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import cumulative_trapezoid
+from scipy.interpolate import CubicSpline, interp1d
+from scipy.linalg import expm
+
+from hypergym.models import PitchModel
+
+__all__ = [
+    "GainSchedule",
+    "PitchSpec",
+    "frozen_schedule",
+    "gms_schedule",
+    "predicted_envelope",
+    "simulate_pitch_loop",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PitchSpec:
+    """Closed-loop specification of the pitch loop.
+
+    Parameters
+    ----------
+    zeta : float
+        Damping ratio (-), in (0, 1).
+    kappa : float
+        Natural frequency as a multiple of the open-loop short-period frequency (-).
+    omega_min : float
+        Lowest natural frequency (rad/s).
+    """
+
+    zeta: float = 0.7
+    kappa: float = 1.5
+    omega_min: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.zeta < 1.0:
+            raise ValueError(f"zeta={self.zeta!r} must lie in (0, 1)")
+        if not self.kappa > 0:
+            raise ValueError(f"kappa={self.kappa!r} must be positive")
+        if not self.omega_min > 0:
+            raise ValueError(f"omega_min={self.omega_min!r} rad/s must be positive")
+
+    def omega_n(self, model: PitchModel, t: ArrayLike) -> FloatArray:
+        """Specified natural frequency (rad/s) at times ``t`` (s)."""
+        c = _Coefficients(model)
+        tt = np.asarray(t, dtype=float)
+        open_sq = np.maximum(-c.M_alpha(tt) - c.Z(tt) * c.M_q(tt), 0.0)
+        return np.maximum(self.omega_min, self.kappa * np.sqrt(open_sq))
+
+    def sigma(self, model: PitchModel, t: ArrayLike) -> FloatArray:
+        """Specified envelope decay rate ``zeta omega_n`` (1/s)."""
+        return self.zeta * self.omega_n(model, t)
+
+
+@dataclass(frozen=True, eq=False)
+class _Coefficients:
+    """Splines of the time-domain coefficients of a pitch model."""
+
+    model: PitchModel
+
+    @cached_property
+    def _s(self) -> dict[str, CubicSpline]:
+        m = self.model
+        return {n: CubicSpline(m.t, getattr(m, n)) for n in ("Z", "M_alpha", "M_q", "M_delta")}
+
+    def Z(self, t: Any, nu: int = 0) -> Any:
+        return self._s["Z"](t, nu)
+
+    def M_alpha(self, t: Any) -> Any:
+        return self._s["M_alpha"](t)
+
+    def M_q(self, t: Any) -> Any:
+        return self._s["M_q"](t)
+
+    def M_delta(self, t: Any) -> Any:
+        return self._s["M_delta"](t)
+
+
+@dataclass(frozen=True, eq=False)
+class GainSchedule:
+    """A gain law ``K(t) = [k_alpha, k_q]`` (rad/rad, rad/(rad/s)) along a pitch model.
+
+    Attributes
+    ----------
+    name : str
+        Design name for reports.
+    model : PitchModel
+        The plant the gains were designed on.
+    gains : callable
+        ``gains(t) -> (..., 2)`` for times ``t`` (s).
+    info : dict
+        Design data (frozen points, order, spec).
+    """
+
+    name: str
+    model: PitchModel
+    gains: Callable[[ArrayLike], FloatArray]
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def __call__(self, t: ArrayLike) -> FloatArray:
+        """Gains at times ``t`` (s)."""
+        return self.gains(t)
+
+
+def _place(c: _Coefficients, t: FloatArray, omega1: FloatArray, omega0: FloatArray,
+           z_dot: FloatArray) -> FloatArray:
+    """Gains giving the closed-loop coefficients ``omega1, omega0`` (``z_dot`` = Z')."""
+    Z, Ma, Mq, Md = c.Z(t), c.M_alpha(t), c.M_q(t), c.M_delta(t)
+    k_q = (omega1 - Z + Mq) / Md
+    m_q = Mq - Md * k_q
+    k_a = (Ma - z_dot + omega0 + m_q * Z) / Md
+    return np.stack([k_a, k_q], axis=-1)
+
+
+def frozen_schedule(model: PitchModel, spec: PitchSpec | None = None, n_points: int = 8,
+                    kind: Literal["linear", "nearest", "cubic"] = "linear",
+                    t_range: tuple[float, float] | None = None) -> GainSchedule:
+    """Frozen-point pole placement at ``n_points`` times, gains interpolated between them.
+
+    Parameters
+    ----------
+    model : PitchModel
+        Plant.
+    spec : PitchSpec, optional
+        Specification (default :class:`PitchSpec`).
+    n_points : int
+        Number of frozen design points, uniformly spaced in time over ``t_range``.
+    kind : {"linear", "nearest", "cubic"}
+        Interpolation of the gains between the points (held constant outside).
+    t_range : (float, float), optional
+        Interval (s) of the design points; default the whole model.
+    """
+    spec = spec or PitchSpec()
+    if int(n_points) != n_points or n_points < 1:
+        raise ValueError(f"n_points={n_points!r} must be a positive integer")
+    if kind not in ("linear", "nearest", "cubic"):
+        raise ValueError(f"kind={kind!r}: use 'linear', 'nearest' or 'cubic'")
+    if kind == "cubic" and n_points < 4:
+        raise ValueError(f"cubic interpolation needs n_points >= 4, got {n_points}")
+    c = _Coefficients(model)
+    t0, t1 = t_range or (float(model.t[0]), float(model.t[-1]))
+    pts = np.linspace(t0, t1, int(n_points)) if n_points > 1 else np.array([(t0 + t1) / 2])
+    wn = spec.omega_n(model, pts)
+    K = _place(c, pts, 2 * spec.zeta * wn, wn**2, np.zeros_like(pts))  # frozen: no Z'
+    if n_points == 1:
+        def gains(t: ArrayLike) -> FloatArray:
+            return np.broadcast_to(K[0], (*np.shape(t), 2)).copy()
+    else:
+        f = interp1d(pts, K, axis=0, kind=kind, bounds_error=False, fill_value=(K[0], K[-1]),
+                     assume_sorted=True)
+
+        def gains(t: ArrayLike) -> FloatArray:
+            return np.asarray(f(np.asarray(t, dtype=float)))
+    return GainSchedule(f"frozen-{n_points}-{kind}", model, gains,
+                        {"points": pts, "point_gains": K, "spec": spec, "kind": kind})
+
+
+def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
+                 order: Literal[0, 1] = 1) -> GainSchedule:
+    """GMS-scheduled gains (zeroth- or first-order design, see the module docstring).
+
+    Parameters
+    ----------
+    model : PitchModel
+        Plant.
+    spec : PitchSpec, optional
+        Specification.
+    order : {0, 1}
+        0: clocks placed on the LTV equation; 1: also the slow factor, so the envelope
+        decays at ``sigma``.
+    """
+    spec = spec or PitchSpec()
+    if order not in (0, 1):
+        raise ValueError(f"order={order!r} must be 0 or 1")
+    c = _Coefficients(model)
+    # the desired Omega_d and its log-derivative, analytic in the coefficient splines
+    tg = model.t
+    wn_grid = spec.omega_n(model, tg)
+    om_d = CubicSpline(tg, wn_grid**2 * (1 - spec.zeta**2))
+    sig = CubicSpline(tg, spec.zeta * wn_grid)
+
+    def omega1_of(t: FloatArray, nu: int = 0) -> FloatArray:
+        if order == 0:
+            return np.asarray(2 * sig(t, nu))
+        log_d = om_d(t, 1) / om_d(t)
+        if nu == 0:
+            return np.asarray(2 * sig(t) - 0.5 * log_d)
+        d_log_d = om_d(t, 2) / om_d(t) - log_d**2
+        return np.asarray(2 * sig(t, 1) - 0.5 * d_log_d)
+
+    def gains(t: ArrayLike) -> FloatArray:
+        tt = np.asarray(t, dtype=float)
+        w1 = omega1_of(tt)
+        if order == 0:
+            w0 = om_d(tt) / (1 - spec.zeta**2)
+        else:
+            w0 = om_d(tt) + w1**2 / 4 + omega1_of(tt, 1) / 2
+        return _place(c, tt, w1, w0, c.Z(tt, 1))
+
+    return GainSchedule(f"gms-order{order}", model, gains, {"spec": spec, "order": order})
+
+
+def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
+    """GMS closed-loop envelope ``(Omega/Omega_0)^{-1/4} exp(-1/2 int omega_1)`` on ``t``.
+
+    Parameters
+    ----------
+    schedule : GainSchedule
+        Gain law and plant.
+    t : array_like
+        Increasing times (s); the envelope is 1 at ``t[0]``. NaN from the first point where
+        ``Omega <= 0`` (not oscillatory: no envelope is claimed).
+    """
+    tt = np.asarray(t, dtype=float)
+    c = _Coefficients(schedule.model)
+    K = schedule(tt)
+    m_q = c.M_q(tt) - c.M_delta(tt) * K[..., 1]
+    m_a = c.M_alpha(tt) - c.M_delta(tt) * K[..., 0]
+    w1 = c.Z(tt) - m_q
+    w0 = c.Z(tt, 1) - m_a - m_q * c.Z(tt)
+    Om = w0 - w1**2 / 4 - np.gradient(w1, tt, edge_order=2) / 2
+    env = (Om / Om[0]) ** -0.25 * np.exp(-0.5 * cumulative_trapezoid(w1, tt, initial=0.0))
+    bad = np.nonzero(~(Om > 0))[0]
+    if bad.size:
+        env[bad[0]:] = np.nan
+    return np.asarray(env)
+
+
+def simulate_pitch_loop(model: PitchModel, gains: Callable[[ArrayLike], FloatArray] | None,
+                        x0: ArrayLike, dt: float, t_end: float | None = None,
+                        delta_max: float | None = None) -> tuple[FloatArray, FloatArray,
+                                                                 FloatArray]:
+    """Plain closed-loop simulation: exact ZOH steps with ``delta_e = -K(t_k) x_k`` held.
+
+    Parameters
+    ----------
+    model : PitchModel
+        Plant (``A(t), B(t)`` at each step's midpoint).
+    gains : callable or None
+        ``K(t) -> (2,)``; None for the open loop.
+    x0 : array_like
+        Initial ``[d_alpha (rad), d_q (rad/s)]`` at ``model.t[0]``.
+    dt : float
+        Step (s).
+    t_end : float, optional
+        End time (s); default the end of the model.
+    delta_max : float, optional
+        Elevon saturation (rad).
+
+    Returns
+    -------
+    t, x, u : ndarray
+        Times ``(N+1,)``, states ``(N+1, 2)`` and inputs ``(N,)``.
+    """
+    t0 = float(model.t[0])
+    t1 = float(model.t[-1] if t_end is None else t_end)
+    n = int(np.floor((t1 - t0) / dt + 1e-9))
+    ts = t0 + dt * np.arange(n + 1)
+    mid = ts[:-1] + dt / 2
+    A, B = model.A(mid), model.B(mid)
+    M = np.zeros((n, 3, 3))
+    M[:, :2, :2], M[:, :2, 2:] = A, B
+    E = expm(M * dt)
+    Phi, Gam = E[:, :2, :2], E[:, :2, 2]
+    K = np.asarray(gains(ts[:-1])) if gains is not None else np.zeros((n, 2))
+    x: FloatArray = np.zeros((n + 1, 2))
+    u: FloatArray = np.zeros(n)
+    x[0] = np.asarray(x0, dtype=float)
+    for k in range(n):
+        uk = -float(K[k] @ x[k])
+        if delta_max is not None:
+            uk = float(np.clip(uk, -delta_max, delta_max))
+        u[k] = uk
+        x[k + 1] = Phi[k] @ x[k] + Gam[k] * uk
+    return np.asarray(ts, dtype=float), x, u
