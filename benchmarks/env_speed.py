@@ -1,0 +1,164 @@
+"""Steps per second of hypergym/ReentryPitch-v0 against Gymnasium's Pendulum-v1 and CartPole.
+
+Run from the repository root (``MPLBACKEND=Agg .venv/bin/python benchmarks/env_speed.py``).
+In one process it measures
+
+* single environments made with ``gym.make`` (default wrappers): ``hypergym/ReentryPitch-v0``
+  (defaults, and with randomisation, turbulence and sensor noise) against ``Pendulum-v1``;
+* native vector environments at ``N = 1024`` made with
+  ``gym.make_vec(..., vectorization_mode="vector_entry_point")``: ReentryPitch against
+  Gymnasium's ``CartPoleVectorEnv``;
+* the one-off cost of the transition table (11,100 steps) against ``scipy.linalg.expm`` on the
+  stacked 6x6 augmented matrices.
+
+Actions are random, drawn from the action space (seeded) before the timed loop, so the loop
+times ``step`` (and the resets it needs) only; every env takes the same number of steps. Each
+figure is the median of several repeats timed with ``time.perf_counter``; the competing envs
+are timed alternately within each repeat so that machine load affects both alike, and the
+ratio is the median of the per-repeat ratios. Results go to ``benchmarks/results/env_speed.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import statistics
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import scipy
+from scipy.linalg import expm
+
+import hypergym
+from hypergym.envs.config import default_profile
+from hypergym.envs.core import (
+    _table,
+    coefficient_parts,
+    continuous_matrices,
+)
+
+ID = "hypergym/ReentryPitch-v0"
+N_SINGLE = 20_000
+N_VECTOR_STEPS = 300
+NUM_ENVS = 1024
+REPEATS = 7
+RESULTS = Path(__file__).resolve().parent / "results" / "env_speed.json"
+
+
+def time_single(env: gym.Env, n: int) -> float:
+    """Steps per second of ``n`` random-action steps (resetting at episode ends)."""
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(n)]
+    t0 = time.perf_counter()
+    for a in actions:
+        _, _, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+    return n / (time.perf_counter() - t0)
+
+
+def time_vector(envs: Any, n: int) -> float:
+    """Environment steps per second of ``n`` batched random-action steps."""
+    envs.reset(seed=0)
+    envs.action_space.seed(0)
+    actions = [envs.action_space.sample() for _ in range(n)]
+    t0 = time.perf_counter()
+    for a in actions:
+        envs.step(a)
+    return n * envs.num_envs / (time.perf_counter() - t0)
+
+
+def compare(make_a: Any, make_b: Any, timer: Any, n: int) -> dict[str, float]:
+    """Alternate timings of two envs; medians of rates and of the per-repeat ratio."""
+    a, b = make_a(), make_b()
+    timer(a, min(n, 2000))  # warm up caches and code paths
+    timer(b, min(n, 2000))
+    ra, rb = [], []
+    for _ in range(REPEATS):
+        ra.append(timer(a, n))
+        rb.append(timer(b, n))
+    return {"rate": statistics.median(ra), "baseline_rate": statistics.median(rb),
+            "ratio": statistics.median(x / y for x, y in zip(ra, rb, strict=True))}
+
+
+def table_cost() -> dict[str, float]:
+    """Seconds to build one transition table: hypergym's ZOH vs stacked scipy expm."""
+    parts = coefficient_parts(default_profile(), 0.1, 220.77)
+    scales = (1.0,) * 6
+    ours = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        _table(parts, scales, 0, parts.n_steps)
+        ours.append(time.perf_counter() - t0)
+    Z, Ma, Mq, Md, Maero, Mqg, lt = continuous_matrices(parts.parts, scales)
+    M = np.zeros((parts.n_steps, 6, 6))
+    M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1] = -Z, 1.0, Ma, Mq
+    M[:, 1, 2], M[:, 0, 3], M[:, 0, 4], M[:, 1, 4], M[:, 1, 5] = Md, lt, -Z, Maero, Mqg
+    sp = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        expm(0.1 * M)
+        sp.append(time.perf_counter() - t0)
+    return {"steps": parts.n_steps, "hypergym_zoh_s": statistics.median(ours),
+            "scipy_expm_stacked_s": statistics.median(sp)}
+
+
+def main() -> dict[str, Any]:
+    """Run every measurement, print the table and write the JSON results."""
+    default_profile()
+    results: dict[str, Any] = {
+        "python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
+        "gymnasium": gym.__version__, "hypergym": hypergym.__version__,
+        "machine": platform.machine(), "repeats": REPEATS,
+        "single_steps": N_SINGLE, "vector_steps": N_VECTOR_STEPS, "num_envs": NUM_ENVS,
+    }
+    single = {
+        "ReentryPitch-v0 (defaults)": {},
+        "ReentryPitch-v0 (randomize)": {"randomize": True},
+        "ReentryPitch-v0 (randomize, severe turbulence, sensor noise)":
+            {"randomize": True, "turbulence": "severe", "sensor_noise": 1e-3},
+    }
+    rows = []
+    for name, kw in single.items():
+        r = compare(lambda kw=kw: gym.make(ID, **kw), lambda: gym.make("Pendulum-v1"),
+                    time_single, N_SINGLE)
+        results[f"single: {name}"] = r
+        rows.append((name, "Pendulum-v1", r))
+
+    def vec(env_id: str, **kw: Any) -> Any:
+        return gym.make_vec(env_id, num_envs=NUM_ENVS, vectorization_mode="vector_entry_point",
+                            **kw)
+
+    vector = {
+        f"ReentryPitch-v0 vector N={NUM_ENVS} (defaults)": {},
+        f"ReentryPitch-v0 vector N={NUM_ENVS} (randomize)": {"randomize": True},
+        f"ReentryPitch-v0 vector N={NUM_ENVS} (randomize, severe turbulence, sensor noise)":
+            {"randomize": True, "turbulence": "severe", "sensor_noise": 1e-3},
+    }
+    for name, kw in vector.items():
+        r = compare(lambda kw=kw: vec(ID, **kw), lambda: vec("CartPole-v1"), time_vector,
+                    N_VECTOR_STEPS)
+        results[f"vector: {name}"] = r
+        rows.append((name, f"CartPoleVectorEnv N={NUM_ENVS}", r))
+    results["transition table"] = table_cost()
+
+    width = max(len(r[0]) for r in rows)
+    print(f"{'environment':<{width}}  {'steps/s':>12}  {'baseline':<22} {'steps/s':>12}  ratio")
+    for name, base, r in rows:
+        print(f"{name:<{width}}  {r['rate']:>12,.0f}  {base:<22} {r['baseline_rate']:>12,.0f}"
+              f"  {r['ratio']:.2f}x")
+    tc = results["transition table"]
+    print(f"transition table of {tc['steps']} steps: hypergym ZOH {tc['hypergym_zoh_s'] * 1e3:.1f}"
+          f" ms, scipy.linalg.expm on stacked 6x6 {tc['scipy_expm_stacked_s'] * 1e3:.0f} ms")
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.write_text(json.dumps(results, indent=2) + "\n")
+    print(f"written {RESULTS}")
+    return results
+
+
+if __name__ == "__main__":
+    main()

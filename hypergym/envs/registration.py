@@ -1,0 +1,31 @@
+"""Registration of the hypergym environments with Gymnasium (imported by ``import hypergym``).
+
+Only Gymnasium is imported here: the environments are registered by string entry points and
+built on :func:`gymnasium.make`, so ``import hypergym`` stays light.
+"""
+
+from __future__ import annotations
+
+from gymnasium.envs.registration import register, registry
+
+__all__ = ["ENV_IDS", "REENTRY_PITCH_ID", "REENTRY_PITCH_MAX_EPISODE_STEPS", "register_envs"]
+
+REENTRY_PITCH_ID = "hypergym/ReentryPitch-v0"
+"""Id of :class:`~hypergym.envs.reentry_pitch.ReentryPitchEnv`."""
+REENTRY_PITCH_MAX_EPISODE_STEPS = 11100
+"""Steps of the default ``dt = 0.1 s`` from the default start (20 lbf/ft^2, t = 220.8 s) to the
+end of :func:`~hypergym.trajectories.shuttle_entry` (t = 1330.8 s); checked against the env in
+``tests/test_envs_registration.py``."""
+ENV_IDS = (REENTRY_PITCH_ID,)
+"""Every registered id."""
+
+
+def register_envs() -> None:
+    """Register every hypergym environment (idempotent)."""
+    if REENTRY_PITCH_ID not in registry:
+        register(
+            id=REENTRY_PITCH_ID,
+            entry_point="hypergym.envs.reentry_pitch:ReentryPitchEnv",
+            vector_entry_point="hypergym.envs.vector:ReentryPitchVectorEnv",
+            max_episode_steps=REENTRY_PITCH_MAX_EPISODE_STEPS,
+        )

@@ -1,0 +1,148 @@
+"""The native vector env: Gymnasium conventions and equality with N scalar envs."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+import hypergym  # noqa: F401
+from hypergym.envs import REENTRY_PITCH_ID, ReentryPitchVectorEnv
+
+DEG = math.pi / 180.0
+SHORT = {"dt": 5.0, "max_episode_steps": 20}  # 100 s episodes: many autoresets in a test
+
+
+def make_vec(n, **kwargs):
+    return gym.make_vec(REENTRY_PITCH_ID, num_envs=n, vectorization_mode="vector_entry_point",
+                        **kwargs)
+
+
+def test_make_vec_gives_the_native_vector_env():
+    envs = make_vec(8)
+    assert isinstance(envs.unwrapped, ReentryPitchVectorEnv)
+    assert envs.metadata["autoreset_mode"] is AutoresetMode.NEXT_STEP
+    obs, info = envs.reset(seed=0)
+    assert obs.shape == (8, 5) and obs.dtype == np.float32
+    assert envs.observation_space.contains(obs)
+    assert envs.single_action_space.shape == (1,) and envs.action_space.shape == (8, 1)
+    obs, r, te, tr, info = envs.step(envs.action_space.sample())
+    assert envs.observation_space.contains(obs)
+    assert r.shape == te.shape == tr.shape == (8,) and info["state"].shape == (8, 2)
+    assert envs.unwrapped.max_episode_steps == gym.spec(REENTRY_PITCH_ID).max_episode_steps
+
+
+def _scalar_reference(n, seed, actions, **kwargs):
+    """N scalar envs seeded seed + i, driven with NEXT_STEP autoreset by hand."""
+    envs = [gym.make(REENTRY_PITCH_ID, **kwargs) for _ in range(n)]
+    obs = [e.reset(seed=seed + i)[0] for i, e in enumerate(envs)]
+    out = [np.array(obs)]
+    done = [False] * n
+    for a in actions:
+        step = []
+        for i, e in enumerate(envs):
+            if done[i]:
+                o, info = e.reset()
+                step.append((o, 0.0, False, False, info["state"]))
+                done[i] = False
+            else:
+                o, r, te, tr, info = e.step(a[i])
+                step.append((o, r, te, tr, info["state"]))
+                done[i] = te or tr
+        out += [np.array([s[j] for s in step]) for j in range(5)]
+    return out
+
+
+def _vector_run(n, seed, actions, **kwargs):
+    envs = make_vec(n, **kwargs)
+    out = [envs.reset(seed=seed)[0]]
+    for a in actions:
+        o, r, te, tr, info = envs.step(a)
+        out += [o, r, te, tr, info["state"]]
+    return out
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"randomize": True}])
+def test_vector_env_equals_scalar_envs_bit_for_bit(kwargs):
+    n, seed = 4, 100
+    rng = np.random.default_rng(0)
+    # gentle commands for two envs (they truncate), violent ones for two (they terminate)
+    amplitude = np.array([0.01, 0.01, 1.5, 1.5])[:, None]
+    actions = (amplitude * rng.uniform(-1, 1, size=(120, n, 1))).astype(np.float32)
+    vec = _vector_run(n, seed, actions, **SHORT, **kwargs)
+    ref = _scalar_reference(n, seed, actions, **SHORT, **kwargs)
+    for x, y in zip(vec, ref, strict=True):
+        np.testing.assert_array_equal(x, y)
+    terminated, truncated = np.array(vec[3::5]), np.array(vec[4::5])
+    assert terminated.any() and truncated.any()  # both kinds of autoreset were exercised
+
+
+def test_nonlinear_vector_env_equals_scalar_envs():
+    n, seed = 2, 3
+    actions = np.random.default_rng(1).uniform(-0.2, 0.2, size=(15, n, 1)).astype(np.float32)
+    kw = {"fidelity": "nonlinear", "dt": 1.0, "max_episode_steps": 10}
+    vec = _vector_run(n, seed, actions, **kw)
+    ref = _scalar_reference(n, seed, actions, **kw)
+    for x, y in zip(vec, ref, strict=True):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_per_env_options():
+    n = 3
+    envs = make_vec(n)
+    scales = np.array([0.5, 1.0, 2.0])
+    x0 = np.array([[0.1, 0.0], [0.2, 0.0], [0.3, 0.01]]) * DEG
+    _obs, info = envs.reset(seed=0, options={"C_m_q_scale": scales, "initial_state": x0,
+                                            "density_scale": 1.1})
+    np.testing.assert_array_equal(info["state"], x0)
+    assert not envs.unwrapped.core.shared
+    np.testing.assert_array_equal(envs.unwrapped.core.scales[3], scales)
+    np.testing.assert_array_equal(envs.unwrapped.core.scales[0], [1.1] * 3)
+    acts = np.zeros((n, 1), dtype=np.float32)
+    got = [envs.step(acts)[4]["state"] for _ in range(30)]
+    for i in range(n):
+        e = gym.make(REENTRY_PITCH_ID)
+        e.reset(options={"C_m_q_scale": scales[i], "initial_state": x0[i], "density_scale": 1.1})
+        ref = [e.step(acts[i])[4]["state"] for _ in range(30)]
+        np.testing.assert_array_equal(np.array(got)[:, i], np.array(ref))
+
+
+def test_bad_inputs_raise():
+    envs = make_vec(3)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match=r"sub-environments \[1\]"):
+        envs.step(np.array([[0.0], [np.nan], [0.0]], dtype=np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        envs.step(np.zeros((2, 1), dtype=np.float32))
+    with pytest.raises(ValueError, match="bogus"):
+        envs.reset(options={"bogus": 1})
+    with pytest.raises(ValueError, match="C_m_alpha_scale"):
+        envs.reset(options={"C_m_alpha_scale": np.array([1.0, 5.0, 1.0])})
+    with pytest.raises(ValueError, match="max_episode_steps"):
+        make_vec(2, dt=0.2)  # the registered limit is for dt = 0.1 s
+    with pytest.raises(ValueError, match="num_envs"):
+        ReentryPitchVectorEnv(num_envs=0)
+
+
+def test_turbulence_noise_and_randomisation_stay_in_the_spaces():
+    envs = make_vec(16, turbulence="severe", sensor_noise=0.5 * DEG, randomize=True, **SHORT)
+    obs, _ = envs.reset(seed=1)
+    for _ in range(60):
+        obs, r, _te, _tr, info = envs.step(envs.action_space.sample())
+        assert envs.observation_space.contains(obs)
+        assert np.all(np.isfinite(r)) and info["_state"].all()
+
+
+def test_render_gives_one_frame_per_env():
+    envs = make_vec(2, render_mode="rgb_array", **SHORT)
+    envs.reset(seed=0)
+    for _ in range(25):  # through an autoreset
+        envs.step(envs.action_space.sample())
+    frames = envs.render()
+    assert len(frames) == 2
+    for f in frames:
+        assert f.dtype == np.uint8 and f.ndim == 3 and f.shape[2] == 3
+    envs.close()
