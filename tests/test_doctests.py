@@ -1,0 +1,21 @@
+"""The examples in the docstrings run and print what they claim."""
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = [
+    "hypergym.vehicles.shuttle",
+    "hypergym.envs.reentry_pitch",
+    "controllers.gms",
+    "controllers.gms.transfer",
+]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module(name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0, f"{name} has no examples"
+    assert result.failed == 0
