@@ -79,3 +79,18 @@ def test_linearisation_error_shrinks_linearly(model):
     assert small.reduced_rel_diff < 1e-3
     # the trim moment keeps the nonlinear nominal on the profile
     assert small.nominal_drift < 1e-4
+
+
+def test_time_compression(model):
+    p = model.profile
+    pc = p.time_compressed(10.0)
+    mc = reentry_pitch(pc)
+    t = p.t[100:3000:500]
+    tc = p.t[0] + (t - p.t[0]) / 10.0
+    np.testing.assert_allclose(mc.A(tc), model.A(t), rtol=1e-12, atol=1e-15)
+    assert mc.compression == 10.0 and np.isnan(mc.omega1).all()  # no distance-domain model
+    assert pc.time_compressed(0.1).time_compression == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="time-compressed"):
+        planar_trim(pc)
+    with pytest.raises(ValueError, match="must be positive"):
+        p.time_compressed(0.0)

@@ -216,6 +216,12 @@ def reentry_pitch(profile: EntryProfile, vehicle: Vehicle | None = None,
     -------
     PitchModel
     """
+    c = profile.time_compression
+    if c != 1.0:
+        # build on the real flight, then compress: the distance-domain coefficients of a
+        # compressed profile do not exist (see EntryProfile.time_compressed)
+        return reentry_pitch(profile.time_compressed(1.0 / c), vehicle,
+                             **derivatives).time_compressed(c)
     veh = vehicle or profile.vehicle
     if derivatives:
         veh = replace_fields(veh, **derivatives)

@@ -62,6 +62,12 @@ class PlanarTrim:
 
     profile: EntryProfile
 
+    def __post_init__(self) -> None:
+        if self.profile.time_compression != 1.0:
+            raise ValueError(
+                f"the planar equations of motion need a real flight; this profile is "
+                f"time-compressed by {self.profile.time_compression:g}")
+
     @cached_property
     def _alpha(self) -> CubicSpline:
         return CubicSpline(self.profile.t, self.profile.alpha)

@@ -205,6 +205,39 @@ class EntryProfile:
             return np.asarray(self._derived_splines_t[name](tt))
         raise ValueError(f"unknown quantity {name!r}; known: {self.quantity_names()}")
 
+    @property
+    def time_compression(self) -> float:
+        """Factor by which :meth:`time_compressed` sped this profile up (1 for a real flight)."""
+        return float(self.meta.get("time_compression", 1.0))
+
+    def time_compressed(self, factor: float) -> EntryProfile:
+        """The same states and controls passed ``factor`` times faster.
+
+        ``t -> t_0 + (t - t_0) / factor`` with every other array unchanged, so the flight
+        conditions vary ``factor`` times faster (the slowness parameter eps grows by
+        ``factor``). The result is not a solution of the equations of motion: it serves
+        studies of the variation speed. Models built on it know the factor
+        (:attr:`time_compression`): :func:`hypergym.models.reentry_pitch` gives the
+        compressed time-domain coefficients and no distance-domain ones, and the nonlinear
+        planar equations refuse it.
+
+        Parameters
+        ----------
+        factor : float
+            Positive compression factor; 1 returns this profile.
+        """
+        if not (np.isfinite(factor) and factor > 0):
+            raise ValueError(f"time-compression factor {factor!r} must be positive")
+        if factor == 1.0:
+            return self
+        t = self.t[0] + (self.t - self.t[0]) / factor
+        vals = {name: getattr(self, name) for name in _STORED[1:]}
+        total = self.time_compression * factor
+        meta = {**self.meta, "time_compression": total}
+        name = self.name.split(" [x")[0] + (f" [x{total:g} faster]" if total != 1.0 else "")
+        return EntryProfile(t=t, vehicle=self.vehicle, atmosphere=self.atmosphere,
+                            planet=self.planet, name=name, meta=meta, **vals)
+
     def resample(self, t: ArrayLike) -> EntryProfile:
         """Return the profile sampled at the times ``t`` (s), strictly increasing."""
         tt = np.asarray(t, dtype=float)
