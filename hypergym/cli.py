@@ -4,6 +4,9 @@ Subcommands
 -----------
 trajectory
     Compute the Shuttle entry and a Betts optimum, print a summary table and write a figure.
+compare
+    (from ``controllers``, through the ``hypergym.commands`` entry points) the controller
+    comparison.
 """
 
 from __future__ import annotations
@@ -117,7 +120,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="reports", help="output folder (default: %(default)s)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_trajectory)
+    _load_plugins(sub)
     return parser
+
+
+def _load_plugins(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the subcommands other packages register under the ``hypergym.commands`` group.
+
+    ``hypergym`` does not import the analysis side; ``controllers`` adds ``compare`` this way.
+    """
+    from importlib.metadata import entry_points
+
+    for ep in sorted(entry_points(group="hypergym.commands"), key=lambda e: e.name):
+        ep.load()(sub)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

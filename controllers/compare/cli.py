@@ -1,0 +1,53 @@
+"""``hypergym compare``: the controller comparison, registered as a ``hypergym`` plugin.
+
+``hypergym`` never imports ``controllers``; this module is found through the
+``hypergym.commands`` entry point group (see ``pyproject.toml``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+__all__ = ["register"]
+
+
+def _run(args: argparse.Namespace) -> int:
+    from controllers.compare.report import write_report
+    from controllers.compare.runner import run_comparison
+    from controllers.compare.scenarios import CONTROLLERS, scenarios
+
+    names = tuple(args.controllers.split(",")) if args.controllers else CONTROLLERS
+    unknown = sorted(set(names) - set(CONTROLLERS))
+    if unknown:
+        raise ValueError(f"unknown controller(s) {unknown}; known: {list(CONTROLLERS)}")
+    main, sweep = scenarios(full=args.all)
+    if args.no_sweep:
+        sweep = []
+    episodes = args.episodes if args.episodes is not None else (20 if args.all else 5)
+    results = run_comparison(main + sweep, args.output, episodes=episodes, controllers=names,
+                             progress=not args.quiet)
+    path = write_report(results, args.output, [s.name for s in main], [s.name for s in sweep])
+    print(path.read_text().split("## Figures")[0])
+    print(f"report: {path}\nresults: {args.output}/results.json")
+    return 0
+
+
+def register(sub: Any) -> None:
+    """Add the ``compare`` subcommand to the ``hypergym`` parser's subparsers."""
+    p = sub.add_parser(
+        "compare", help="compare GMS, frozen-scheduled, LQR and learned controllers",
+        description="Fly every controller on every scenario over Monte Carlo seeds and write "
+                    "results.json and report.md into --output. Resumes from the episodes "
+                    "already in --output.")
+    p.add_argument("--output", default="reports/compare", help="output folder "
+                   "(default: %(default)s)")
+    p.add_argument("--all", action="store_true",
+                   help="every scenario, the whole eps sweep, 20 episodes (default: the "
+                        "representative subset, 5 episodes)")
+    p.add_argument("--episodes", type=int, default=None, help="Monte Carlo episodes")
+    p.add_argument("--controllers", default=None,
+                   help="comma-separated subset (default: all available)")
+    p.add_argument("--no-sweep", action="store_true", help="skip the variation-speed sweep")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run)

@@ -1,0 +1,131 @@
+"""Run the comparison: every controller on every scenario over Monte Carlo seeds, resumable.
+
+Each episode's metrics are written to ``DIR/episodes/<scenario>/<controller>/<seed>.json``
+as soon as it finishes; a rerun with the same ``DIR`` loads them instead of flying the
+episode again, so an interrupted ``hypergym compare --all`` resumes where it stopped.
+Episodes with the same seed see the same initial state, parameter draws and disturbances
+whatever the controller.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from controllers.compare.metrics import EpisodeRecord, aggregate, episode_metrics
+from controllers.compare.scenarios import (
+    CONTROLLERS,
+    DEFAULT_SPEC,
+    Scenario,
+    build_controllers,
+)
+from controllers.protocol import Controller
+from hypergym.models import reentry_pitch
+
+__all__ = ["fly_episode", "run_comparison"]
+
+
+def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
+    """Fly one episode of ``env`` under ``controller`` from ``reset(seed=seed)``."""
+    obs, info = env.reset(seed=seed)
+    controller.reset(seed=seed)
+    base = env.unwrapped
+    n = int(base.n_steps)
+    t = np.empty(n + 1)
+    x = np.empty((n + 1, 2))
+    de = np.empty(n)
+    act = np.empty(n)
+    t[0], x[0] = info["t"], info["state"]
+    cost, terminated, k = 0.0, False, 0
+    while k < n:
+        a = controller.act(obs, float(t[k]))
+        obs, r, terminated, truncated, info = env.step(a)
+        act[k], de[k] = float(a[0]), float(info["delta_e"])
+        cost -= float(r)
+        k += 1
+        t[k], x[k] = info["t"], info["state"]
+        if terminated or truncated:
+            break
+    return EpisodeRecord(t[:k + 1], x[:k + 1], de[:k], act[:k], cost, bool(terminated),
+                         float(base.config.dt))
+
+
+def _cache_path(out: Path, scenario: str, controller: str, seed: int) -> Path:
+    return out / "episodes" / scenario / controller / f"{seed}.json"
+
+
+def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: int,
+                   controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
+                   progress: bool = True) -> dict[str, Any]:
+    """Run (or resume) the comparison and return the results dictionary.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        What to fly.
+    out : str or Path
+        Output folder (episode cache, ``results.json``).
+    episodes : int
+        Monte Carlo episodes per scenario and controller (seeds ``seed0 ... seed0+N-1``).
+    controllers : sequence of str
+        Controller names (see :data:`~controllers.compare.scenarios.CONTROLLERS`).
+    seed0 : int
+        First seed.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        ``{"scenarios": {name: {controller: aggregate}}, "skipped": [...], "meta": {...}}``.
+    """
+    from tqdm import tqdm
+
+    if int(episodes) != episodes or episodes < 1:
+        raise ValueError(f"episodes={episodes!r} must be a positive integer")
+    out = Path(out)
+    seeds = list(range(seed0, seed0 + int(episodes)))
+    results: dict[str, Any] = {"scenarios": {}, "skipped": [], "meta": {
+        "episodes": int(episodes), "seeds": seeds, "spec": {
+            "zeta": DEFAULT_SPEC.zeta, "kappa": DEFAULT_SPEC.kappa,
+            "omega_min": DEFAULT_SPEC.omega_min}}}
+    total = len(scenarios) * len(controllers) * len(seeds)
+    t_start = time.perf_counter()
+    with tqdm(total=total, desc="episodes", unit="ep", disable=not progress) as bar:
+        for sc in scenarios:
+            env = sc.make_env()
+            ctrls, skipped = build_controllers(sc, env, tuple(controllers))
+            results["skipped"] += [f"{sc.name}: {s}" for s in skipped]
+            bar.update(len(skipped) * len(seeds))
+            model = reentry_pitch(sc.nominal())
+            per: dict[str, dict[int, dict[str, Any]]] = {}
+            for ctrl in ctrls:
+                per[ctrl.name] = {}
+                for seed in seeds:
+                    bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
+                    path = _cache_path(out, sc.name, ctrl.name, seed)
+                    if path.exists():
+                        m = json.loads(path.read_text())
+                    else:
+                        rec = fly_episode(env, ctrl, seed)
+                        m = episode_metrics(rec, None if sc.disturbed else model,
+                                            None if sc.disturbed else DEFAULT_SPEC)
+                        path.parent.mkdir(parents=True, exist_ok=True)
+                        path.write_text(json.dumps(m))
+                    per[ctrl.name][seed] = m
+                    bar.update(1)
+            lqr = per.get("tv-lqr")
+            results["scenarios"][sc.name] = {
+                "profile": sc.profile, "compression": sc.compression,
+                "disturbed": sc.disturbed,
+                "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
+            env.close()
+    results["meta"]["wall_time_s"] = time.perf_counter() - t_start
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(results, indent=2, default=float))
+    return results

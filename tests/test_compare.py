@@ -1,0 +1,102 @@
+"""The comparison: LQR is the lower bound, the results schema, resuming, the report."""
+
+import json
+
+import numpy as np
+import pytest
+
+import controllers.compare.runner as runner
+from controllers.compare import Scenario, run_comparison, write_report
+from controllers.compare.metrics import EpisodeRecord, episode_metrics
+
+# 100x compression: 111 steps per episode, quick
+FAST = [Scenario("shuttle-x100", "shuttle", compression=100.0),
+        Scenario("shuttle-x100-disturbed", "shuttle", compression=100.0,
+                 env_kwargs={"turbulence": "severe", "randomize": True})]
+CTRLS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cmp")
+    return out, run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
+
+
+def test_no_design_beats_lqr_on_the_clean_linear_model(results):
+    _, r = results
+    clean = r["scenarios"]["shuttle-x100"]["controllers"]
+    assert clean["tv-lqr"]["saturation_s"]["mean"] == 0.0  # unsaturated: the exact optimum
+    for name, a in clean.items():
+        # per-episode ratios; 1e-9 allows for rounding in the summed costs
+        assert a["cost_ratio_to_lqr"]["mean"] >= 1.0 - 1e-9, name
+    assert clean["open-loop"]["cost_ratio_to_lqr"]["mean"] > 2.0
+
+
+def test_results_schema(results):
+    out, _ = results
+    on_disk = json.loads((out / "results.json").read_text())
+    assert on_disk["meta"]["episodes"] == 3
+    for sc in ("shuttle-x100", "shuttle-x100-disturbed"):
+        d = on_disk["scenarios"][sc]
+        assert set(d["controllers"]) == set(CTRLS)
+        for a in d["controllers"].values():
+            for key in ("cost_ratio_to_lqr", "ise_deg2s", "peak_alpha_deg", "effort_deg2s",
+                        "saturation_s", "spec_deviation"):
+                assert set(a[key]) == {"mean", "p95"}
+            assert isinstance(a["divergences"], int)
+    assert on_disk["scenarios"]["shuttle-x100-disturbed"]["disturbed"] is True
+    # specification compliance is judged on clean runs only
+    assert on_disk["scenarios"]["shuttle-x100-disturbed"]["controllers"]["gms"][
+        "spec_violations"] is None
+    assert isinstance(on_disk["scenarios"]["shuttle-x100"]["controllers"]["gms"][
+        "spec_violations"], int)
+
+
+def test_resume_flies_nothing_again(results, monkeypatch):
+    out, r = results
+
+    def fail(*args, **kwargs):
+        raise AssertionError("an episode was flown again")
+
+    monkeypatch.setattr(runner, "fly_episode", fail)
+    again = run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
+    # (compared as JSON text: the NaN of "no spec on disturbed runs" is not equal to itself)
+    dump = json.dumps
+    assert dump(again["scenarios"], sort_keys=True) == dump(r["scenarios"], sort_keys=True)
+
+
+def test_report(results):
+    out, r = results
+    path = write_report(r, out, ["shuttle-x100-disturbed"], ["shuttle-x100"])
+    text = path.read_text()
+    assert "| shuttle-x100-disturbed | gms |" in text
+    assert (out / "cost_ratio.png").exists() and (out / "eps_sweep.png").exists()
+
+
+def test_spec_deviation_is_zero_for_the_specified_envelope():
+    """An exact damped oscillation at the specified sigma, omega_d has deviation ~0."""
+    from controllers.compare.scenarios import DEFAULT_SPEC
+    from hypergym.models import PitchModel
+
+    t = np.linspace(0.0, 60.0, 6001)
+    nan = np.full(t.size, np.nan)
+    Z = np.full(t.size, 0.05)
+    m = PitchModel(profile=None, xi=t, t=t, omega1=nan, omega0=nan, f=nan, b=nan,  # type: ignore[arg-type]
+                   delta=nan, sigma=1.0, nu=0.0, Z=Z, M_alpha=np.full(t.size, -0.2),
+                   M_q=np.full(t.size, -0.02), M_delta=np.full(t.size, -0.3))
+    sig = DEFAULT_SPEC.sigma(m, t)
+    wd = DEFAULT_SPEC.omega_n(m, t) * np.sqrt(1 - DEFAULT_SPEC.zeta**2)
+    a = np.exp(-sig * t) * np.cos(wd * t)
+    adot = -sig * a - wd * np.exp(-sig * t) * np.sin(wd * t)
+    rec = EpisodeRecord(t, np.stack([a, adot + Z * a], axis=1), np.zeros(t.size - 1),
+                        np.zeros(t.size - 1), 0.0, False, 0.01)
+    met = episode_metrics(rec, m, DEFAULT_SPEC)
+    assert met["spec_deviation"] < 1e-3 and met["spec_violation"] is False
+    rec.x[:, 0] *= np.exp(0.05 * t)  # decays too slowly
+    assert episode_metrics(rec, m, DEFAULT_SPEC)["spec_violation"] is True
+
+
+def test_bad_controller_name():
+    with pytest.raises(ValueError, match="unknown controller"):
+        run_comparison(FAST[:1], "/tmp/unused", episodes=1, controllers=("pid",),
+                       progress=False)
