@@ -14,6 +14,7 @@ from hypergym.trajectories.entry import (
     shuttle_entry,
     steep_ballistic_entry,
 )
+from hypergym.trajectories.minor_circle import MinorCircleProfile, minor_circle_profile
 from hypergym.trajectories.optimal import (
     BETTS_HEAT_LIMITED,
     BETTS_UNCONSTRAINED,
@@ -45,3 +46,4 @@ __all__ = [
     "specific_energy",
     "steep_ballistic_entry",
 ]
+__all__ += ["MinorCircleProfile", "minor_circle_profile"]

@@ -1,6 +1,18 @@
 """Vehicle data: frozen dataclasses of mass, geometry, inertia and aerodynamic coefficients."""
 
 from hypergym.vehicles.aero import AeroCoefficient, PolynomialInAlphaDeg, UncertainParameter
+from hypergym.vehicles.generic import (
+    AeroModel,
+    ControlLimits,
+    DerivativeTable,
+    GenericVehicle,
+    TabulatedAero,
+    derivative_table,
+    generic_hypersonic_vehicle,
+    stability_derivatives,
+)
+from hypergym.vehicles.geometry import PanelSurface
+from hypergym.vehicles.panel import ControlSurface, PanelModel, lees_cp_max
 from hypergym.vehicles.shuttle import (
     SHUTTLE_ALPHA_SCHEDULE,
     BettsHeating,
@@ -20,4 +32,18 @@ __all__ = [
     "replace_fields",
     "shuttle_alpha_schedule",
     "shuttle_orbiter",
+]
+__all__ += [
+    "AeroModel",
+    "ControlLimits",
+    "ControlSurface",
+    "DerivativeTable",
+    "GenericVehicle",
+    "PanelModel",
+    "PanelSurface",
+    "TabulatedAero",
+    "derivative_table",
+    "generic_hypersonic_vehicle",
+    "lees_cp_max",
+    "stability_derivatives",
 ]

@@ -1,0 +1,523 @@
+r"""Trim of the 6-DoF vehicle on a minor circle at constant altitude (SBIR report 2.3).
+
+The circle
+----------
+The circle's axis is the inertial z axis; the vehicle flies west at geocentric latitude
+``lat = arccos(r_bar)`` (colatitude ``theta_c``, ``r_bar = sin theta_c``; ``r_bar = 1`` is the
+equator, a great circle), so the circle's centre lies to its right and a positive bank turns
+it towards the axis. With ``r = R + h`` and ``g = mu / r^2`` the speed is
+``V = s sqrt(g r)``, and a body fixed in the frame that follows the circle turns with it at
+``Omega = V / (r sin theta_c)`` about the axis: the trimmed body rates are
+``omega_b = C_BI (0, 0, -Omega)``, constant in body axes.
+
+Trim conditions
+---------------
+Unknowns ``alpha, bank, T, delta_e, delta_a, delta_r`` (sideslip zero). The six equations are
+the 6-DoF equations of :mod:`hypergym.models.rigid_body` required to give
+
+.. math::
+
+    \dot{\mathbf v}_b = \dot V\,\hat{\mathbf v}_b, \qquad
+    \dot{\boldsymbol\omega}_b = \dot\Omega\, C_{BI}\hat{\mathbf z}, \quad
+    \dot\Omega = \dot V / (r \sin\theta_c),
+
+(on the great circle, where the flight is symmetric, only ``alpha, T, delta_e`` against the
+x and z forces and the pitching moment: the bank is 0 or 180 deg and the lateral controls
+zero), so that with ``dV/dt = 0`` the trim is an exact equilibrium (a relative equilibrium: the
+local coordinates stay constant), and with ``dV/dt != 0`` the thrust also supplies
+``m dV/dt`` along the path (``T cos(alpha + gamma_T) - D ~ m dV/dt``). Residuals are reported
+relative to the weight (forces) and to ``q_bar S L`` (moments).
+
+Dynamic trim: along a nominal whose alpha and bank change (the accelerating program), given
+their first and second time derivatives the body also turns relative to the circle's frame,
+``omega_BN = (cos(alpha) bank', alpha', sin(alpha) bank')`` (zero sideslip, the bank a rotation
+about the velocity), and the equations must give
+
+.. math::
+
+    \dot{\mathbf v}_b = \dot V (\cos\alpha, 0, \sin\alpha)
+                       + V\dot\alpha(-\sin\alpha, 0, \cos\alpha), \qquad
+    \dot{\boldsymbol\omega}_b = \dot\Omega\,\hat{\mathbf z}_b
+        - \Omega\,\boldsymbol\omega_{BN}\times\hat{\mathbf z}_b
+        + \dot{\boldsymbol\omega}_{BN},
+
+with ``z_b`` the circle's axis in body axes and ``Omega`` the signed turn rate about it. Then
+the 6-DoF model flown with the trims' controls follows the attitude and speed histories on
+the circle exactly (:func:`~hypergym.trajectories.minor_circle_profile` iterates the
+derivatives to convergence).
+
+The initial guess is the theory's force balance (theory sec. 4, R eqs. 2.16-2.19),
+``L cos(phi) = m g (1 - s^2)``, ``L sin(phi) = m g s^2 cot(theta_c)``, ``T cos(gamma_T) = D``:
+the lift coefficient it needs, with ``alpha`` and ``delta_e`` from the symmetric aerodynamics
+(``C_L = C_L,req``, ``C_m = 0``). ``scipy.optimize.least_squares`` solves the six equations
+within the aerodynamic table, then Newton steps polish the residual to round-off.
+
+Bank branches
+-------------
+``"positive_lift"`` (default): lift away from the planet's centre side is not required; the
+bank is ``atan2(s^2 cot theta_c, 1 - s^2)`` in [0, 180] deg: near 0 below circular speed on
+large circles, near 180 deg above it, near 90 deg on tight circles. ``"upright"``: the bank
+stays in (-90, 90) deg and the lift changes sign instead (negative alpha above circular
+speed on a great circle). On ``r_bar = 1`` only the upright branch is continuous through
+``s = 1`` (where the lift vanishes and the bank is undetermined).
+
+Default altitude
+----------------
+``DEFAULT_ALTITUDE = 33 km``. On the three circles and ``s = 0.2, 0.3, ..., 1.4`` the steady
+trims exist between 22.6 and 41.6 km (USSA 1976, the generic vehicle at 58.5 lb/ft^2). The
+upper edge is lift: ``s = 0.2`` on ``r_bar = 0.1`` (load factor 1.04 at the lowest dynamic
+pressure) reaches the 30 deg alpha limit. The lower edge is thrust: ``s = 1.4`` on
+``r_bar = 0.1`` (a 19.5 g turn at 49 times the dynamic pressure of ``s = 0.2``) needs more
+than the 10-weight limit, because the dynamic pressure and with it the zero-lift drag grow as
+the vehicle goes down. That case needs the least thrust, 5.06 W, at about 33 km, where it flies
+near the maximum lift-to-drag ratio (alpha ~ 7.5 deg, L/D ~ 3.7); 33 km also leaves 8.6 km to
+the lift edge (alpha <= 14.3 deg at ``s = 0.2``) and 10.4 km to the thrust edge.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import least_squares
+
+from hypergym.atmosphere import Atmosphere, ussa1976
+from hypergym.models.rigid_body import (
+    RigidBodyParams,
+    dcm_from_quaternion,
+    flight_condition,
+    quaternion_multiply,
+    rigid_body_rates,
+    to_local,
+)
+from hypergym.trajectories.dynamics import Planet, betts_earth
+from hypergym.vehicles.generic import GenericVehicle
+from hypergym.vehicles.panel import wind_axis_coefficients
+
+__all__ = [
+    "DEFAULT_ALTITUDE",
+    "MinorCircleTrim",
+    "check_limits",
+    "circle_state",
+    "symmetric_unknowns",
+    "trim_minor_circle",
+    "trim_residuals",
+]
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_ALTITUDE = 33_000.0
+"""Default altitude of the minor-circle program (m); the choice is explained above."""
+
+Branch = Literal["positive_lift", "upright"]
+
+
+@dataclass(frozen=True)
+class MinorCircleTrim:
+    """A trim point on a minor circle (SI units, rad).
+
+    Parameters
+    ----------
+    r_bar, s, altitude, acceleration : float
+        Normalised circle radius (-), speed ratio (-), altitude (m), ``dV/dt`` (m/s^2).
+    speed : float
+        ``V`` (m/s).
+    alpha, bank, thrust : float
+        Angle of attack (rad), bank about the velocity (rad), thrust (N).
+    controls : tuple of float
+        ``delta_e, delta_a, delta_r`` (rad).
+    state : ndarray, shape (13,)
+        The 6-DoF state (at longitude 0).
+    residual : float
+        Largest relative residual (forces / weight, moments / (q_bar S L)).
+    mach, qbar : float
+        Mach number (-) and dynamic pressure (Pa).
+    lift, drag, side_force : float
+        Aerodynamic lift, drag and side force (wind axes, N).
+    """
+
+    r_bar: float
+    s: float
+    altitude: float
+    acceleration: float
+    speed: float
+    alpha: float
+    bank: float
+    thrust: float
+    controls: tuple[float, float, float]
+    state: FloatArray
+    residual: float
+    mach: float
+    qbar: float
+    lift: float
+    drag: float
+    side_force: float
+
+    @property
+    def control(self) -> FloatArray:
+        """The 6-DoF control ``[T, delta_e, delta_a, delta_r]`` (N, rad)."""
+        return np.array([self.thrust, *self.controls])
+
+    @property
+    def euler(self) -> tuple[float, float, float]:
+        """Roll, pitch, yaw (rad) relative to the local north-east-down frame."""
+        y = to_local(self.state, betts_earth())  # the planet only sets the altitude
+        return float(y[7]), float(y[3]), float(y[8])
+
+    @property
+    def theta_c(self) -> float:
+        """Angular radius of the circle (rad), ``arcsin(r_bar)``."""
+        return float(np.arcsin(self.r_bar))
+
+
+def _axis_q(axis: int, angle: ArrayLike) -> FloatArray:
+    a = np.asarray(angle, dtype=float)
+    q = np.zeros((*a.shape, 4))
+    q[..., 0] = np.cos(a / 2)
+    q[..., 1 + axis] = np.sin(a / 2)
+    return q
+
+
+def circle_state(r_bar: float, s: ArrayLike, altitude: float, alpha: ArrayLike,
+                 bank: ArrayLike, planet: Planet, *, beta: ArrayLike = 0.0,
+                 lon: ArrayLike = 0.0, alpha_rate: ArrayLike = 0.0,
+                 bank_rate: ArrayLike = 0.0) -> FloatArray:
+    """The 6-DoF state flying west on the circle, turning with it (see the module notes).
+
+    Parameters
+    ----------
+    r_bar : float
+        Circle radius ratio (-).
+    s : array_like
+        Speed ratio (-).
+    altitude : float
+        Altitude (m).
+    alpha, bank, beta : array_like
+        Aerodynamic angles (rad); bank about the velocity vector.
+    planet : Planet
+        The planet.
+    lon : array_like
+        Longitude (rad).
+    alpha_rate, bank_rate : array_like
+        ``d alpha/dt`` and ``d bank/dt`` (rad/s): the body then also turns relative to the
+        circle's frame, ``omega_BN = (cos(alpha) bank_rate, alpha_rate, sin(alpha) bank_rate)``
+        (zero sideslip).
+
+    Returns
+    -------
+    ndarray, shape (..., 13)
+        Broadcast over the array arguments.
+    """
+    s, alpha, bank, beta, lon, ad, bd = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (s, alpha, bank, beta, lon, alpha_rate,
+                                                bank_rate)))
+    r = planet.radius + altitude
+    V = s * np.sqrt(planet.mu / r)
+    lat = float(np.arccos(np.clip(r_bar, -1.0, 1.0)))
+    pos = r * np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon),
+                        np.sin(lat) + 0 * lon], axis=-1)
+    q_ni = quaternion_multiply(_axis_q(2, lon), _axis_q(1, -lat - np.pi / 2 + 0 * lon))
+    q_bn = quaternion_multiply(
+        quaternion_multiply(_axis_q(2, -np.pi / 2 + 0 * bank), _axis_q(0, bank)),
+        quaternion_multiply(_axis_q(2, -beta), _axis_q(1, alpha)))
+    q = quaternion_multiply(q_ni, q_bn)
+    vb = V[..., None] * np.stack([np.cos(alpha) * np.cos(beta), np.sin(beta),
+                                  np.sin(alpha) * np.cos(beta)], axis=-1)
+    zb = dcm_from_quaternion(q)[..., :, 2]  # the circle's axis in body axes
+    omega = (-V / (r * np.cos(lat)))[..., None] * zb + np.stack(
+        [np.cos(alpha) * bd, ad, np.sin(alpha) * bd], axis=-1)
+    return np.concatenate([pos, vb, omega, q], axis=-1)
+
+
+def trim_residuals(vehicle: GenericVehicle, r_bar: float, s: ArrayLike, altitude: float,
+                   z: ArrayLike, *, acceleration: ArrayLike = 0.0,
+                   alpha_rates: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+                   bank_rates: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+                   params: RigidBodyParams | None = None) -> FloatArray:
+    """Relative residuals of the (dynamic) trim conditions, vectorised.
+
+    Parameters
+    ----------
+    vehicle : GenericVehicle
+        The vehicle.
+    r_bar : float
+        Circle radius ratio.
+    s : array_like
+        Speed ratio (-), broadcast against ``z[..., 0]``.
+    altitude : float
+        Altitude (m).
+    z : array_like, shape (..., 6)
+        ``alpha, bank (rad), T / W (-), delta_e, delta_a, delta_r (rad)``, ``W`` the local
+        weight.
+    acceleration : array_like
+        ``dV/dt`` (m/s^2).
+    alpha_rates, bank_rates : tuple of array_like
+        First and second time derivatives of alpha and of the bank (rad/s, rad/s^2).
+    params : RigidBodyParams, optional
+        Planet and atmosphere (default Betts' Earth and USSA 1976).
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        Force residuals over the weight, then moment residuals over ``q_bar S L``.
+    """
+    params = params or RigidBodyParams(vehicle, betts_earth(), ussa1976())
+    planet, atm = params.planet, params.atmosphere
+    z = np.asarray(z, dtype=float)
+    r = planet.radius + altitude
+    g = planet.mu / r**2
+    W = vehicle.mass * g
+    lat = float(np.arccos(r_bar))
+    shape = z.shape[:-1]
+    s_, acc, ad, add, bd, bdd = (np.broadcast_to(np.asarray(v, dtype=float), shape) for v in
+                                 (s, acceleration, *alpha_rates, *bank_rates))
+    V = s_ * np.sqrt(g * r)
+    alpha, bank = z[..., 0], z[..., 1]
+    x = circle_state(r_bar, s_, altitude, alpha, bank, planet, alpha_rate=ad, bank_rate=bd)
+    u = np.concatenate([z[..., 2:3] * W, z[..., 3:6]], axis=-1)
+    xd = rigid_body_rates(0.0, x, u, params)
+    ca, sa, zero = np.cos(alpha), np.sin(alpha), np.zeros(shape)
+    vd_req = (acc[..., None] * np.stack([ca, zero, sa], axis=-1)
+              + (V * ad)[..., None] * np.stack([-sa, zero, ca], axis=-1))
+    zb = dcm_from_quaternion(x[..., 9:13])[..., :, 2]
+    w_bn = np.stack([ca * bd, ad, sa * bd], axis=-1)
+    w_bn_dot = np.stack([ca * bdd - sa * ad * bd, add, sa * bdd + ca * ad * bd], axis=-1)
+    Omega = -V / (r * np.cos(lat))
+    Omega_dot = -acc / (r * np.cos(lat))
+    wd_req = Omega_dot[..., None] * zb - Omega[..., None] * np.cross(w_bn, zb) + w_bn_dot
+    qbar = 0.5 * atm.density(altitude) * V**2
+    f = (xd[..., 3:6] - vd_req) * vehicle.mass / W
+    m = (xd[..., 6:9] - wd_req) @ vehicle.inertia.T / (
+        qbar * vehicle.reference_area * vehicle.reference_length)[..., None]
+    return np.concatenate([f, m], axis=-1)
+
+
+def _check_inputs(r_bar: float, s: float, altitude: float) -> None:
+    if not 0.0 < r_bar <= 1.0:
+        raise ValueError(f"r_bar = {r_bar!r} must lie in (0, 1]")
+    if not s > 0.0:
+        raise ValueError(f"speed ratio s = {s!r} must be positive")
+    if not np.isfinite(altitude):
+        raise ValueError(f"altitude {altitude!r} m must be finite")
+
+
+def trim_minor_circle(vehicle: GenericVehicle, r_bar: float, s: float,
+                      altitude: float = DEFAULT_ALTITUDE, *, acceleration: float = 0.0,
+                      planet: Planet | None = None, atmosphere: Atmosphere | None = None,
+                      branch: Branch = "positive_lift", enforce_thrust_limit: bool = True,
+                      alpha_rates: tuple[float, float] = (0.0, 0.0),
+                      bank_rates: tuple[float, float] = (0.0, 0.0),
+                      guess: ArrayLike | None = None, tol: float = 1e-9) -> MinorCircleTrim:
+    """Trim on a minor circle (see the module notes).
+
+    Parameters
+    ----------
+    vehicle : GenericVehicle
+        The vehicle; its ``aero`` model is used and its ``limits`` are checked.
+    r_bar : float
+        Normalised circle radius ``sin theta_c`` in (0, 1].
+    s : float
+        Speed ratio ``V / sqrt(g r)``.
+    altitude : float
+        Altitude (m).
+    acceleration : float
+        Along-track ``dV/dt`` (m/s^2) the thrust must also supply.
+    planet, atmosphere : optional
+        Default :func:`~hypergym.trajectories.betts_earth` and
+        :func:`~hypergym.atmosphere.ussa1976`.
+    branch : {"positive_lift", "upright"}
+        Bank branch.
+    enforce_thrust_limit : bool
+        Check the thrust against the vehicle's limit (the accelerating speed program of
+        :mod:`hypergym.trajectories.minor_circle` switches this off: its thrust is whatever
+        the program demands).
+    alpha_rates, bank_rates : tuple of float
+        First and second time derivatives of alpha and of the bank along a nominal
+        (rad/s, rad/s^2); the trim then supplies the body rates and angular accelerations
+        of that attitude history (a dynamic trim, see the module notes).
+    guess : array_like, optional
+        Starting ``[alpha, bank, T, delta_e, delta_a, delta_r]`` (rad, N), e.g. a neighbour.
+    tol : float
+        Largest accepted relative residual.
+
+    Returns
+    -------
+    MinorCircleTrim
+
+    Raises
+    ------
+    ValueError
+        Bad inputs, no convergence, or a trim outside the control limits; the message says
+        which limit and by how much.
+    """
+    _check_inputs(r_bar, s, altitude)
+    planet = planet or betts_earth()
+    atmosphere = atmosphere or ussa1976()
+    params = RigidBodyParams(vehicle, planet, atmosphere)
+    r = planet.radius + altitude
+    g = planet.mu / r**2
+    V = s * np.sqrt(g * r)
+    W = vehicle.mass * g
+    qbar = 0.5 * float(atmosphere.density(altitude)) * V**2
+    mach = float(V / atmosphere.speed_of_sound(altitude))
+    cot = np.cos(np.arcsin(r_bar)) / r_bar
+    z_scale = np.array([1.0, 1.0, W, 1.0, 1.0, 1.0])
+
+    if guess is None:
+        z0 = _initial_guess(vehicle, s, cot, g, qbar, mach, acceleration, branch) / z_scale
+    else:
+        z0 = np.asarray(guess, dtype=float) / z_scale
+    # on the great circle the flight is symmetric: bank 0 (or 180 deg), no lateral controls;
+    # solving for them too would be singular where the lift vanishes (s = 1)
+    free, rows = symmetric_unknowns(r_bar, bank_rates)
+    if len(free) < 6:
+        z0[1] = np.pi if (branch == "positive_lift" and s > 1.0) else 0.0
+        z0[4:6] = 0.0
+    lb, ub = _solver_bounds(vehicle)
+    z0 = np.clip(z0, lb + 1e-9, ub - 1e-9)
+
+    def full(zf: FloatArray) -> FloatArray:
+        z = np.array(np.broadcast_to(z0, (*np.shape(zf)[:-1], 6)))
+        z[..., free] = zf
+        return z
+
+    def residuals(zf: FloatArray) -> FloatArray:
+        res = trim_residuals(vehicle, r_bar, s, altitude, full(zf), acceleration=acceleration,
+                             alpha_rates=alpha_rates, bank_rates=bank_rates, params=params)
+        return np.asarray(res[..., rows])
+
+    def jac(zf: FloatArray) -> FloatArray:
+        h, e = 1e-6, np.eye(len(free))
+        res = residuals(np.concatenate([zf + h * e, zf - h * e]))
+        return np.asarray((res[:len(free)] - res[len(free):]).T / (2 * h))
+
+    where = f"r_bar={r_bar}, s={s}, h={altitude / 1e3:.4g} km"
+    try:
+        sol = least_squares(residuals, z0[free], jac=jac, bounds=(lb[free], ub[free]),
+                            method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
+        zf = sol.x
+        for _ in range(8):
+            res = residuals(zf)
+            if np.max(np.abs(res)) < 1e-13:
+                break
+            zf = np.clip(zf - np.linalg.lstsq(jac(zf), res, rcond=None)[0], lb[free], ub[free])
+        z = full(zf)
+        res = trim_residuals(vehicle, r_bar, s, altitude, z, acceleration=acceleration,
+                             alpha_rates=alpha_rates, bank_rates=bank_rates, params=params)
+    except ValueError as err:  # the aerodynamic table refused a point
+        raise ValueError(f"no trim at {where}: {err}") from err
+    resid = float(np.max(np.abs(res)))
+    if not resid <= tol:
+        hint = ""
+        if z[0] >= ub[0] - 1e-6 or z[0] <= lb[0] + 1e-6:
+            hint = (f"; alpha ran to the table edge ({np.rad2deg(z[0]):.4g} deg): not enough "
+                    "lift at this dynamic pressure")
+        raise ValueError(f"no trim at {where}: relative residual {resid:.3g} > {tol:g}{hint}")
+    check_limits(vehicle, z * z_scale, where, enforce_thrust_limit)
+    return _result(vehicle, params, r_bar, s, altitude, acceleration, z * z_scale, resid,
+                   alpha_rates[0], bank_rates[0])
+
+
+def symmetric_unknowns(r_bar: float, bank_rates: tuple[ArrayLike, ArrayLike] = (0.0, 0.0)
+                       ) -> tuple[list[int], list[int]]:
+    """Indices of the trim unknowns and residual rows that are solved for.
+
+    All six, or on the great circle (symmetric flight, no bank rate) ``alpha, T, delta_e``
+    against the x and z forces and the pitching moment: the lateral equations then hold
+    identically with bank 0 or 180 deg and zero lateral controls.
+    """
+    if r_bar == 1.0 and not np.any(np.asarray(bank_rates[0])) and \
+            not np.any(np.asarray(bank_rates[1])):
+        return [0, 2, 3], [0, 2, 4]
+    return list(range(6)), list(range(6))
+
+
+def check_limits(vehicle: GenericVehicle, z: ArrayLike, where: str,
+                 enforce_thrust_limit: bool = True) -> None:
+    """Raise ValueError naming every limit ``[alpha, bank, T, d_e, d_a, d_r]`` breaks."""
+    z = np.asarray(z, dtype=float)
+    limits = vehicle.limits
+    if not enforce_thrust_limit:
+        limits = type(limits)(limits.alpha, limits.delta_e, limits.delta_a, limits.delta_r,
+                              (limits.thrust[0], np.inf))
+    bad = limits.violations(z[0], z[2], z[3:6])
+    if bad:
+        raise ValueError(f"no trim within the control limits at {where}: " + "; ".join(bad))
+
+
+def _result(vehicle: GenericVehicle, params: RigidBodyParams, r_bar: float, s: float,
+            altitude: float, acceleration: float, z: FloatArray, resid: float,
+            alpha_rate: float, bank_rate: float) -> MinorCircleTrim:
+    x = circle_state(r_bar, s, altitude, z[0], z[1], params.planet, alpha_rate=alpha_rate,
+                     bank_rate=bank_rate)
+    fc = flight_condition(x, params)
+    V, qS = float(fc["V"]), float(fc["qbar"]) * vehicle.reference_area
+    ref = np.array([vehicle.reference_span, vehicle.reference_length, vehicle.reference_span])
+    C = vehicle.aero.coefficients(z[0], 0.0, fc["mach"], x[6:9] * ref / (2 * V), z[3:6])
+    lift, drag, side = wind_axis_coefficients(C, z[0], 0.0)
+    bank = float(np.arctan2(np.sin(z[1]), np.cos(z[1])))
+    return MinorCircleTrim(r_bar, s, altitude, acceleration, V, float(z[0]), bank, float(z[2]),
+                           (float(z[3]), float(z[4]), float(z[5])), x, resid,
+                           float(fc["mach"]), float(fc["qbar"]), float(lift * qS),
+                           float(drag * qS), float(side * qS))
+
+
+def _solver_bounds(vehicle: GenericVehicle) -> tuple[FloatArray, FloatArray]:
+    a_lo, a_hi, d_lo, d_hi = _table_range(vehicle)
+    return (np.array([a_lo, -np.inf, 0.0, d_lo, -0.5, -0.5]),
+            np.array([a_hi, np.inf, np.inf, d_hi, 0.5, 0.5]))
+
+
+def _table_range(vehicle: GenericVehicle) -> tuple[float, float, float, float]:
+    aero = vehicle.aero
+    a = getattr(aero, "alpha_grid", None)
+    d = getattr(aero, "delta_e_grid", None)
+    if a is None or d is None:
+        return np.deg2rad(-40.0), np.deg2rad(60.0), np.deg2rad(-45.0), np.deg2rad(45.0)
+    return float(a[0]), float(a[-1]), float(d[0]), float(d[-1])
+
+
+def _initial_guess(vehicle: GenericVehicle, s: float, cot: float, g: float, qbar: float,
+                   mach: float, acceleration: float, branch: Branch) -> FloatArray:
+    """Force-balance guess ``[alpha, bank, T, delta_e, 0, 0]`` (rad, N)."""
+    m = vehicle.mass
+    lv, lh = m * g * (1 - s**2), m * g * s**2 * cot
+    if branch == "positive_lift":
+        bank, lift = np.arctan2(lh, lv), np.hypot(lv, lh)
+    elif branch == "upright":
+        bank = np.arctan(lh / lv) if lv != 0 else 0.0
+        lift = lv / np.cos(bank) if lv != 0 else lh
+    else:
+        raise ValueError(f"branch {branch!r} must be 'positive_lift' or 'upright'")
+    cl_req = lift / (qbar * vehicle.reference_area)
+    a_lo, a_hi, d_lo, d_hi = _table_range(vehicle)
+    aero = vehicle.aero
+    lo, hi = np.array([a_lo, d_lo]) + 2e-5, np.array([a_hi, d_hi]) - 2e-5
+
+    def lift_moment(z: FloatArray) -> tuple[FloatArray, FloatArray]:
+        pts = np.atleast_2d(z)
+        C = aero.coefficients(pts[:, 0], 0.0, mach, (0.0, 0.0, 0.0),
+                              np.column_stack([pts[:, 1], 0 * pts[:, 1], 0 * pts[:, 1]]))
+        cl, cd, _ = wind_axis_coefficients(C, pts[:, 0], 0.0)
+        return np.column_stack([cl - cl_req, C[:, 4]]), cd
+
+    # start on the undeflected lift curve (a scan, then 2-D Newton on C_L = C_L,req, C_m = 0)
+    scan = np.linspace(lo[0], hi[0], 121)
+    f_scan, _ = lift_moment(np.column_stack([scan, 0 * scan]))
+    z = np.array([scan[np.argmin(np.abs(f_scan[:, 0]))], 0.0])
+    for _ in range(30):
+        pts = np.clip(z, lo, hi) + np.array([[0, 0], [1e-5, 0], [0, 1e-5]])
+        f, cd = lift_moment(pts)
+        J = (f[1:] - f[0]).T / 1e-5
+        try:
+            step = np.linalg.solve(J, f[0])
+        except np.linalg.LinAlgError:
+            break
+        z = np.clip(z - np.clip(step, -0.1, 0.1), lo, hi)
+        if np.max(np.abs(step)) < 1e-12:
+            break
+    drag = float(cd[0]) * qbar * vehicle.reference_area
+    thrust = max((drag + m * acceleration) / np.cos(z[0] + vehicle.thrust_angle), 0.0)
+    return np.array([z[0], bank, thrust, z[1], 0.0, 0.0])
