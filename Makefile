@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml requirements.lock
 	touch $(STAMP)
 
 demo: $(STAMP)
-	MPLBACKEND=Agg $(VENV)/bin/hypergym trajectory
+	MPLBACKEND=Agg $(VENV)/bin/hypergym compare --output reports/compare
 
 test: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -n 2 -q
@@ -28,6 +28,11 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(PY) benchmarks/gms_accuracy_speed.py
+	MPLBACKEND=Agg $(PY) benchmarks/env_speed.py
+
+figures: $(STAMP)
+	MPLBACKEND=Agg $(VENV)/bin/hypergym trajectory
+	MPLBACKEND=Agg $(PY) scripts/shuttle_figures.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache

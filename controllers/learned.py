@@ -136,6 +136,7 @@ class LearnedPolicy:
         self._std = np.sqrt(np.asarray(norm.obs_rms.var, dtype=np.float64) + norm.epsilon)
         self._clip = float(norm.clip_obs)
         self.name = self.meta["algo"]
+        self._layers = _numpy_actor(self.model)
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the policy is deterministic and memoryless."""
@@ -144,5 +145,47 @@ class LearnedPolicy:
         """Normalised elevon command (the policy's deterministic action)."""
         z = np.clip((np.asarray(obs, dtype=np.float64) - self._mean) / self._std,
                     -self._clip, self._clip)
+        for W, b, f in self._layers:
+            z = W @ z + b
+            if f is not None:
+                z = f(z)
+        return np.clip(z.astype(np.float32).reshape(1), -1.0, 1.0)
+
+    def predict_sb3(self, obs: NDArray[Any]) -> NDArray[np.float32]:
+        """The same action through SB3's own ``predict`` (slower; for checks)."""
+        z = np.clip((np.asarray(obs, dtype=np.float64) - self._mean) / self._std,
+                    -self._clip, self._clip)
         action, _ = self.model.predict(z.astype(np.float32), deterministic=True)
         return np.clip(np.asarray(action, dtype=np.float32).reshape(1), -1.0, 1.0)
+
+
+def _numpy_actor(model: Any) -> list[tuple[NDArray[np.float64], NDArray[np.float64], Any]]:
+    """The deterministic actor of an SB3 PPO or SAC MLP policy as numpy layers.
+
+    PPO: ``action_net(policy_net(obs))`` (the Gaussian's mean); SAC: ``tanh(mu(latent_pi(
+    obs)))``. Evaluated in float64, so it agrees with SB3's float32 ``predict`` to ~1e-6;
+    about 50x faster per call than going through torch for one observation.
+    """
+    import torch.nn as nn
+
+    acts = {nn.Tanh: np.tanh, nn.ReLU: lambda v: np.maximum(v, 0.0)}
+
+    def layers(seq: Any) -> list[Any]:
+        out: list[Any] = []
+        for mod in seq:
+            if isinstance(mod, nn.Linear):
+                out.append([mod.weight.detach().double().numpy(),
+                            mod.bias.detach().double().numpy(), None])
+            elif type(mod) in acts and out:
+                out[-1][2] = acts[type(mod)]
+            else:
+                raise ValueError(f"unsupported layer {mod!r} in the policy network")
+        return out
+
+    pol = model.policy
+    if hasattr(pol, "actor"):  # SAC
+        net = layers(pol.actor.latent_pi) + layers([pol.actor.mu])
+        net[-1][2] = np.tanh
+    else:  # PPO
+        net = layers(pol.mlp_extractor.policy_net) + layers([pol.action_net])
+    return [(W, b, f) for W, b, f in net]

@@ -34,7 +34,7 @@ def state_from_obs(obs: NDArray[Any]) -> NDArray[np.float64]:
 
 
 def _action(delta_e: float, delta_max: float) -> NDArray[np.float32]:
-    return np.array([np.clip(delta_e / delta_max, -1.0, 1.0)], dtype=np.float32)
+    return np.array([min(max(delta_e / delta_max, -1.0), 1.0)], dtype=np.float32)
 
 
 class ScheduledFeedback:
@@ -74,8 +74,8 @@ class ScheduledFeedback:
     def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
         """Normalised elevon command at observation ``obs`` and time ``t`` (s)."""
         K = self.gains(t)
-        x = state_from_obs(obs)
-        return _action(-float(K[0] * x[0] + K[1] * x[1]), self.delta_max)
+        return _action(-(float(K[0]) * float(obs[0]) + float(K[1]) * float(obs[1])) * _DEG,
+                       self.delta_max)
 
 
 class TVLQR:
@@ -106,8 +106,9 @@ class TVLQR:
         """Normalised elevon command at observation ``obs`` and time ``t`` (s)."""
         if self.solution is None:
             raise RuntimeError("call reset() after the environment's reset before act()")
-        K = self.solution.gain_at(t + 1e-9)
-        return _action(-float((K @ state_from_obs(obs))[0]), self.env.config.delta_e_max)
+        K = self.solution.gain_at(t)[0]
+        return _action(-(float(K[0]) * float(obs[0]) + float(K[1]) * float(obs[1])) * _DEG,
+                       self.env.config.delta_e_max)
 
 
 class ZeroControl:

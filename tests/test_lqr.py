@@ -75,3 +75,21 @@ def test_bad_weights():
         discrete_tvlqr(F[None], G[None], np.eye(3), R, DT)
     with pytest.raises(ValueError, match="dt"):
         discrete_tvlqr(F[None], G[None], Q, R, -1.0)
+
+
+def test_two_state_fast_path_equals_general_recursion():
+    rng = np.random.default_rng(3)
+    N = 50
+    Phi = np.eye(2) + 0.05 * rng.standard_normal((N, 2, 2))
+    Gam = 0.1 * rng.standard_normal((N, 2, 1))
+    fast = discrete_tvlqr(Phi, Gam, Q, R, DT, Q_f=Q * DT)
+    # the general loop, via a 3-state embedding with a decoupled third state
+    Phi3 = np.zeros((N, 3, 3))
+    Phi3[:, :2, :2], Phi3[:, 2, 2] = Phi, 0.5
+    Gam3 = np.zeros((N, 3, 1))
+    Gam3[:, :2] = Gam
+    Q3, Qf3 = np.zeros((3, 3)), np.zeros((3, 3))
+    Q3[:2, :2], Qf3[:2, :2] = Q, Q * DT
+    general = discrete_tvlqr(Phi3, Gam3, Q3, R, DT, Q_f=Qf3)
+    np.testing.assert_allclose(fast.K, general.K[:, :, :2], rtol=1e-11, atol=1e-14)
+    np.testing.assert_allclose(fast.P, general.P[:, :2, :2], rtol=1e-11, atol=1e-14)
