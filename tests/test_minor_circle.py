@@ -15,11 +15,14 @@ from hypergym.models import (
 from hypergym.trajectories import minor_circle_profile
 
 EPS = 1e-3
+A1 = 1.0
+"""These tests were written for the former default ``a1 = 1``: ``a1 eps = 1e-3`` (5.6 s, 171 g on
+average), a fast program that stresses the dynamic nominal; they pass it explicitly."""
 
 
 @pytest.fixture(scope="module")
 def profiles():
-    return {rb: minor_circle_profile(rb, EPS, n_points=13) for rb in (1.0, 0.5, 0.1)}
+    return {rb: minor_circle_profile(rb, EPS, a1=A1, n_points=13) for rb in (1.0, 0.5, 0.1)}
 
 
 @pytest.fixture(scope="module")
@@ -30,17 +33,17 @@ def models(profiles):
 @pytest.fixture(scope="module")
 def short():
     """The first 150 airseconds (s = 0.2 to 0.35, 1.6 s) on the tightest circle."""
-    return minor_circle_profile(0.1, EPS, n_points=9, t_star_end=150.0)
+    return minor_circle_profile(0.1, EPS, a1=A1, n_points=9, t_star_end=150.0)
 
 
 def test_speed_program(profiles):
     p = profiles[0.5]
-    np.testing.assert_allclose(p.s, 0.2 + EPS * p.t_star, rtol=1e-14)
+    np.testing.assert_allclose(p.s, 0.2 + A1 * EPS * p.t_star, rtol=1e-14)
     L, vc = p.vehicle.reference_length, p.circular_speed
-    t_quad = [quad(lambda ts: L / (2 * vc * (0.2 + EPS * ts)), 0, ts_k, epsabs=1e-13)[0]
+    t_quad = [quad(lambda ts: L / (2 * vc * (0.2 + A1 * EPS * ts)), 0, ts_k, epsabs=1e-13)[0]
               for ts_k in p.t_star]
     np.testing.assert_allclose(p.t, t_quad, rtol=1e-10, atol=1e-12)
-    assert p.duration == pytest.approx(L * np.log(7) / (2 * vc * EPS), rel=1e-12)
+    assert p.duration == pytest.approx(L * np.log(7) / (2 * vc * A1 * EPS), rel=1e-12)
     np.testing.assert_allclose(p.s_of_t(p.t), p.s, rtol=1e-12)
     np.testing.assert_allclose(p.t_star_of_t(p.t), p.t_star, rtol=1e-9, atol=1e-9)
     h = 1e-4
@@ -50,12 +53,21 @@ def test_speed_program(profiles):
     assert p.branch == "positive_lift" and profiles[1.0].branch == "upright"
 
 
+def test_default_program_is_the_reports():
+    """Default a1 = 0.1: eps = 1e-4 is R 5.3's "2 g over about 500 s" (1.2e5 airseconds)."""
+    p = minor_circle_profile(0.5, 1e-4, n_points=3, nominal="quasi_steady")
+    assert p.a1 == 0.1 and p.t_star[-1] == pytest.approx(1.2e5, rel=1e-12)
+    assert 450.0 < p.duration < 600.0
+    mean_g = (p.speed[-1] - p.speed[0]) / p.duration / 9.80665
+    assert 1.5 < mean_g < 2.2
+
+
 @pytest.mark.parametrize("nominal", ["dynamic", "quasi_steady"])
 def test_the_6dof_model_follows_the_dynamic_nominal(short, nominal):
     """Flown with the trims' control history, the 6-DoF model stays on the dynamic nominal;
     the quasi-steady trims (no attitude rates) lose the bank by tens of degrees."""
     p = short if nominal == "dynamic" else minor_circle_profile(
-        0.1, EPS, n_points=9, t_star_end=150.0, nominal="quasi_steady")
+        0.1, EPS, a1=A1, n_points=9, t_star_end=150.0, nominal="quasi_steady")
     params = RigidBodyParams(p.vehicle, p.planet, p.atmosphere)
     sol = solve_ivp(lambda t, x: rigid_body_rates(t, x, p.control_at(t), params),
                     (0, p.t[-1]), p.states[0], method="DOP853", rtol=1e-10, atol=1e-9,
@@ -143,8 +155,8 @@ def test_linearisation_check(short):
 
 def test_bad_programs_fail_cleanly(short):
     with pytest.raises(ValueError, match="eps"):
-        minor_circle_profile(0.5, -1e-3)
+        minor_circle_profile(0.5, -1e-3, a1=A1)
     with pytest.raises(ValueError, match="delta_a"):
-        minor_circle_profile(0.5, 1e-2, n_points=9)  # the bank cannot roll that fast
+        minor_circle_profile(0.5, 1e-2, a1=A1, n_points=9)  # the bank cannot roll that fast
     with pytest.raises(ValueError, match="leaves the profile"):
         linearisation_check(short, duration=5.0)

@@ -17,22 +17,35 @@ Since ``dt = L dt* / (2 V)`` and ``V = v_c s``, real time is
     s(t) = a_0 \exp\!\left(\frac{2 v_c a_1 \varepsilon}{L} t\right), \qquad
     \dot V = v_c a_1\varepsilon\,\frac{2V}{L},
 
-so the acceleration in real time grows in proportion to ``V``. With ``a_1 = 1`` (the default;
-``eps`` is then ``ds/dt*``) the program lasts ``ln 7 / (2 v_c eps / L)``, e.g. 56 s for
-``eps = 1e-4`` at 33 km (5.6 to 39 g, 17 g on average; 10 times that for ``eps = 1e-3``):
-the report's "2 g average over about 500 s" would be ``a_1 eps ~ 1.1e-5``. With thrust along
-the body axis the thrust then also carries part of the weight, so the dynamic nominal's
-alpha (and the LTV coefficients) depend on ``eps``; ``nominal="quasi_steady"`` gives the
-report's family of steady trims, which depends on ``s`` only. Any ``eps`` can be used as
-long as the trims stay within the control limits (for ``eps = 1e-2`` the bank would have to
-roll faster than the ailerons allow on ``r_bar = 0.5``); the time scales of the motion
-separate from the program's when ``eps`` is small against the modes' airsecond frequencies.
+so the acceleration in real time grows in proportion to ``V``. The program lasts
+``ln 7 / (2 v_c a_1 eps / L)`` of real time and ``1.2 / (a_1 eps)`` airseconds.
+
+Default ``a_1 = 0.1``. The report (R 5.3) sizes the program by an "average acceleration
+capability of 2g over the speed range of s = 0.2 to s = 1.4", which takes "about 500 real
+seconds", "about 35000 airseconds" at the low-speed rate of eq. 5.13 (1 s ~ 70 airseconds),
+and then writes ``s = a_0 + a_1 eps t*`` with ``1e-4 < eps < 1e-3`` without giving ``a_1``.
+Exactly 500 s would be ``a_1 eps = 1.13e-5``. The report's turning points (R 5.5: the
+phugoid near 6.6e4 airseconds, the roll-spiral between 2e4 and 3e4 and between 7e4 and 8e4
+airseconds) lie inside the program only if it lasts at least 8e4 airseconds, so
+``a_1 eps <= 1.5e-5``. With ``a_1 = 0.1`` the lower end ``eps = 1e-4`` is the report's
+program: at 33 km (``v_c = 7889 m/s``) it lasts 1.2e5 airseconds and 564 s, with 1.7 g on
+average (0.56 g at ``s = 0.2`` up to 3.9 g at ``s = 1.4``). The upper end ``eps = 1e-3`` is
+ten times faster: 56 s at 17 g on average. The previous default ``a_1 = 1`` (so that ``eps``
+was ``ds/dt*``) gave 56 s and 17 g at ``eps = 1e-4``; pass ``a1=1.0`` to get it back.
+
+With thrust along the body axis the thrust also carries part of the weight, so the dynamic
+nominal's alpha (and the LTV coefficients) depend on ``a_1 eps``. ``nominal="quasi_steady"``
+gives the report's family of steady trims, which depends on ``s`` only. Any ``eps`` can be
+used as long as the trims stay within the control limits (for ``a_1 eps = 1e-2`` the bank
+would have to roll faster than the ailerons allow on ``r_bar = 0.5``). The time scales of the
+motion separate from the program's when ``a_1 eps`` is small against the modes' airsecond
+frequencies.
 
 Nominal
 -------
 The trim of a steady circle is not a solution of the accelerating program: the speed, alpha
 and the bank all change along it (on ``r_bar = 0.1`` the bank rolls from 22 to 54 deg while
-``s`` goes from 0.2 to 0.35, at 20 deg/s for ``eps = 1e-3``). The default ``"dynamic"``
+``s`` goes from 0.2 to 0.35, at 20 deg/s for ``a_1 eps = 1e-3``). The default ``"dynamic"``
 nominal is built so that the 6-DoF model flown with its control history follows it:
 
 1. trim at each grid point with the program's ``dV/dt`` in the thrust
@@ -166,7 +179,7 @@ class MinorCircleProfile:
 
 
 def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None, *,
-                         vehicle: GenericVehicle | None = None, a0: float = 0.2, a1: float = 1.0,
+                         vehicle: GenericVehicle | None = None, a0: float = 0.2, a1: float = 0.1,
                          s_end: float = 1.4, n_points: int = 61,
                          t_star_end: float | None = None,
                          branch: Literal["auto", "positive_lift", "upright"] = "auto",
@@ -187,7 +200,8 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
     vehicle : GenericVehicle, optional
         Default :func:`~hypergym.vehicles.generic_hypersonic_vehicle`.
     a0, a1, s_end : float
-        Program constants: ``s`` from ``a0`` to ``s_end``.
+        Program constants: ``s`` from ``a0`` to ``s_end``. The default ``a1 = 0.1`` makes
+        ``eps = 1e-4`` the report's program of about 2 g over about 500 s (module notes).
     n_points : int
         Grid points, uniform in airseconds.
     t_star_end : float, optional
