@@ -220,7 +220,7 @@ def frozen_schedule(model: PitchModel, spec: PitchSpec | None = None, n_points: 
 
 
 def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
-                 order: Literal[0, 1] = 1) -> GainSchedule:
+                 order: Literal[0, 1] = 1, r_max: float = 0.25) -> GainSchedule:
     """GMS-scheduled gains (zeroth- or first-order design, see the module docstring).
 
     Parameters
@@ -232,10 +232,20 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
     order : {0, 1}
         0: clocks placed on the LTV equation; 1: also the slow factor, so the envelope
         decays at ``sigma``.
+    r_max : float
+        Validity limit of the first-order correction. The correction is first order only
+        while it is small against the zeroth-order terms: ``r = max(|Omega_d'/(2 Omega_d)| /
+        (2 sigma), |c'/2| / Omega_d)`` with ``c = -Omega_d'/(2 Omega_d)``. Where ``r``
+        exceeds ``r_max`` (fast variation: a kink of the nominal, a strongly compressed
+        profile) the correction is tapered linearly to zero at ``2 r_max`` and the design
+        falls back to order 0 there; ``info["first_order_fraction"]`` and
+        ``info["warnings"]`` say where.
     """
     spec = spec or PitchSpec()
     if order not in (0, 1):
         raise ValueError(f"order={order!r} must be 0 or 1")
+    if not r_max > 0:
+        raise ValueError(f"r_max={r_max!r} must be positive")
     c = _Coefficients(model)
     # the desired Omega_d and its log-derivative, analytic in the coefficient splines
     tg = model.t
@@ -243,25 +253,37 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
     om_d = CubicSpline(tg, wn_grid**2 * (1 - spec.zeta**2))
     sig = CubicSpline(tg, spec.zeta * wn_grid)
 
-    def omega1_of(t: FloatArray, nu: int = 0) -> FloatArray:
-        if order == 0:
-            return np.asarray(2 * sig(t, nu))
+    def correction(t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """First-order terms ``c``, ``c'`` and their weight (0 where not valid)."""
         log_d = om_d(t, 1) / om_d(t)
-        if nu == 0:
-            return np.asarray(2 * sig(t) - 0.5 * log_d)
-        d_log_d = om_d(t, 2) / om_d(t) - log_d**2
-        return np.asarray(2 * sig(t, 1) - 0.5 * d_log_d)
+        corr = -0.5 * log_d
+        d_corr = -0.5 * (om_d(t, 2) / om_d(t) - log_d**2)
+        r = np.maximum(np.abs(corr) / (2 * sig(t)), np.abs(d_corr / 2) / om_d(t))
+        weight = np.clip(2.0 - r / r_max, 0.0, 1.0)
+        return corr, d_corr, weight
 
     def gains(t: ArrayLike) -> FloatArray:
         tt = np.asarray(t, dtype=float)
-        w1 = omega1_of(tt)
         if order == 0:
-            w0 = om_d(tt) / (1 - spec.zeta**2)
-        else:
-            w0 = om_d(tt) + w1**2 / 4 + omega1_of(tt, 1) / 2
+            return _place(c, tt, 2 * sig(tt), om_d(tt) / (1 - spec.zeta**2), c.Z(tt, 1))
+        corr, d_corr, weight = correction(tt)
+        w1 = 2 * sig(tt) + weight * corr
+        w0 = om_d(tt) + w1**2 / 4 + weight * (sig(tt, 1) + d_corr / 2)
         return _place(c, tt, w1, w0, c.Z(tt, 1))
 
-    return GainSchedule(f"gms-order{order}", model, gains, {"spec": spec, "order": order})
+    info: dict[str, Any] = {"spec": spec, "order": order, "r_max": r_max, "warnings": ()}
+    if order == 1:
+        _, _, weight = correction(tg)
+        full = weight >= 1.0
+        frac = float(np.sum(np.diff(tg)[full[:-1]]) / (tg[-1] - tg[0]))
+        info["first_order_fraction"] = frac
+        if frac < 1.0:
+            bad = tg[~full]
+            info["warnings"] = (
+                f"first-order correction not valid (r > {r_max}) on {100 * (1 - frac):.1f} % "
+                f"of the profile, between t = {bad.min():.4g} s and {bad.max():.4g} s: "
+                "tapered to the zeroth-order design there",)
+    return GainSchedule(f"gms-order{order}", model, gains, info)
 
 
 def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
