@@ -51,7 +51,6 @@ the default ``rho_max = 0.125`` is the second-order solver's :math:`|q'|/|q|^{3/
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from math import comb
@@ -188,10 +187,7 @@ class GMSLinearSolution:
 
 
 def _t_grid(t: ArrayLike) -> FloatArray:
-    try:
-        return _grid(t)
-    except ValueError as err:  # the shared validator names its argument x
-        raise ValueError(re.sub(r"\bx(?=[\[ ])", "t", str(err))) from None
+    return _grid(t, "t")
 
 
 def _coefficient_rows(coefficients: Coefficients, t: FloatArray) -> FloatArray:

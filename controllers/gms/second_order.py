@@ -158,24 +158,25 @@ class GMSSolution:
                 value.flags.writeable = False
 
 
-def _grid(x: ArrayLike) -> FloatArray:
+def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
+    """Validate a real, finite, strictly increasing 1-D grid called ``name``."""
     arr = np.asarray(x)
     if arr.ndim != 1:
-        raise ValueError(f"x must be a 1-D array, got shape {arr.shape}")
-    if arr.size < 3:
-        raise ValueError(f"x must have at least 3 points, got {arr.size}")
+        raise ValueError(f"{name} must be a 1-D array, got shape {arr.shape}")
+    if arr.size < min_points:
+        raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
     if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"x must be real, got dtype {arr.dtype}")
+        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
     arr = arr.astype(float)
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
-        raise ValueError(f"x[{bad[0]}] = {float(arr[bad[0]])!r} is not finite")
+        raise ValueError(f"{name}[{bad[0]}] = {float(arr[bad[0]])!r} is not finite")
     step = np.flatnonzero(np.diff(arr) <= 0.0)
     if step.size:
         j = int(step[0])
         raise ValueError(
-            f"x must be strictly increasing: x[{j}] = {float(arr[j])!r} >= "
-            f"x[{j + 1}] = {float(arr[j + 1])!r}"
+            f"{name} must be strictly increasing: {name}[{j}] = {float(arr[j])!r} >= "
+            f"{name}[{j + 1}] = {float(arr[j + 1])!r}"
         )
     return arr
 

@@ -76,6 +76,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline
 
 from controllers.gms.clock import ComplexArray, FloatArray, derivative
+from controllers.gms.second_order import _grid as _checked_grid
 from controllers.gms.transfer_response import (
     Coefficients,
     modal_forced_response,
@@ -104,25 +105,7 @@ def _order(order: object) -> int:
 
 
 def _grid(t: ArrayLike, name: str = "t", min_points: int = 3) -> FloatArray:
-    arr = np.asarray(t)
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array, got shape {arr.shape}")
-    if arr.size < min_points:
-        raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise ValueError(f"{name}[{bad[0]}] = {float(arr[bad[0]])!r} is not finite")
-    step = np.flatnonzero(np.diff(arr) <= 0.0)
-    if step.size:
-        j = int(step[0])
-        raise ValueError(
-            f"{name} must be strictly increasing: {name}[{j}] = {float(arr[j])!r} >= "
-            f"{name}[{j + 1}] = {float(arr[j + 1])!r}"
-        )
-    return arr
+    return _checked_grid(t, name, min_points)
 
 
 def _real_finite(name: str, arr: np.ndarray, where: Callable[[int], str]) -> FloatArray:
