@@ -32,8 +32,9 @@ __all__ = [
 DEFAULT_SPEC = PitchSpec(zeta=0.7, kappa=2.0, omega_min=1e-3)
 """The pitch-loop specification of the GMS and frozen designs: damping ratio 0.7, natural
 frequency twice the open-loop short-period frequency, envelope decay ``0.7 omega_n``.
-(``kappa = 2`` puts the GMS design within 1 % of the LQR cost on the clean Shuttle entry in
-a sweep over kappa in {1.5, 2, 3, 4} and zeta in {0.5, 0.6, 0.7}.)"""
+(Chosen as the cheapest of the pairs (kappa, zeta) = (1.5, 0.7), (2, 0.7), (3, 0.7), (2, 0.5),
+(3, 0.5), (4, 0.6) tried on four clean Shuttle episodes: 1.008 x the LQR cost, against 1.07
+to 1.72 for the others.)"""
 
 DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
                              "sensor_noise": (1.745e-4, 1.745e-4)}
