@@ -33,7 +33,7 @@ DEFAULT_SPEC = PitchSpec(zeta=0.7, kappa=2.0, omega_min=1e-3)
 """The pitch-loop specification of the GMS and frozen designs: damping ratio 0.7, natural
 frequency twice the open-loop short-period frequency, envelope decay ``0.7 omega_n``.
 (Chosen as the cheapest of the pairs (kappa, zeta) = (1.5, 0.7), (2, 0.7), (3, 0.7), (2, 0.5),
-(3, 0.5), (4, 0.6) tried on four clean Shuttle episodes: 1.008 x the LQR cost, against 1.07
+(3, 0.5), (4, 0.6) tried on four clean Shuttle episodes: 1.008 x the LQR cost, against 1.08
 to 1.72 for the others.)"""
 
 DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
