@@ -67,7 +67,7 @@ from controllers.gms.modes import (
     track_clocks,
     validity_masks,
 )
-from controllers.gms.second_order import _grid, _positive, _sample
+from controllers.gms.second_order import _grid, _positive, _real_finite, _sample
 from controllers.gms.turning_points import first_sign_change
 from controllers.gms.vector import (
     GAUGES,
@@ -210,15 +210,7 @@ def _matrices(A: Matrices, t: FloatArray) -> FloatArray:
     arr = np.asarray(A(t) if callable(A) else A)
     if arr.ndim != 3 or arr.shape[0] != t.size or arr.shape[1] != arr.shape[2]:
         raise ValueError(f"A must have shape (N, n, n) with N = {t.size}, got {arr.shape}")
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"A must be real, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        i, r, c = (int(v) for v in bad[0])
-        raise ValueError(f"A[{i}, {r}, {c}] = {float(arr[i, r, c])!r} at t={float(t[i])!r} "
-                         "is not finite")
-    return arr
+    return _real_finite(arr, "A", lambda i: f" at t={float(t[i])!r}")
 
 
 def _initial_state(x0: ArrayLike | None, n: int, what: str) -> FloatArray:
@@ -227,13 +219,7 @@ def _initial_state(x0: ArrayLike | None, n: int, what: str) -> FloatArray:
     arr = np.asarray(x0)
     if arr.shape != (n,):
         raise ValueError(f"x0 must have shape ({n},) ({what}), got {arr.shape}")
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"x0 must be real, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise ValueError(f"x0[{bad[0]}] = {float(arr[bad[0]])!r} is not finite")
-    return arr
+    return _real_finite(arr, "x0")
 
 
 def _horner(c: NDArray[np.generic], k: ComplexArray) -> ComplexArray:

@@ -158,6 +158,24 @@ class GMSSolution:
                 value.flags.writeable = False
 
 
+def _real_finite(arr: np.ndarray, name: str, where: Callable[[int], str] | None = None
+                 ) -> FloatArray:
+    """``arr`` as float after checking it is real and finite; errors name the first bad entry.
+
+    ``where(i)`` adds context for the entry's leading index ``i`` (e.g. ``" at x=0.5"``).
+    """
+    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
+    out = arr.astype(float)
+    bad = np.argwhere(~np.isfinite(out))
+    if bad.size:
+        idx = tuple(int(v) for v in bad[0])
+        extra = where(idx[0]) if where is not None else ""
+        raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {float(out[idx])!r}{extra} "
+                         "is not finite")
+    return out
+
+
 def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
     """Validate a real, finite, strictly increasing 1-D grid called ``name``."""
     arr = np.asarray(x)
@@ -165,12 +183,7 @@ def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
         raise ValueError(f"{name} must be a 1-D array, got shape {arr.shape}")
     if arr.size < min_points:
         raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise ValueError(f"{name}[{bad[0]}] = {float(arr[bad[0]])!r} is not finite")
+    arr = _real_finite(arr, name)
     step = np.flatnonzero(np.diff(arr) <= 0.0)
     if step.size:
         j = int(step[0])
@@ -190,15 +203,7 @@ def _sample(name: str, value: Coefficient, x: FloatArray) -> FloatArray:
         arr = np.asarray(value)
     if arr.shape != x.shape:
         raise ValueError(f"{name} must have the shape of x {x.shape}, got {arr.shape}")
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
-    arr = arr.astype(float)
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise ValueError(
-            f"{name}[{bad[0]}] = {float(arr[bad[0]])!r} at x={float(x[bad[0]])!r} is not finite"
-        )
-    return arr
+    return _real_finite(arr, name, lambda i: f" at x={float(x[i])!r}")
 
 
 def _scalar(name: str, value: float) -> float:
