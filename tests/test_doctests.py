@@ -8,6 +8,7 @@ import pytest
 MODULES = [
     "hypergym.vehicles.shuttle",
     "hypergym.envs.reentry_pitch",
+    "hypergym.envs.minor_circle",
     "controllers.gms",
     "controllers.gms.transfer",
 ]

@@ -20,6 +20,17 @@ from hypergym.envs.config import default_profile
 
 # determinism must also hold with every source of randomness switched on
 NOISY = {"turbulence": "severe", "randomize": True, "sensor_noise": (1e-3, 1e-3)}
+MC_NOISY = {"turbulence": "severe", "randomize": True, "sensor_noise": 1e-3}
+VECTOR_IDS = tuple(i for i in ENV_IDS if gym.spec(i).vector_entry_point is not None)
+
+
+def _noisy(env_id):
+    return NOISY if env_id == REENTRY_PITCH_ID else MC_NOISY
+
+
+def _x0(env_id):
+    return (0.01, 0.0) if env_id == REENTRY_PITCH_ID else 0.01 * np.ones(
+        gym.make(env_id, disable_env_checker=True).observation_space.shape[0] - 4)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -32,7 +43,8 @@ def test_import_registers_every_id():
     for env_id in ENV_IDS:
         spec = gym.spec(env_id)
         assert env_id.startswith("hypergym/") and env_id.endswith("-v0")
-        assert isinstance(spec.entry_point, str) and isinstance(spec.vector_entry_point, str)
+        assert isinstance(spec.entry_point, str)
+    assert REENTRY_PITCH_ID in VECTOR_IDS
     hypergym.envs.register_envs()  # idempotent, no "overriding" warning
     assert gym.spec(REENTRY_PITCH_ID).max_episode_steps == REENTRY_PITCH_MAX_EPISODE_STEPS
 
@@ -49,7 +61,7 @@ def test_gymnasium_check_env_without_warnings(env_id):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(gym.make(env_id).unwrapped)
-        check_env(gym.make(env_id, **NOISY).unwrapped, skip_render_check=True)
+        check_env(gym.make(env_id, **_noisy(env_id)).unwrapped, skip_render_check=True)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -59,7 +71,7 @@ def test_sb3_check_env_without_warnings(env_id):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         sb3_check_env(gym.make(env_id).unwrapped, warn=True)
-        sb3_check_env(gym.make(env_id, **NOISY), warn=True)
+        sb3_check_env(gym.make(env_id, **_noisy(env_id)), warn=True)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -71,8 +83,8 @@ def test_passive_checker_without_warnings(env_id):
         for _ in range(5):
             env.step(env.action_space.sample())
         raw = gym.make(env_id, disable_env_checker=True).unwrapped
-        env_reset_passive_checker(raw, seed=3, options={"initial_state": (0.01, 0.0)})
-        env_step_passive_checker(raw, np.array([0.5], dtype=np.float32))
+        env_reset_passive_checker(raw, seed=3, options={"initial_state": _x0(env_id)})
+        env_step_passive_checker(raw, np.full(raw.action_space.shape, 0.5, dtype=np.float32))
 
 
 def _rollout(env, seed, n):
@@ -81,7 +93,8 @@ def _rollout(env, seed, n):
     out = [obs, info["state"]]
     for _ in range(n):
         obs, r, te, tr, info = env.step(env.action_space.sample())
-        out += [obs, np.array([r, te, tr]), info["state"], np.array([info["delta_e"]])]
+        u = info["controls"] if "controls" in info else info["delta_e"]
+        out += [obs, np.array([r, te, tr]), info["state"], np.atleast_1d(u)]
         if te or tr:
             obs, info = env.reset()
             out += [obs, info["state"]]
@@ -89,8 +102,12 @@ def _rollout(env, seed, n):
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
-@pytest.mark.parametrize("kwargs", [{}, NOISY, {**NOISY, "dt": 5.0, "max_episode_steps": 30}])
-def test_same_seed_gives_bit_identical_trajectories(env_id, kwargs):
+@pytest.mark.parametrize("case", ["clean", "noisy", "coarse"])
+def test_same_seed_gives_bit_identical_trajectories(env_id, case):
+    kwargs = {"clean": {}, "noisy": _noisy(env_id)}.get(case)
+    if kwargs is None:  # a coarse step (and, for re-entry, a short time limit)
+        kwargs = ({**NOISY, "dt": 5.0, "max_episode_steps": 30} if env_id == REENTRY_PITCH_ID
+                  else {**MC_NOISY, "dt": 0.5})
     a = _rollout(gym.make(env_id, **kwargs), 11, 300)
     b = _rollout(gym.make(env_id, **kwargs), 11, 300)
     assert len(a) == len(b)
@@ -100,7 +117,7 @@ def test_same_seed_gives_bit_identical_trajectories(env_id, kwargs):
     assert any(not np.array_equal(x, y) for x, y in zip(a, c, strict=False))
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", VECTOR_IDS)
 def test_vector_same_seed_gives_bit_identical_trajectories(env_id):
     def run():
         envs = gym.make_vec(env_id, num_envs=4, vectorization_mode="vector_entry_point",

@@ -3,6 +3,10 @@
 * :class:`ReentryPitchEnv` (``hypergym/ReentryPitch-v0``) and its native vector env
   :class:`ReentryPitchVectorEnv`, both over the batched physics core of
   :mod:`hypergym.envs.core`.
+* :class:`MinorCircleLongitudinalEnv`, :class:`MinorCircleLateralEnv` and the coupled
+  :class:`MinorCircleEnv` (``hypergym/MinorCircleLongitudinal-v0``,
+  ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) over the n-state core of
+  :mod:`hypergym.envs.ltv_core`.
 
 ``import hypergym`` registers the ids (:mod:`hypergym.envs.registration`); the environment
 classes and the cost weights are imported from here lazily, so registering stays cheap.
@@ -26,6 +30,9 @@ __all__ = [
     "ENV_IDS",
     "REENTRY_PITCH_ID",
     "REENTRY_PITCH_MAX_EPISODE_STEPS",
+    "MinorCircleEnv",
+    "MinorCircleLateralEnv",
+    "MinorCircleLongitudinalEnv",
     "ReentryPitchEnv",
     "ReentryPitchVectorEnv",
     "register_envs",
@@ -34,6 +41,9 @@ __all__ = [
 _LAZY = {
     "DEFAULT_Q": "hypergym.envs.config",
     "DEFAULT_R": "hypergym.envs.config",
+    "MinorCircleEnv": "hypergym.envs.minor_circle",
+    "MinorCircleLateralEnv": "hypergym.envs.minor_circle",
+    "MinorCircleLongitudinalEnv": "hypergym.envs.minor_circle",
     "ReentryPitchEnv": "hypergym.envs.reentry_pitch",
     "ReentryPitchVectorEnv": "hypergym.envs.vector",
 }

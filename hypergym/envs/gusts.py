@@ -41,7 +41,8 @@ from hypergym import turbulence
 from hypergym.envs.noise import NormalStream
 from hypergym.trajectories import EntryProfile
 
-__all__ = ["CHANNELS", "UPDATE_INTERVAL", "BatchedGusts", "GustTables", "gust_tables"]
+__all__ = ["CHANNELS", "UPDATE_INTERVAL", "BatchedGusts", "GustTables", "discretise_groups",
+           "gust_tables"]
 
 FloatArray = NDArray[np.float64]
 
@@ -116,6 +117,26 @@ def _groups(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[NDArray[np.int
     return tuple(out)
 
 
+def discretise_groups(A: FloatArray, B: FloatArray, groups: tuple[NDArray[np.intp], ...],
+                      dt: float, Ad_T: FloatArray, F_T: FloatArray,
+                      P0: FloatArray | None = None) -> None:
+    """Discretise the forming filters ``x' = A x + B n`` group by independent group, in place.
+
+    Group ``g``'s block of ``Ad_T`` and ``F_T`` (the kept states in group order) receives the
+    transposed Van Loan transition and noise factor over ``dt``; with ``P0`` also the
+    transposed factor of its stationary covariance.
+    """
+    i0 = 0
+    for g in groups:
+        sl = slice(i0, i0 + g.size)
+        A_g, B_g = A[np.ix_(g, g)], B[g]
+        Ad, Qd = turbulence.van_loan(A_g, B_g, dt)
+        Ad_T[sl, sl], F_T[sl, sl] = Ad.T, _factor(Qd).T
+        if P0 is not None:
+            P0[sl, sl] = _factor(linalg.solve_continuous_lyapunov(A_g, -B_g @ B_g.T))
+        i0 += g.size
+
+
 @lru_cache(maxsize=16)
 def gust_tables(profile: EntryProfile, t: tuple[float, float, int], severity: str,
                 span: float) -> GustTables:
@@ -160,15 +181,7 @@ def gust_tables(profile: EntryProfile, t: tuple[float, float, int], severity: st
             C_T, P0 = np.empty((n_int, n, len(CHANNELS))), np.zeros((n, n))
         kept = np.concatenate(groups)
         C_T[j] = C[_OUT][:, kept].T
-        i0 = 0
-        for g in groups:
-            sl = slice(i0, i0 + g.size)
-            A_g, B_g = A[np.ix_(g, g)], B[g]
-            Ad, Qd = turbulence.van_loan(A_g, B_g, dt)
-            Ad_T[j, sl, sl], F_T[j, sl, sl] = Ad.T, _factor(Qd).T
-            if j == 0:
-                P0[sl, sl] = _factor(linalg.solve_continuous_lyapunov(A_g, -B_g @ B_g.T))
-            i0 += g.size
+        discretise_groups(A, B, groups, dt, Ad_T[j], F_T[j], P0 if j == 0 else None)
     return GustTables(steps_per_interval=m, groups=groups, Ad_T=Ad_T, F_T=F_T, C_T=C_T,
                       P0_T=P0.T.copy())
 

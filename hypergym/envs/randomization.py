@@ -31,7 +31,7 @@ randomised is 1 and consumes no draw.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -151,9 +151,9 @@ def parse_randomize(
 
 def draw_scales(
     draws: Mapping[str, tuple[float, float]], rng: np.random.Generator,
-    fixed: Mapping[str, float] | None = None,
+    fixed: Mapping[str, float] | None = None, keys: Sequence[str] = SCALE_KEYS,
 ) -> tuple[float, ...]:
-    """Draw one scale vector (order :data:`SCALE_NAMES`).
+    """Draw one scale vector (order ``keys``, by default :data:`SCALE_KEYS`).
 
     Parameters
     ----------
@@ -164,10 +164,12 @@ def draw_scales(
     fixed : mapping, optional
         Validated factors set explicitly (``reset(options=...)``); they take precedence and
         consume no draw.
+    keys : sequence of str
+        The scale factors of the vector, in order (another environment's own set).
     """
     fixed = fixed or {}
     out = []
-    for key in SCALE_KEYS:
+    for key in keys:
         if key in fixed:
             out.append(float(fixed[key]))
         elif key in draws:

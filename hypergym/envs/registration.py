@@ -8,7 +8,15 @@ from __future__ import annotations
 
 from gymnasium.envs.registration import register, registry
 
-__all__ = ["ENV_IDS", "REENTRY_PITCH_ID", "REENTRY_PITCH_MAX_EPISODE_STEPS", "register_envs"]
+__all__ = [
+    "ENV_IDS",
+    "MINOR_CIRCLE_ID",
+    "MINOR_CIRCLE_LATERAL_ID",
+    "MINOR_CIRCLE_LONGITUDINAL_ID",
+    "REENTRY_PITCH_ID",
+    "REENTRY_PITCH_MAX_EPISODE_STEPS",
+    "register_envs",
+]
 
 REENTRY_PITCH_ID = "hypergym/ReentryPitch-v0"
 """Id of :class:`~hypergym.envs.reentry_pitch.ReentryPitchEnv`."""
@@ -16,7 +24,18 @@ REENTRY_PITCH_MAX_EPISODE_STEPS = 11100
 """Steps of the default ``dt = 0.1 s`` from the default start (20 lbf/ft^2, t = 220.8 s) to the
 end of :func:`~hypergym.trajectories.shuttle_entry` (t = 1330.8 s); checked against the env in
 ``tests/test_envs_registration.py``."""
-ENV_IDS = (REENTRY_PITCH_ID,)
+MINOR_CIRCLE_LONGITUDINAL_ID = "hypergym/MinorCircleLongitudinal-v0"
+"""Id of :class:`~hypergym.envs.minor_circle.MinorCircleLongitudinalEnv`."""
+MINOR_CIRCLE_LATERAL_ID = "hypergym/MinorCircleLateral-v0"
+"""Id of :class:`~hypergym.envs.minor_circle.MinorCircleLateralEnv`."""
+MINOR_CIRCLE_ID = "hypergym/MinorCircle-v0"
+"""Id of the coupled :class:`~hypergym.envs.minor_circle.MinorCircleEnv`."""
+_MINOR_CIRCLE = {
+    MINOR_CIRCLE_LONGITUDINAL_ID: "hypergym.envs.minor_circle:MinorCircleLongitudinalEnv",
+    MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle:MinorCircleLateralEnv",
+    MINOR_CIRCLE_ID: "hypergym.envs.minor_circle:MinorCircleEnv",
+}
+ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE)
 """Every registered id."""
 
 
@@ -29,3 +48,8 @@ def register_envs() -> None:
             vector_entry_point="hypergym.envs.vector:ReentryPitchVectorEnv",
             max_episode_steps=REENTRY_PITCH_MAX_EPISODE_STEPS,
         )
+    # the minor-circle envs end their episodes themselves at the end of the speed program,
+    # whose length depends on eps and dt (see MinorCircleEnv, ``## Episode End``)
+    for env_id, entry in _MINOR_CIRCLE.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry)

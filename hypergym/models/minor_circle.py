@@ -285,6 +285,48 @@ class MinorCircleLTV:
         return {"long_from_lat": long_lat, "lat_from_long": lat_long,
                 "eigenvalue_shift": shift}
 
+    @cached_property
+    def _splines(self) -> tuple[CubicSpline, CubicSpline]:
+        return (CubicSpline(self.t, self.A, axis=0), CubicSpline(self.t, self.B, axis=0))
+
+    def matrices(self, t: ArrayLike, block: str = "coupled") -> tuple[FloatArray, FloatArray]:
+        """``A(t)`` and ``B(t)`` between the grid points: cubic splines over ``profile.t``.
+
+        This is the model every environment and design uses between the trims.
+
+        Parameters
+        ----------
+        t : array_like
+            Times (s) within ``[t[0], t[-1]]``.
+        block : {"long", "lat", "coupled", "full"}
+            ``"long"``: ``(u, alpha, q, theta)`` with inputs ``[T, delta_e]``; ``"lat"``:
+            ``(beta, p, r, phi)`` with ``[delta_a, delta_r]``; ``"coupled"``: the 8 states of
+            :attr:`A8` with all four inputs; ``"full"``: all 12 states.
+
+        Returns
+        -------
+        A, B : ndarray, shapes ``t.shape + (n, n)`` and ``t.shape + (n, m)``
+            1/s and SI input units per second.
+
+        Raises
+        ------
+        ValueError
+            For an unknown block or a time outside the profile.
+        """
+        blocks = {"long": (slice(0, 4), slice(0, 2)), "lat": (slice(4, 8), slice(2, 4)),
+                  "coupled": (slice(0, 8), slice(0, 4)), "full": (slice(0, 12), slice(0, 4))}
+        if block not in blocks:
+            raise ValueError(f"unknown block {block!r}; known: {sorted(blocks)}")
+        tt = np.asarray(t, dtype=float)
+        lo, hi = float(self.t[0]), float(self.t[-1])
+        if not np.all(np.isfinite(tt)) or tt.min(initial=lo) < lo - 1e-9 * max(1.0, hi) or \
+                tt.max(initial=hi) > hi * (1 + 1e-12) + 1e-9:
+            raise ValueError(f"times must be finite and within the profile [{lo}, {hi}] s "
+                             f"(got {tt.min(initial=lo)} to {tt.max(initial=hi)})")
+        rows, cols = blocks[block]
+        sa, sb = self._splines
+        return (np.asarray(sa(tt))[..., rows, rows], np.asarray(sb(tt))[..., rows, cols])
+
     def eigenvalues(self, block: str = "long") -> FloatArray:
         """Frozen eigenvalues (n, 4) of a block (``"long"`` or ``"lat"``) or (n, 8) of A8."""
         mats = {"long": self.A_long, "lat": self.A_lat, "coupled": self.A8}[block]

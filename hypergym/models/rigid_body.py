@@ -89,12 +89,20 @@ class RigidBodyParams:
     quaternion_gain : float
         ``k`` of thesis eq. 12 (1/s). It does not change exact solutions (``lambda = 0`` is
         invariant); with an explicit step ``dt`` keep ``k dt`` below about 1.
+    force_scale : float
+        Multiplies the aerodynamic force ``q_bar S (C_X, C_Y, C_Z)`` (-); not the thrust, not
+        gravity. The rates are affine in it (:mod:`hypergym.models.minor_circle_parts`).
+    moment_scale : float
+        Multiplies the aerodynamic moment ``q_bar S (b C_l, L C_m, b C_n)`` (-); not the
+        gyroscopic term. With the defaults (1.0) the rates are bit for bit those without them.
     """
 
     vehicle: GenericVehicle
     planet: Planet
     atmosphere: Atmosphere
     quaternion_gain: float = 1.0
+    force_scale: float = 1.0
+    moment_scale: float = 1.0
 
 
 def quaternion_multiply(a: ArrayLike, b: ArrayLike) -> FloatArray:
@@ -222,8 +230,8 @@ def rigid_body_rates(t: float, x: ArrayLike, u: ArrayLike, params: RigidBodyPara
     rates = om * np.stack([b / (2 * V), L / (2 * V), b / (2 * V)], axis=-1)
     C = veh.aero.coefficients(fc["alpha"], fc["beta"], fc["mach"], rates, u[..., 1:4])
     qS = (fc["qbar"] * S)[..., None]
-    force = qS * C[..., 0:3]
-    moment = qS * C[..., 3:6] * np.array([b, L, b])
+    force = qS * C[..., 0:3] * params.force_scale
+    moment = qS * C[..., 3:6] * np.array([b, L, b]) * params.moment_scale
     T = u[..., 0:1]
     gt = veh.thrust_angle
     force = force + T * np.array([np.cos(gt), 0.0, -np.sin(gt)])

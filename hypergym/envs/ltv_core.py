@@ -1,0 +1,174 @@
+r"""Batched physics core of the minor-circle environments: exact ZOH of n-state LTV systems.
+
+Model
+-----
+A loop of the minor-circle model (:mod:`hypergym.envs.minor_circle_config`) obeys
+
+.. math::
+
+    \dot x = A(t) x + B(t) u + E(t) w ,
+
+with ``x`` the loop's state perturbations, ``u`` its inputs and ``w`` the air-relative gusts
+acting on it (:mod:`hypergym.models.minor_circle_parts`). Step ``k`` runs from
+``t_k = t_0 + k dt`` to ``t_{k+1}`` with ``u`` and ``w`` held; ``A``, ``B`` and ``E`` are
+frozen at the step midpoint and the step is the exact zero-order hold of the frozen system,
+
+.. math::
+
+    x_{k+1} = \Phi_k x_k + \Gamma_k [u_k; w_k], \qquad
+    \exp\left(\begin{bmatrix} A & [B\ E] \\ 0 & 0 \end{bmatrix} dt\right)
+        = \begin{bmatrix} \Phi_k & \Gamma_k \\ 0 & I \end{bmatrix},
+
+evaluated by :func:`scipy.linalg.expm` on the stack of augmented matrices. As for the re-entry
+core (:mod:`hypergym.envs.core`) the only error is the variation of the coefficients within a
+step, second order in ``dt``, and no spurious damping or growth is added to the oscillatory
+modes at any ``dt`` (``tests/test_envs_ltv_core.py`` checks both against ``solve_ivp``).
+
+Lazy tables. :class:`LazyTransitions` discretises an episode grid in chunks of
+:data:`CHUNK` steps as the episode reaches them, so a reset with freshly drawn parameters costs
+one chunk, not the whole program (an episode that diverges early never pays for the rest). A
+chunk's values do not depend on which chunks were computed before it: the same parameters give
+bit-identical transitions however the episode got there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+__all__ = ["CHUNK", "LazyTransitions", "TransitionTable", "transition_table", "zoh"]
+
+CHUNK = 64
+"""Steps discretised at a time by :class:`LazyTransitions`."""
+
+FloatArray = NDArray[np.float64]
+
+
+def zoh(A: FloatArray, G: FloatArray, dt: float) -> tuple[FloatArray, FloatArray]:
+    """Exact zero-order-hold discretisation of a stack of systems ``x' = A x + G v``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (..., n, n)
+        State matrices (1/s).
+    G : ndarray, shape (..., n, m)
+        Input matrices (state units per second per input unit).
+    dt : float
+        Step (s).
+
+    Returns
+    -------
+    Phi : ndarray, shape (..., n, n)
+        ``exp(A dt)``.
+    Gamma : ndarray, shape (..., n, m)
+        ``int_0^dt exp(A s) ds G``.
+
+    Raises
+    ------
+    ValueError
+        For mismatched shapes, non-finite entries or a non-positive ``dt``.
+    """
+    A = np.asarray(A, dtype=float)
+    G = np.asarray(G, dtype=float)
+    if A.ndim < 2 or A.shape[-1] != A.shape[-2] or G.shape[:-1] != A.shape[:-1]:
+        raise ValueError(f"A must be (..., n, n) and G (..., n, m), got {A.shape} and "
+                         f"{G.shape}")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be positive and finite, got {dt!r} s")
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(G))):
+        raise ValueError("A and G must be finite")
+    n, m = A.shape[-1], G.shape[-1]
+    M = np.zeros((*A.shape[:-2], n + m, n + m))
+    M[..., :n, :n] = A * dt
+    M[..., :n, n:] = G * dt
+    E = linalg.expm(M)
+    return np.ascontiguousarray(E[..., :n, :n]), np.ascontiguousarray(E[..., :n, n:])
+
+
+@dataclass(frozen=True, eq=False)
+class TransitionTable:
+    """Discrete model of one episode grid.
+
+    Attributes
+    ----------
+    Phi : ndarray, shape (n_steps, n, n)
+        State transitions of the steps.
+    Gamma : ndarray, shape (n_steps, n, m_u + m_w)
+        Input transitions: the inputs' columns, then the gusts'.
+    n_inputs : int
+        ``m_u``.
+    """
+
+    Phi: FloatArray
+    Gamma: FloatArray
+    n_inputs: int
+
+    @property
+    def n_steps(self) -> int:
+        """Steps of the grid."""
+        return int(self.Phi.shape[0])
+
+
+def transition_table(A: FloatArray, B: FloatArray, E: FloatArray | None, dt: float
+                     ) -> TransitionTable:
+    """Discretise the step-midpoint matrices of an episode.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n_steps, n, n)
+        State matrices at the step midpoints (1/s).
+    B : ndarray, shape (n_steps, n, m_u)
+        Input matrices (SI).
+    E : ndarray, shape (n_steps, n, m_w), optional
+        Gust input matrices (SI); None for no gusts.
+    dt : float
+        Step (s).
+    """
+    G = B if E is None else np.concatenate([B, E], axis=-1)
+    Phi, Gamma = zoh(A, G, dt)
+    return TransitionTable(Phi, Gamma, int(B.shape[-1]))
+
+
+class LazyTransitions:
+    """The transitions of an episode grid, discretised chunk by chunk on demand.
+
+    Parameters
+    ----------
+    model : callable
+        ``model(t) -> (A, B, E)`` at the step-midpoint times ``t`` (s), shapes
+        ``(len(t), n, n)``, ``(len(t), n, m_u)`` and ``(len(t), n, m_w)`` or None for no gusts.
+    t0, dt : float
+        Start and step of the grid (s).
+    n_steps : int
+        Steps of the grid.
+    """
+
+    def __init__(self, model: Any, t0: float, dt: float, n_steps: int) -> None:
+        self.model = model
+        self.t0, self.dt, self.n_steps = float(t0), float(dt), int(n_steps)
+        self._chunks: dict[int, FloatArray] = {}
+
+    def _chunk(self, j: int) -> FloatArray:
+        M = self._chunks.get(j)
+        if M is None:
+            k = np.arange(j * CHUNK, min((j + 1) * CHUNK, self.n_steps))
+            A, B, E = self.model(self.t0 + self.dt * (k + 0.5))
+            tab = transition_table(A, B, E, self.dt)
+            M = np.ascontiguousarray(np.concatenate([tab.Phi, tab.Gamma], axis=-1))
+            self._chunks[j] = M
+        return M
+
+    def row(self, k: int) -> FloatArray:
+        """``[Phi_k, Gamma_k]`` of step ``k`` as one ``(n, n + m)`` matrix."""
+        return self._chunk(k // CHUNK)[k % CHUNK]
+
+    def table(self) -> TransitionTable:
+        """Every step (computing the chunks still missing)."""
+        M = np.concatenate([self._chunk(j) for j in range(-(-self.n_steps // CHUNK))])
+        n = M.shape[1]
+        _A, B, _ = self.model(np.array([self.t0 + 0.5 * self.dt]))
+        return TransitionTable(M[:, :, :n].copy(), M[:, :, n:].copy(), int(B.shape[-1]))
