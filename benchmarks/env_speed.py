@@ -1,10 +1,12 @@
-"""Steps per second of hypergym/ReentryPitch-v0 against Gymnasium's Pendulum-v1 and CartPole.
+"""Steps per second of the hypergym environments against Gymnasium's Pendulum-v1 and CartPole.
 
 Run from the repository root (``MPLBACKEND=Agg .venv/bin/python benchmarks/env_speed.py``).
 In one process it measures
 
-* single environments made with ``gym.make`` (default wrappers): ``hypergym/ReentryPitch-v0``
-  (defaults, and with randomisation, turbulence and sensor noise) against ``Pendulum-v1``;
+* single environments made with ``gym.make`` (default wrappers): ``hypergym/ReentryPitch-v0``,
+  ``hypergym/MinorCircleLongitudinal-v0``, ``hypergym/MinorCircleLateral-v0`` and the coupled
+  ``hypergym/MinorCircle-v0`` (defaults, and with randomisation, turbulence and sensor noise)
+  against ``Pendulum-v1``;
 * native vector environments at ``N = 1024`` made with
   ``gym.make_vec(..., vectorization_mode="vector_entry_point")``: ReentryPitch against
   Gymnasium's ``CartPoleVectorEnv``;
@@ -122,10 +124,15 @@ def main() -> dict[str, Any]:
         "ReentryPitch-v0 (randomize, severe turbulence, sensor noise)":
             {"randomize": True, "turbulence": "severe", "sensor_noise": 1e-3},
     }
+    noisy = {"randomize": True, "turbulence": "severe", "sensor_noise": 1e-3}
+    for mc in ("MinorCircleLongitudinal-v0", "MinorCircleLateral-v0", "MinorCircle-v0"):
+        single[f"{mc} (defaults)"] = {}
+        single[f"{mc} (randomize, severe turbulence, sensor noise)"] = noisy
     rows = []
     for name, kw in single.items():
-        r = compare(lambda kw=kw: gym.make(ID, **kw), lambda: gym.make("Pendulum-v1"),
-                    time_single, N_SINGLE)
+        env_id = "hypergym/" + name.split(" ")[0]
+        r = compare(lambda kw=kw, env_id=env_id: gym.make(env_id, **kw),
+                    lambda: gym.make("Pendulum-v1"), time_single, N_SINGLE)
         results[f"single: {name}"] = r
         rows.append((name, "Pendulum-v1", r))
 

@@ -45,7 +45,8 @@ def _paths(path: str | Path) -> tuple[Path, Path, Path]:
 
 
 def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
-          env_id: str = "hypergym/ReentryPitch-v0", env_kwargs: dict[str, Any] | None = None,
+          env_id: str = "hypergym/ReentryPitch-v0",
+          env_kwargs: dict[str, Any] | list[dict[str, Any]] | None = None,
           n_envs: int = 4, progress_bar: bool = True) -> dict[str, Any]:
     """Train a PPO or SAC policy and save it.
 
@@ -61,10 +62,12 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
         Seed of the algorithm and of the environments.
     env_id : str
         Registered environment id.
-    env_kwargs : dict, optional
-        Make-kwargs (default :data:`TRAINING_ENV`).
+    env_kwargs : dict or list of dict, optional
+        Make-kwargs (default :data:`TRAINING_ENV`); a list gives each parallel environment its
+        own (e.g. one circle each), cycled over the ``n_envs`` environments.
     n_envs : int
-        Parallel environments for PPO (SAC uses one).
+        Parallel environments for PPO (SAC uses one, or one per entry of a list of
+        make-kwargs).
     progress_bar : bool
         Show SB3's progress bar.
 
@@ -85,10 +88,24 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
         raise ValueError(f"algo={algo!r}: use one of {ALGORITHMS}")
     if int(timesteps) != timesteps or timesteps < 1:
         raise ValueError(f"timesteps={timesteps!r} must be a positive integer")
-    kwargs = dict(TRAINING_ENV if env_kwargs is None else env_kwargs)
     torch.set_num_threads(1)
-    venv = make_vec_env(env_id, n_envs=n_envs if algo == "ppo" else 1, seed=seed,
-                        env_kwargs=kwargs)
+    if isinstance(env_kwargs, list):
+        from stable_baselines3.common.monitor import Monitor
+        from stable_baselines3.common.vec_env import DummyVecEnv
+
+        n_envs = max(n_envs, len(env_kwargs)) if algo == "ppo" else len(env_kwargs)
+        per_env = [dict(env_kwargs[i % len(env_kwargs)]) for i in range(n_envs)]
+
+        def maker(kw: dict[str, Any]) -> Any:
+            return lambda: Monitor(gym.make(env_id, **kw))
+
+        venv: Any = DummyVecEnv([maker(kw) for kw in per_env])
+        venv.seed(seed)
+        kwargs: Any = per_env
+    else:
+        kwargs = dict(TRAINING_ENV if env_kwargs is None else env_kwargs)
+        n_envs = n_envs if algo == "ppo" else 1
+        venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=kwargs)
     venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=_HYPER[algo]["gamma"])
     cls = sb3.PPO if algo == "ppo" else sb3.SAC
     model = cls("MlpPolicy", venv, seed=seed, verbose=0, device="cpu", **_HYPER[algo])
@@ -100,7 +117,7 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
     model.save(zip_path)
     venv.save(str(norm_path))
     meta = {"algo": algo, "env_id": env_id, "env_kwargs": kwargs, "timesteps": int(timesteps),
-            "seed": seed, "n_envs": n_envs if algo == "ppo" else 1, "wall_time_s": wall,
+            "seed": seed, "n_envs": n_envs, "wall_time_s": wall,
             "hyperparameters": _HYPER[algo], "versions": {
                 "stable_baselines3": sb3.__version__, "torch": torch.__version__,
                 "gymnasium": gym.__version__}}
@@ -149,14 +166,14 @@ class LearnedPolicy:
             z = W @ z + b
             if f is not None:
                 z = f(z)
-        return np.clip(z.astype(np.float32).reshape(1), -1.0, 1.0)
+        return np.clip(z.astype(np.float32).reshape(-1), -1.0, 1.0)
 
     def predict_sb3(self, obs: NDArray[Any]) -> NDArray[np.float32]:
         """The same action through SB3's own ``predict`` (slower; for checks)."""
         z = np.clip((np.asarray(obs, dtype=np.float64) - self._mean) / self._std,
                     -self._clip, self._clip)
         action, _ = self.model.predict(z.astype(np.float32), deterministic=True)
-        return np.clip(np.asarray(action, dtype=np.float32).reshape(1), -1.0, 1.0)
+        return np.clip(np.asarray(action, dtype=np.float32).reshape(-1), -1.0, 1.0)
 
 
 def _numpy_actor(model: Any) -> list[tuple[NDArray[np.float64], NDArray[np.float64], Any]]:

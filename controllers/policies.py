@@ -8,8 +8,13 @@
   randomised parameters: an oracle lower bound).
 * :class:`ZeroControl`: the open loop.
 
-Observations are the environment's (``d_alpha`` in deg, ``d_q`` in deg/s first); actions are
-the normalised elevon command, clipped to ``[-1, 1]``.
+* :class:`MatrixScheduledFeedback`: a multi-state, multi-input gain law ``K(t)`` of
+  :mod:`controllers.design.minor_circle` for the minor-circle environments.
+
+Observations are the environment's (the state perturbations first: ``d_alpha`` in deg,
+``d_q`` in deg/s for re-entry; angles in deg, rates in deg/s and speed in m/s for the minor
+circle, :func:`env_io` says which); actions are the normalised commands, clipped to
+``[-1, 1]``.
 """
 
 from __future__ import annotations
@@ -23,7 +28,8 @@ from numpy.typing import NDArray
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr
 from controllers.design.pitch import GainSchedule
 
-__all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "state_from_obs"]
+__all__ = ["TVLQR", "MatrixScheduledFeedback", "ScheduledFeedback", "ZeroControl", "env_io",
+           "state_from_obs"]
 
 _DEG = math.pi / 180.0
 
@@ -31,6 +37,37 @@ _DEG = math.pi / 180.0
 def state_from_obs(obs: NDArray[Any]) -> NDArray[np.float64]:
     """``[d_alpha (rad), d_q (rad/s)]`` from an observation (deg, deg/s first)."""
     return np.asarray(obs[..., :2], dtype=np.float64) * _DEG
+
+
+def env_io(env: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """How an environment's observations and actions map to SI states and inputs.
+
+    Returns
+    -------
+    obs_to_state : ndarray, shape (n,)
+        ``x = obs[:n] * obs_to_state`` (SI).
+    u_max : ndarray, shape (m,)
+        ``u = action * u_max`` (SI: rad, N).
+    """
+    cfg = env.unwrapped.config
+    if hasattr(cfg, "to_obs"):  # a minor-circle environment
+        return 1.0 / np.asarray(cfg.to_obs, dtype=float), np.asarray(cfg.u_max, dtype=float)
+    return np.full(2, _DEG), np.array([float(cfg.delta_e_max)])
+
+
+class _SampledLaw:
+    """A gain law ``K(t)`` sampled once on a uniform grid and interpolated linearly."""
+
+    def __init__(self, law: Any, t: NDArray[np.float64], resolution: float) -> None:
+        n = max(2, int(np.ceil((t[-1] - t[0]) / resolution)) + 1)
+        self._t0, self._h = float(t[0]), float((t[-1] - t[0]) / (n - 1))
+        self.K = np.asarray(law(np.linspace(t[0], t[-1], n)), dtype=np.float64)
+
+    def __call__(self, t: float) -> NDArray[np.float64]:
+        s = min(max((t - self._t0) / self._h, 0.0), self.K.shape[0] - 1.000001)
+        i = int(s)
+        f = s - i
+        return np.asarray((1.0 - f) * self.K[i] + f * self.K[i + 1])
 
 
 def _action(delta_e: float, delta_max: float) -> NDArray[np.float32]:
@@ -56,20 +93,14 @@ class ScheduledFeedback:
         # the law sampled once on a fine grid and interpolated linearly: the gains vary on
         # the profile's time scale (tens of seconds even at 100x compression), so 10 ms
         # sampling changes them by less than 1e-6 relative
-        t = schedule.model.t
-        n = max(2, int(np.ceil((t[-1] - t[0]) / resolution)) + 1)
-        self._t0, self._h = float(t[0]), float((t[-1] - t[0]) / (n - 1))
-        self._K = np.asarray(schedule(np.linspace(t[0], t[-1], n)), dtype=np.float64)
+        self._law = _SampledLaw(schedule, schedule.model.t, resolution)
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the law is static."""
 
     def gains(self, t: float) -> NDArray[np.float64]:
         """Gains ``[k_alpha, k_q]`` at time ``t`` (s), linearly interpolated."""
-        s = min(max((t - self._t0) / self._h, 0.0), self._K.shape[0] - 1.000001)
-        i = int(s)
-        f = s - i
-        return np.asarray((1.0 - f) * self._K[i] + f * self._K[i + 1])
+        return self._law(t)
 
     def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
         """Normalised elevon command at observation ``obs`` and time ``t`` (s)."""
@@ -84,8 +115,9 @@ class TVLQR:
     Parameters
     ----------
     env : gymnasium.Env
-        A :class:`~hypergym.envs.reentry_pitch.ReentryPitchEnv` (possibly wrapped); its
-        ``transitions()``, ``config.Q``, ``config.R``, ``config.dt`` and ``config.t0`` are used.
+        A re-entry pitch or minor-circle environment (possibly wrapped); its
+        ``transitions()``, ``config.Q``, ``config.R``, ``config.dt`` and its start time are
+        used.
     """
 
     name = "tv-lqr"
@@ -93,32 +125,91 @@ class TVLQR:
     def __init__(self, env: Any) -> None:
         self.env = env.unwrapped
         self.solution: TVLQRSolution | None = None
+        self._to_state, self._u_max = env_io(env)
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Recompute the gains for the environment's current episode (call after its reset)."""
         cfg = self.env.config
         Phi, Gamma = self.env.transitions()
+        m = len(self._u_max)
+        t0 = float(cfg.t0) if hasattr(cfg, "t0") else float(cfg.profile.t[0])
         # the environment charges x_{k+1}, k = 0..N-1: terminal weight Q dt, and x_0 is fixed
-        self.solution = discrete_tvlqr(Phi, Gamma[:, :, :1], cfg.Q, cfg.R, cfg.dt,
-                                       Q_f=cfg.Q * cfg.dt, t0=cfg.t0)
+        self.solution = discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt,
+                                       Q_f=cfg.Q * cfg.dt, t0=t0)
 
     def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised elevon command at observation ``obs`` and time ``t`` (s)."""
+        """Normalised command at observation ``obs`` and time ``t`` (s)."""
         if self.solution is None:
             raise RuntimeError("call reset() after the environment's reset before act()")
-        K = self.solution.gain_at(t)[0]
-        return _action(-(float(K[0]) * float(obs[0]) + float(K[1]) * float(obs[1])) * _DEG,
-                       self.env.config.delta_e_max)
+        K = self.solution.gain_at(t)
+        if K.shape == (1, 2):
+            return _action(-(float(K[0, 0]) * float(obs[0]) + float(K[0, 1]) * float(obs[1]))
+                           * _DEG, float(self._u_max[0]))
+        x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * self._to_state
+        return np.clip(-(K @ x) / self._u_max, -1.0, 1.0).astype(np.float32)
+
+
+class MatrixScheduledFeedback:
+    """State feedback ``u = -K(t) x`` with a multi-input gain schedule.
+
+    Parameters
+    ----------
+    schedule : callable
+        ``schedule(t) -> K`` of shape ``t.shape + (m_d, n)`` (SI) with attributes ``name`` and
+        ``t`` (its time grid, s), e.g. a schedule of :mod:`controllers.design.minor_circle`.
+    env : gymnasium.Env
+        The minor-circle environment it acts in (for the observation and action scaling).
+    columns : sequence of int
+        Action index of each of the ``m_d`` design inputs (the others are held at zero, e.g.
+        the thrust of a design that uses the elevon only).
+    resolution : float
+        Sampling of the law (s); it is interpolated linearly in between.
+    """
+
+    def __init__(self, schedule: Any, env: Any, columns: Any, resolution: float = 0.01,
+                 name: str | None = None) -> None:
+        self.schedule = schedule
+        self.name = name or schedule.name
+        self._to_state, self._u_max = env_io(env)
+        self._cols = np.asarray(columns, dtype=np.intp)
+        self._law = _SampledLaw(schedule, np.asarray(schedule.t, dtype=float), resolution)
+        if self._law.K.shape[1] != len(self._cols):
+            raise ValueError(f"the schedule has {self._law.K.shape[1]} inputs but columns "
+                             f"{self._cols.tolist()} name {len(self._cols)}")
+
+    def reset(self, profile: Any = None, seed: int | None = None) -> None:
+        """Nothing to reset: the law is static."""
+
+    def gains(self, t: float) -> NDArray[np.float64]:
+        """Gains ``K(t)`` (m_d, n) at time ``t`` (s), linearly interpolated."""
+        return self._law(t)
+
+    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
+        """Normalised command at observation ``obs`` and time ``t`` (s)."""
+        K = self.gains(t)
+        x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * self._to_state
+        a = np.zeros(len(self._u_max))
+        a[self._cols] = -(K @ x) / self._u_max[self._cols]
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
 
 
 class ZeroControl:
-    """The open loop: zero elevon."""
+    """The open loop: zero command on every input.
+
+    Parameters
+    ----------
+    n_actions : int
+        Size of the environment's action.
+    """
 
     name = "open-loop"
+
+    def __init__(self, n_actions: int = 1) -> None:
+        self.n_actions = int(n_actions)
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset."""
 
     def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Zero elevon command."""
-        return np.zeros(1, dtype=np.float32)
+        """Zero command."""
+        return np.zeros(self.n_actions, dtype=np.float32)

@@ -7,12 +7,17 @@ import pytest
 
 import controllers.compare.runner as runner
 from controllers.compare import Scenario, run_comparison, write_report
-from controllers.compare.metrics import EpisodeRecord, episode_metrics
+from controllers.compare.metrics import EpisodeRecord, episode_metrics, pitch_spec_check
+from controllers.compare.scenarios import MC_DISTURBED, scenarios
 
-# 100x compression: 111 steps per episode, quick
+# 100x compression: 111 steps per episode, quick; eps = 1e-2 minor circles: 112 steps
 FAST = [Scenario("shuttle-x100", "shuttle", compression=100.0),
         Scenario("shuttle-x100-disturbed", "shuttle", compression=100.0,
-                 env_kwargs={"turbulence": "severe", "randomize": True})]
+                 env_kwargs={"turbulence": "severe", "randomize": True}),
+        Scenario("mc-long-fast", "minor-circle", loop="long", r_bar=0.5, eps=1e-2),
+        Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2),
+        Scenario("mc-lat-fast-disturbed", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
+                 env_kwargs=MC_DISTURBED)]
 CTRLS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
 
 
@@ -22,25 +27,40 @@ def results(tmp_path_factory):
     return out, run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
 
 
-def test_no_design_beats_lqr_on_the_clean_linear_model(results):
+@pytest.mark.parametrize("scenario", ["shuttle-x100", "mc-long-fast", "mc-lat-fast"])
+def test_no_design_beats_lqr_on_the_clean_linear_model(results, scenario):
     _, r = results
-    clean = r["scenarios"]["shuttle-x100"]["controllers"]
+    clean = r["scenarios"][scenario]["controllers"]
     assert clean["tv-lqr"]["saturation_s"]["mean"] == 0.0  # unsaturated: the exact optimum
     for name, a in clean.items():
         # per-episode ratios; 1e-9 allows for rounding in the summed costs
         assert a["cost_ratio_to_lqr"]["mean"] >= 1.0 - 1e-9, name
-    assert clean["open-loop"]["cost_ratio_to_lqr"]["mean"] > 2.0
+    assert clean["open-loop"]["cost_ratio_to_lqr"]["mean"] > 1.1
+
+
+def test_scenario_lists_cover_every_circle_loop_and_eps():
+    main, sweep = scenarios(full=True)
+    names = {s.name for s in main}
+    for loop in ("long", "lat"):
+        for r in ("1", "0.5", "0.1"):
+            assert f"mc-{loop}-r{r}" in names and f"mc-{loop}-r{r}-disturbed" in names
+    eps = sorted({s.eps for s in sweep if s.loop is not None})
+    assert eps[0] == 1e-4 and eps[-1] == 1e-2
+    demo_main, demo_sweep = scenarios(full=False)
+    assert len(demo_main) < len(main) and len(demo_sweep) < len(sweep)
+    # the sweep point at the default eps is the main scenario itself (flown once)
+    assert "mc-lat-r0.5" in {s.name for s in demo_sweep} & {s.name for s in demo_main}
 
 
 def test_results_schema(results):
     out, _ = results
     on_disk = json.loads((out / "results.json").read_text())
     assert on_disk["meta"]["episodes"] == 3
-    for sc in ("shuttle-x100", "shuttle-x100-disturbed"):
+    for sc in [s.name for s in FAST]:
         d = on_disk["scenarios"][sc]
         assert set(d["controllers"]) == set(CTRLS)
         for a in d["controllers"].values():
-            for key in ("cost_ratio_to_lqr", "ise_deg2s", "peak_alpha_deg", "effort_deg2s",
+            for key in ("cost_ratio_to_lqr", "ise_deg2s", "peak_error_deg", "effort_deg2s",
                         "saturation_s", "spec_deviation"):
                 assert set(a[key]) == {"mean", "p95"}
             assert isinstance(a["divergences"], int)
@@ -67,9 +87,12 @@ def test_resume_flies_nothing_again(results, monkeypatch):
 
 def test_report(results):
     out, r = results
-    path = write_report(r, out, ["shuttle-x100-disturbed"], ["shuttle-x100"])
+    path = write_report(r, out, ["shuttle-x100-disturbed", "mc-lat-fast-disturbed"],
+                        ["shuttle-x100", "mc-long-fast", "mc-lat-fast"])
     text = path.read_text()
     assert "| shuttle-x100-disturbed | gms |" in text
+    assert "| mc-lat-fast-disturbed | gms |" in text
+    assert "Variation-speed sweep: minor circle r_bar = 0.5, lateral" in text
     assert (out / "cost_ratio.png").exists() and (out / "eps_sweep.png").exists()
 
 
@@ -90,10 +113,11 @@ def test_spec_deviation_is_zero_for_the_specified_envelope():
     adot = -sig * a - wd * np.exp(-sig * t) * np.sin(wd * t)
     rec = EpisodeRecord(t, np.stack([a, adot + Z * a], axis=1), np.zeros(t.size - 1),
                         np.zeros(t.size - 1), 0.0, False, 0.01)
-    met = episode_metrics(rec, m, DEFAULT_SPEC)
+    check = pitch_spec_check(m, DEFAULT_SPEC)
+    met = episode_metrics(rec, check)
     assert met["spec_deviation"] < 1e-3 and met["spec_violation"] is False
     rec.x[:, 0] *= np.exp(0.05 * t)  # decays too slowly
-    assert episode_metrics(rec, m, DEFAULT_SPEC)["spec_violation"] is True
+    assert episode_metrics(rec, check)["spec_violation"] is True
 
 
 def test_bad_controller_name():

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+from fnmatch import fnmatch
 from typing import Any
 
 __all__ = ["register"]
@@ -24,6 +25,12 @@ def _run(args: argparse.Namespace) -> int:
     main, sweep = scenarios(full=args.all)
     if args.no_sweep:
         sweep = []
+    if args.only:
+        patterns = args.only.split(",")
+        main = [s for s in main if any(fnmatch(s.name, p) for p in patterns)]
+        sweep = [s for s in sweep if any(fnmatch(s.name, p) for p in patterns)]
+        if not main and not sweep:
+            raise ValueError(f"--only {args.only!r} matches no scenario")
     episodes = args.episodes if args.episodes is not None else (20 if args.all else 5)
     results = run_comparison(main + sweep, args.output, episodes=episodes, controllers=names,
                              progress=not args.quiet)
@@ -48,6 +55,9 @@ def register(sub: Any) -> None:
     p.add_argument("--episodes", type=int, default=None, help="Monte Carlo episodes")
     p.add_argument("--controllers", default=None,
                    help="comma-separated subset (default: all available)")
-    p.add_argument("--no-sweep", action="store_true", help="skip the variation-speed sweep")
+    p.add_argument("--no-sweep", action="store_true", help="skip the variation-speed sweeps")
+    p.add_argument("--only", default=None,
+                   help="comma-separated shell patterns of scenario names, e.g. 'mc-lat-*' "
+                        "(default: every scenario of the run)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

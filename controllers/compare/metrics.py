@@ -1,10 +1,15 @@
 r"""Per-episode metrics of the comparison and their aggregation.
 
 Every metric is computed from the environment's own quantities: the reward (the quadratic
-cost ``(x'Qx + u'Ru) dt``), the true state in ``info["state"]`` and the applied deflection
-``info["delta_e"]``.
+cost ``(x'Qx + u'Ru) dt``), the true state in ``info["state"]`` and the applied inputs
+(``info["delta_e"]`` of the re-entry env, ``info["controls"]`` of the minor-circle envs). The
+*error* of a scenario is its primary regulated angle: ``d_alpha`` for re-entry and the
+longitudinal minor circle, ``d_beta`` for the lateral one.
 
-Specification compliance (clean scenarios only). The specification of
+Specification compliance (clean scenarios only) is a callable ``check(record) -> deviation``
+per scenario: :func:`pitch_spec_check` for re-entry (below) and the modal check of
+:func:`controllers.design.minor_circle.spec_deviation` for the minor circles. For re-entry the
+specification of
 :data:`~controllers.compare.scenarios.DEFAULT_SPEC` asks the angle-of-attack envelope to follow
 ``exp(-int sigma dt)``. The achieved envelope is estimated from the state as
 
@@ -20,7 +25,7 @@ Over the window where the specified envelope is above 1e-3 of its start, the dev
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,7 +35,8 @@ from numpy.typing import NDArray
 from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
-__all__ = ["SPEC_BAND", "EpisodeRecord", "aggregate", "episode_metrics"]
+__all__ = ["SPEC_BAND", "EpisodeRecord", "SpecCheck", "aggregate", "episode_metrics",
+           "pitch_spec_check"]
 
 FloatArray = NDArray[np.float64]
 SPEC_BAND = math.log(1.25)
@@ -47,11 +53,11 @@ class EpisodeRecord:
     t : ndarray
         Times of the states ``(n + 1,)`` (s).
     x : ndarray
-        True states ``(n + 1, 2)`` (rad, rad/s).
-    delta_e : ndarray
-        Applied deflections ``(n,)`` (rad).
+        True states ``(n + 1, n_x)`` (SI).
+    controls : ndarray
+        Applied inputs ``(n,)`` or ``(n, m)`` (rad).
     action : ndarray
-        Normalised commands ``(n,)``.
+        Normalised commands ``(n,)`` or ``(n, m)``.
     cost : float
         Sum of the step costs (minus the return).
     terminated : bool
@@ -62,7 +68,7 @@ class EpisodeRecord:
 
     t: FloatArray
     x: FloatArray
-    delta_e: FloatArray
+    controls: FloatArray
     action: FloatArray
     cost: float
     terminated: bool
@@ -86,32 +92,47 @@ def _spec_deviation(rec: EpisodeRecord, model: PitchModel, spec: PitchSpec) -> f
     return float(np.max(dev))
 
 
-def episode_metrics(rec: EpisodeRecord, model: PitchModel | None,
-                    spec: PitchSpec | None) -> dict[str, Any]:
+SpecCheck = Callable[[EpisodeRecord], float]
+"""A scenario's specification check: the deviation of an episode (NaN if undefined)."""
+
+
+def pitch_spec_check(model: PitchModel, spec: PitchSpec) -> SpecCheck:
+    """The re-entry pitch specification check (module notes) on ``model``."""
+    return lambda rec: _spec_deviation(rec, model, spec)
+
+
+def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
+                    error_index: int = 0) -> dict[str, Any]:
     """Scalar metrics of one episode.
 
     Parameters
     ----------
     rec : EpisodeRecord
         The episode.
-    model, spec : PitchModel and PitchSpec, optional
-        For the specification deviation (clean scenarios); None skips it.
+    spec_check : callable, optional
+        The scenario's specification check (clean scenarios); None skips it.
+    error_index : int
+        Column of ``rec.x`` holding the error angle (rad).
 
     Returns
     -------
     dict
-        ``cost``, ``ise_deg2s`` (integral of ``d_alpha^2``, deg^2 s), ``peak_alpha_deg``,
-        ``effort_deg2s`` (integral of ``delta_e^2``, deg^2 s), ``saturation_s`` (time at the
-        elevon limit), ``diverged``, ``spec_deviation`` and ``spec_violation``.
+        ``cost``, ``ise_deg2s`` (integral of the squared error, deg^2 s), ``peak_error_deg``,
+        ``effort_deg2s`` (integral of the squared deflections, deg^2 s), ``saturation_s``
+        (time with an input at its limit), ``diverged``, ``spec_deviation`` and
+        ``spec_violation``.
     """
     dt = rec.dt
-    dev = _spec_deviation(rec, model, spec) if model is not None and spec is not None else None
+    dev = spec_check(rec) if spec_check is not None else None
+    e = rec.x[:, error_index] * _DEG
+    u = np.reshape(rec.controls, (len(rec.controls), -1)) * _DEG
+    a = np.reshape(rec.action, (len(rec.action), -1))
     return {
         "cost": float(rec.cost),
-        "ise_deg2s": float(np.sum((rec.x[1:, 0] * _DEG) ** 2) * dt),
-        "peak_alpha_deg": float(np.max(np.abs(rec.x[:, 0])) * _DEG),
-        "effort_deg2s": float(np.sum((rec.delta_e * _DEG) ** 2) * dt),
-        "saturation_s": float(np.sum(np.abs(rec.action) >= 0.999) * dt),
+        "ise_deg2s": float(np.sum(e[1:] ** 2) * dt),
+        "peak_error_deg": float(np.max(np.abs(e))),
+        "effort_deg2s": float(np.sum(u**2) * dt),
+        "saturation_s": float(np.sum(np.any(np.abs(a) >= 0.999, axis=1)) * dt),
         "diverged": bool(rec.terminated),
         "spec_deviation": dev,
         "spec_violation": None if dev is None else bool(not dev <= SPEC_BAND),
@@ -139,7 +160,7 @@ def aggregate(per_seed: dict[int, dict[str, Any]], lqr: dict[int, dict[str, Any]
     """
     seeds = sorted(per_seed)
     out: dict[str, Any] = {"episodes": len(seeds)}
-    for key in ("cost", "ise_deg2s", "peak_alpha_deg", "effort_deg2s", "saturation_s",
+    for key in ("cost", "ise_deg2s", "peak_error_deg", "effort_deg2s", "saturation_s",
                 "spec_deviation"):
         out[key] = _stats([per_seed[s][key] for s in seeds])
     if lqr is not None:

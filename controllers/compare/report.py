@@ -1,4 +1,11 @@
-"""The comparison report: Markdown tables and matplotlib figures from ``results.json``."""
+"""The comparison report: Markdown tables and matplotlib figures from ``results.json``.
+
+One report covers every scenario: a summary table (scenario x controller: cost relative to
+the time-varying LQR, 95th-percentile peak error, divergences, specification compliance), the
+same cost ratios and violations as controller x scenario matrices, one table per
+variation-speed sweep (the Shuttle entry compressed in time; each minor circle and loop over
+``eps``), a heat map of the cost ratios and the sweep curves.
+"""
 
 from __future__ import annotations
 
@@ -6,42 +13,100 @@ import math
 from pathlib import Path
 from typing import Any
 
-__all__ = ["write_report"]
+__all__ = ["sweep_groups", "write_report"]
+
+_ERROR = {None: "d_alpha", "long": "d_alpha", "lat": "d_beta"}
 
 
 def _fmt(stat: dict[str, float] | None, digits: int = 3) -> str:
     if not stat or stat.get("mean") is None or not math.isfinite(stat["mean"]):
         return "-"
-    return f"{stat['mean']:.{digits}f} ({stat['p95']:.{digits}f})"
+    return f"{stat['mean']:.{digits}g} ({stat['p95']:.{digits}g})"
 
 
 def _count(v: int | None, n: int) -> str:
     return "-" if v is None else f"{v}/{n}"
 
 
+def _controllers(results: dict[str, Any], names: list[str]) -> list[str]:
+    out: list[str] = []
+    for sc in names:
+        for c in results["scenarios"][sc]["controllers"]:
+            if c not in out:
+                out.append(c)
+    return out
+
+
 def _table(results: dict[str, Any], names: list[str]) -> list[str]:
-    lines = ["| scenario | controller | cost / LQR mean (p95) | peak abs d_alpha deg mean (p95) | "
-             "ISE deg^2 s mean (p95) | saturation s mean | divergences | spec violations |",
+    lines = ["| scenario | controller | cost / LQR mean (p95) | peak error deg mean (p95) | "
+             "divergences | spec violations | ISE deg^2 s mean (p95) | saturation s mean |",
              "|---|---|---|---|---|---|---|---|"]
     for sc in names:
         d = results["scenarios"][sc]
+        err = _ERROR[d.get("loop")]
         for ctrl, a in d["controllers"].items():
             n = a["episodes"]
             lines.append(
-                f"| {sc} | {ctrl} | {_fmt(a.get('cost_ratio_to_lqr'))} | "
-                f"{_fmt(a['peak_alpha_deg'])} | {_fmt(a['ise_deg2s'], 4)} | "
-                f"{a['saturation_s']['mean']:.2f} | {a['divergences']}/{n} | "
-                f"{_count(a['spec_violations'], n)} |")
+                f"| {sc} | {ctrl} | {_fmt(a.get('cost_ratio_to_lqr'), 4)} | "
+                f"{_fmt(a['peak_error_deg'])} {err} | {a['divergences']}/{n} | "
+                f"{_count(a['spec_violations'], n)} | {_fmt(a['ise_deg2s'], 3)} | "
+                f"{a['saturation_s']['mean']:.2f} |")
     return lines
 
 
-def _sweep_table(results: dict[str, Any], names: list[str]) -> list[str]:
-    ctrls: list[str] = []
-    for sc in names:
-        for c in results["scenarios"][sc]["controllers"]:
-            if c not in ctrls:
-                ctrls.append(c)
-    head = "| compression | " + " | ".join(f"{c}: cost/LQR, spec dev, viol." for c in ctrls)
+def _matrix(results: dict[str, Any], names: list[str], cell: Any) -> list[str]:
+    ctrls = _controllers(results, names)
+    lines = ["| controller | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for c in ctrls:
+        row = []
+        for sc in names:
+            a = results["scenarios"][sc]["controllers"].get(c)
+            row.append("-" if a is None else cell(a))
+        lines.append(f"| {c} | " + " | ".join(row) + " |")
+    return lines
+
+
+def _ratio_cell(a: dict[str, Any]) -> str:
+    cr = a.get("cost_ratio_to_lqr") or {}
+    v = cr.get("mean", float("nan"))
+    return "-" if not math.isfinite(v) else f"{v:.4g}"
+
+
+def _viol_cell(a: dict[str, Any]) -> str:
+    return _count(a["spec_violations"], a["episodes"])
+
+
+def sweep_groups(results: dict[str, Any], sweep: list[str]
+                 ) -> list[tuple[str, str, list[str]]]:
+    """The sweeps in ``sweep``: ``(title, variable, scenario names)`` per family.
+
+    Re-entry scenarios sweep the time compression; minor circles sweep ``eps`` per loop and
+    circle.
+    """
+    groups: dict[tuple[Any, Any, Any], list[str]] = {}
+    for sc in sweep:
+        d = results["scenarios"][sc]
+        key = ("reentry", d["profile"], None) if d.get("loop") is None else (
+            "mc", d["loop"], d["r_bar"])
+        groups.setdefault(key, []).append(sc)
+    out = []
+    for key, names in groups.items():
+        if key[0] == "reentry":
+            out.append((f"{key[1]} entry, time-compressed (clean)", "compression", names))
+        else:
+            loop = {"long": "longitudinal", "lat": "lateral"}[key[1]]
+            names = sorted(names, key=lambda s: results["scenarios"][s]["eps"])
+            out.append((f"minor circle r_bar = {key[2]:g}, {loop} (clean)", "eps", names))
+    return out
+
+
+def _sweep_value(d: dict[str, Any], var: str) -> float:
+    return float(d["compression"] if var == "compression" else d["eps"])
+
+
+def _sweep_table(results: dict[str, Any], names: list[str], var: str) -> list[str]:
+    ctrls = _controllers(results, names)
+    head = f"| {var} | " + " | ".join(f"{c}: cost/LQR, spec dev, viol." for c in ctrls)
     lines = [head + " |", "|---|" + "---|" * len(ctrls)]
     for sc in names:
         d = results["scenarios"][sc]
@@ -51,11 +116,12 @@ def _sweep_table(results: dict[str, Any], names: list[str]) -> list[str]:
             if a is None:
                 cells.append("-")
                 continue
-            cr = a.get("cost_ratio_to_lqr") or {}
-            dev = a["spec_deviation"]
-            cells.append(f"{cr.get('mean', float('nan')):.3f}, {dev['mean']:.2f}, "
-                         f"{_count(a['spec_violations'], a['episodes'])}")
-        lines.append(f"| x{d['compression']:g} | " + " | ".join(cells) + " |")
+            cr = (a.get("cost_ratio_to_lqr") or {}).get("mean", float("nan"))
+            dev = a["spec_deviation"]["mean"]
+            cells.append(f"{cr:.4g}, {dev:.2f}, {_count(a['spec_violations'], a['episodes'])}"
+                         + (f", {a['divergences']} div." if a["divergences"] else ""))
+        prefix = "x" if var == "compression" else ""
+        lines.append(f"| {prefix}{_sweep_value(d, var):g} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -67,46 +133,52 @@ def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path
     import numpy as np
 
     files = []
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    ctrls = [c for c in results["scenarios"][main[0]]["controllers"] if c != "open-loop"]
-    width = 0.8 / max(len(main), 1)
-    for i, sc in enumerate(main):
-        d = results["scenarios"][sc]["controllers"]
-        vals = [d[c]["cost_ratio_to_lqr"]["mean"] if c in d else np.nan for c in ctrls]
-        ax.bar(np.arange(len(ctrls)) + i * width, vals, width, label=sc)
-    ax.axhline(1.0, color="k", lw=0.8)
-    ax.set_xticks(np.arange(len(ctrls)) + width * (len(main) - 1) / 2, ctrls)
-    ax.set_ylabel("cost / time-varying LQR (mean)")
-    ax.set_yscale("log")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, axis="y")
+    ctrls = [c for c in _controllers(results, main) if c != "open-loop"]
+    vals = np.array([[(results["scenarios"][s]["controllers"].get(c, {}).get(
+        "cost_ratio_to_lqr") or {}).get("mean", np.nan) for s in main] for c in ctrls])
+    fig, ax = plt.subplots(figsize=(max(8.0, 0.7 * len(main) + 3), 0.5 * len(ctrls) + 2.5))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        im = ax.imshow(np.log10(vals), cmap="viridis", aspect="auto")
+    for i in range(len(ctrls)):
+        for j in range(len(main)):
+            if np.isfinite(vals[i, j]):
+                ax.text(j, i, f"{vals[i, j]:.3g}", ha="center", va="center", fontsize=7,
+                        color="w" if vals[i, j] > 3 else "k")
+    ax.set_xticks(range(len(main)), main, rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(range(len(ctrls)), ctrls, fontsize=8)
+    fig.colorbar(im, ax=ax, label="log10(cost / time-varying LQR), mean")
+    ax.set_title("cost relative to the time-varying LQR")
     fig.tight_layout()
     fig.savefig(out / "cost_ratio.png", dpi=100)
     plt.close(fig)
     files.append("cost_ratio.png")
 
-    if sweep:
-        fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
-        comp = [results["scenarios"][s]["compression"] for s in sweep]
-        names = list(results["scenarios"][sweep[0]]["controllers"])
-        for c in names:
-            cr = [results["scenarios"][s]["controllers"].get(c, {}).get(
-                "cost_ratio_to_lqr", {}).get("mean", np.nan) for s in sweep]
-            dev = [results["scenarios"][s]["controllers"].get(c, {}).get(
-                "spec_deviation", {}).get("mean", np.nan) for s in sweep]
-            ax[0].plot(comp, cr, "o-", label=c)
-            ax[1].plot(comp, dev, "o-", label=c)
-        ax[1].axhline(math.log(1.25), color="k", ls="--", lw=0.8, label="spec band")
-        for a, lab in zip(ax, ("cost / LQR", "envelope deviation |ln(achieved/spec)|"),
-                          strict=True):
-            a.set_xscale("log")
-            a.set_yscale("log")
-            a.set_xlabel("time compression (eps grows in proportion)")
-            a.set_ylabel(lab)
-            a.grid(alpha=0.3)
-        ax[1].legend(fontsize=7)
+    groups = sweep_groups(results, sweep)
+    if groups:
+        fig, axes = plt.subplots(len(groups), 2, figsize=(11, 3.0 * len(groups)),
+                                 squeeze=False)
+        for row, (title, var, names) in zip(axes, groups, strict=True):
+            x = [_sweep_value(results["scenarios"][s], var) for s in names]
+            for c in _controllers(results, names):
+                if c == "open-loop":
+                    continue
+                a = [results["scenarios"][s]["controllers"].get(c, {}) for s in names]
+                cr = [(v.get("cost_ratio_to_lqr") or {}).get("mean", np.nan) for v in a]
+                dev = [(v.get("spec_deviation") or {}).get("mean", np.nan) for v in a]
+                row[0].plot(x, cr, "o-", label=c)
+                row[1].plot(x, dev, "o-", label=c)
+            row[1].axhline(math.log(1.25), color="k", ls="--", lw=0.8, label="spec band")
+            for ax_, lab in zip(row, ("cost / LQR", "spec deviation |ln(achieved/spec)|"),
+                                strict=True):
+                ax_.set_xscale("log")
+                ax_.set_yscale("log")
+                ax_.set_xlabel(var)
+                ax_.set_ylabel(lab)
+                ax_.set_title(title, fontsize=9)
+                ax_.grid(alpha=0.3)
+            row[1].legend(fontsize=6)
         fig.tight_layout()
-        fig.savefig(out / "eps_sweep.png", dpi=100)
+        fig.savefig(out / "eps_sweep.png", dpi=90)
         plt.close(fig)
         files.append("eps_sweep.png")
     return files
@@ -123,29 +195,40 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
     out : str or Path
         Folder.
     main, sweep : list of str
-        Scenario names of the main table and of the variation-speed sweep.
+        Scenario names of the main tables and of the variation-speed sweeps.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     meta = results["meta"]
     spec = meta["spec"]
+    clean = [s for s in main if not results["scenarios"][s]["disturbed"]]
     lines = [
-        "# Controller comparison on hypergym/ReentryPitch-v0", "",
+        "# Controller comparison: re-entry pitch and minor-circle loops", "",
         f"{meta['episodes']} Monte Carlo episodes per scenario and controller (seeds "
         f"{meta['seeds'][0]}-{meta['seeds'][-1]}: the same initial states, parameter draws and "
         f"disturbances for every controller); wall time {meta['wall_time_s']:.0f} s.",
-        f"Specification of the GMS and frozen designs: zeta = {spec['zeta']}, natural frequency "
-        f"{spec['kappa']} x the open-loop short-period frequency, envelope decay zeta omega_n; "
-        "a violation is an envelope outside +-25 % of the specified one (clean scenarios only).",
+        f"Specifications of the GMS and frozen designs: re-entry zeta = {spec['zeta']}, natural "
+        f"frequency {spec['kappa']} x the open-loop short-period frequency, envelope decay "
+        "zeta omega_n; minor circle (`MC_SPEC`) the fast pair (short period, Dutch roll) the "
+        "same, and the slow pair as the loop's design sets it (see "
+        "`controllers.design.minor_circle`). A violation is an envelope outside +-25 % of the "
+        "specified one (clean scenarios only).",
         "Cost ratios are per episode against the time-varying LQR on the same seed; the LQR "
-        "knows each episode's parameters (an oracle lower bound on the linear model).", "",
+        "knows each episode's parameters (an oracle lower bound on the linear model, "
+        "optimal only without disturbances). The peak error is d_alpha for re-entry and the "
+        "longitudinal loop, d_beta for the lateral loop. `-disturbed`: severe Dryden "
+        "turbulence, randomised parameters and sensor noise.", "",
         "## Summary", "", *_table(results, main), "",
+        "## Cost relative to LQR (mean)", "", *_matrix(results, main, _ratio_cell), "",
     ]
-    if sweep:
-        lines += ["## Variation-speed sweep (clean Shuttle entry, time-compressed)", "",
-                  "Each cell: mean cost / LQR, mean envelope deviation |ln(achieved/spec)| "
-                  "(band ln 1.25 = 0.22), specification violations.", "",
-                  *_sweep_table(results, sweep), ""]
+    if clean:
+        lines += ["## Specification violations (clean scenarios)", "",
+                  *_matrix(results, clean, _viol_cell), ""]
+    for title, var, names in sweep_groups(results, sweep):
+        lines += [f"## Variation-speed sweep: {title}", "",
+                  "Each cell: mean cost / LQR, mean specification deviation "
+                  "|ln(achieved/spec)| (band ln 1.25 = 0.22), violations (and divergences).",
+                  "", *_sweep_table(results, names, var), ""]
     if results.get("skipped"):
         lines += ["## Skipped", ""] + [f"- {s}" for s in results["skipped"]] + [""]
     figs = _plots(results, main, sweep, out)

@@ -23,9 +23,9 @@ from controllers.compare.scenarios import (
     DEFAULT_SPEC,
     Scenario,
     build_controllers,
+    spec_function,
 )
 from controllers.protocol import Controller
-from hypergym.models import reentry_pitch
 
 __all__ = ["fly_episode", "run_comparison"]
 
@@ -36,22 +36,24 @@ def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
     controller.reset(seed=seed)
     base = env.unwrapped
     n = int(base.n_steps)
+    m = int(env.action_space.shape[0])
     t = np.empty(n + 1)
-    x = np.empty((n + 1, 2))
-    de = np.empty(n)
-    act = np.empty(n)
+    x = np.empty((n + 1, len(info["state"])))
+    u = np.empty((n, m))
+    act = np.empty((n, m))
     t[0], x[0] = info["t"], info["state"]
     cost, terminated, k = 0.0, False, 0
     while k < n:
         a = controller.act(obs, float(t[k]))
         obs, r, terminated, truncated, info = env.step(a)
-        act[k], de[k] = float(a[0]), float(info["delta_e"])
+        act[k] = a
+        u[k] = info["controls"] if "controls" in info else info["delta_e"]
         cost -= float(r)
         k += 1
         t[k], x[k] = info["t"], info["state"]
         if terminated or truncated:
             break
-    return EpisodeRecord(t[:k + 1], x[:k + 1], de[:k], act[:k], cost, bool(terminated),
+    return EpisodeRecord(t[:k + 1], x[:k + 1], u[:k], act[:k], cost, bool(terminated),
                          float(base.config.dt))
 
 
@@ -90,6 +92,11 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
         raise ValueError(f"episodes={episodes!r} must be a positive integer")
     out = Path(out)
     seeds = list(range(seed0, seed0 + int(episodes)))
+    unique: dict[str, Scenario] = {}
+    for sc in scenarios:  # a scenario listed twice (a sweep point that is a main scenario)
+        if unique.setdefault(sc.name, sc) != sc:  # flies once; two different ones clash
+            raise ValueError(f"two different scenarios are named {sc.name!r}")
+    scenarios = list(unique.values())
     results: dict[str, Any] = {"scenarios": {}, "skipped": [], "meta": {
         "episodes": int(episodes), "seeds": seeds, "spec": {
             "zeta": DEFAULT_SPEC.zeta, "kappa": DEFAULT_SPEC.kappa,
@@ -102,7 +109,8 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             ctrls, skipped = build_controllers(sc, env, tuple(controllers))
             results["skipped"] += [f"{sc.name}: {s}" for s in skipped]
             bar.update(len(skipped) * len(seeds))
-            model = reentry_pitch(sc.nominal())
+            check = None if sc.disturbed else spec_function(sc)
+            error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
             per: dict[str, dict[int, dict[str, Any]]] = {}
             for ctrl in ctrls:
                 per[ctrl.name] = {}
@@ -113,8 +121,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                         m = json.loads(path.read_text())
                     else:
                         rec = fly_episode(env, ctrl, seed)
-                        m = episode_metrics(rec, None if sc.disturbed else model,
-                                            None if sc.disturbed else DEFAULT_SPEC)
+                        m = episode_metrics(rec, check, error_index)
                         path.parent.mkdir(parents=True, exist_ok=True)
                         path.write_text(json.dumps(m))
                     per[ctrl.name][seed] = m
@@ -122,7 +129,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             lqr = per.get("tv-lqr")
             results["scenarios"][sc.name] = {
                 "profile": sc.profile, "compression": sc.compression,
-                "disturbed": sc.disturbed,
+                "disturbed": sc.disturbed, "loop": sc.loop, "r_bar": sc.r_bar, "eps": sc.eps,
                 "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
             env.close()
     results["meta"]["wall_time_s"] = time.perf_counter() - t_start

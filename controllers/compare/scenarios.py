@@ -1,7 +1,10 @@
 """Scenarios and controller line-ups of the comparison.
 
-A :class:`Scenario` is a nominal profile (possibly time-compressed) and the environment's
-make-kwargs; :func:`build_controllers` designs every controller on that scenario's nominal.
+A :class:`Scenario` is a nominal and the environment's make-kwargs: a re-entry profile
+(possibly time-compressed) flown in ``hypergym/ReentryPitch-v0``, or a minor circle
+``(r_bar, eps)`` flown in ``hypergym/MinorCircleLongitudinal-v0`` or
+``hypergym/MinorCircleLateral-v0``. :func:`build_controllers` designs every controller on that
+scenario's nominal, and :func:`spec_function` gives its specification check.
 """
 
 from __future__ import annotations
@@ -12,8 +15,10 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
+from controllers.compare.metrics import SpecCheck, pitch_spec_check
+from controllers.design.minor_circle import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
-from controllers.policies import TVLQR, ScheduledFeedback, ZeroControl
+from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
 from controllers.protocol import Controller
 from hypergym.models import reentry_pitch
 from hypergym.trajectories import EntryProfile
@@ -22,11 +27,18 @@ __all__ = [
     "CONTROLLERS",
     "DEFAULT_SPEC",
     "DISTURBED",
+    "MC_CIRCLES",
+    "MC_DISTURBED",
+    "MC_EPS_SWEEP",
+    "MC_SPEC",
+    "MC_SPEC_FLOOR",
     "POLICY_DIR",
     "Scenario",
     "build_controllers",
+    "mc_schedule",
     "profile_by_name",
     "scenarios",
+    "spec_function",
 ]
 
 DEFAULT_SPEC = PitchSpec(zeta=0.7, kappa=2.0, omega_min=1e-3)
@@ -40,6 +52,31 @@ DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
                              "sensor_noise": (1.745e-4, 1.745e-4)}
 """Disturbed runs: severe Dryden turbulence, randomised aerodynamics, inertia and density,
 and 0.01 deg / 0.01 deg/s sensor noise."""
+
+MC_SPEC = ModeSpec(zeta=0.7, kappa=2.0, slow_floor=1.0)
+"""The minor-circle specification of the GMS and frozen designs: the fast pair (short period,
+Dutch roll) at damping 0.7 and twice its open-loop frequency. The longitudinal phugoid is left
+open loop (``slow="auto"``: the elevon cannot move the pitch attitude where the bank passes
+90 deg). The lateral roll/spiral pair is placed at damping 0.7 and about the open-loop
+Dutch-roll frequency (``slow_floor=1.0``): a roll-mode time constant ``1/(0.7 omega)`` of
+1.8 s at the start of the program and 0.4 s at its end, inside the usual handling-quality limit
+of 1.4 s for most of it. The default floor of the design module, a quarter of that frequency,
+lets the bank drift to 7 deg from a 1 deg/s roll-rate upset (1 deg with the LQR) and costs 60x
+the LQR, against 3-4x here (four clean episodes, r_bar = 0.5, eps = 1e-3 and 1e-4)."""
+
+MC_SPEC_FLOOR = 1e-2
+"""Decay over which the minor-circle specification is checked (two decades of each pair).
+Both pairs are excited at once, and each pair's modal amplitude is fed by the other through
+the first-order cross-coupling ``w_i^T v_j'``, a fraction of order ``eps`` of the other pair's
+amplitude that no design of the pair removes; past about two decades of decay of the fast pair
+the measured amplitude is this leakage, not the pair's own envelope (the re-entry check, one
+mode, uses three decades)."""
+
+MC_DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
+                                "sensor_noise": 1.745e-4}
+"""Disturbed minor-circle runs: severe Dryden turbulence (the only non-zero level at 33 km),
+randomised density, aerodynamic coefficients, inertia and control effectiveness, and
+0.01 deg (0.01 deg/s) sensor noise on the angles and rates (1.7e-4 m/s on the speed)."""
 
 CONTROLLERS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "ppo", "sac",
                "open-loop")
@@ -74,13 +111,29 @@ class Scenario:
     compression : float
         Time compression of the profile (1 = the real flight).
     env_kwargs : dict
-        Make-kwargs of ``hypergym/ReentryPitch-v0``.
+        Make-kwargs of the environment.
+    loop : {None, "long", "lat"}
+        None for a re-entry scenario; the minor-circle loop otherwise (``profile`` is then
+        ``"minor-circle"``).
+    r_bar, eps : float
+        The minor circle and the speed of its speed program.
     """
 
     name: str
     profile: str
     compression: float = 1.0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    loop: str | None = None
+    r_bar: float = 0.5
+    eps: float = 1e-3
+
+    @property
+    def env_id(self) -> str:
+        """The registered environment the scenario flies."""
+        if self.loop is None:
+            return "hypergym/ReentryPitch-v0"
+        return {"long": "hypergym/MinorCircleLongitudinal-v0",
+                "lat": "hypergym/MinorCircleLateral-v0"}[self.loop]
 
     @property
     def disturbed(self) -> bool:
@@ -88,8 +141,12 @@ class Scenario:
         return bool(self.env_kwargs.get("turbulence") or self.env_kwargs.get("randomize")
                     or self.env_kwargs.get("sensor_noise"))
 
-    def nominal(self) -> EntryProfile:
-        """The scenario's (compressed) nominal."""
+    def nominal(self) -> Any:
+        """The scenario's nominal: a (compressed) EntryProfile or a MinorCircleProfile."""
+        if self.loop is not None:
+            from hypergym.envs.minor_circle_config import cached_profile
+
+            return cached_profile(float(self.r_bar), float(self.eps), None)
         return profile_by_name(self.profile).time_compressed(self.compression)
 
     def make_env(self) -> Any:
@@ -98,30 +155,57 @@ class Scenario:
 
         import hypergym  # noqa: F401
 
-        return gym.make("hypergym/ReentryPitch-v0", profile=self.nominal(),
-                        max_episode_steps=None, disable_env_checker=True, **self.env_kwargs)
+        return gym.make(self.env_id, profile=self.nominal(), max_episode_steps=None,
+                        disable_env_checker=True, **self.env_kwargs)
+
+
+MC_CIRCLES = (1.0, 0.5, 0.1)
+"""Normalised radii of the minor-circle scenarios."""
+MC_EPS_SWEEP = (1e-4, 3e-4, 1e-3, 3e-3, 1e-2)
+"""Speeds of the speed program in the full minor-circle sweep (the demo takes 1e-4, 1e-3,
+1e-2)."""
+
+
+def _mc(loop: str, r_bar: float, eps: float = 1e-3, disturbed: bool = False) -> Scenario:
+    name = f"mc-{loop}-r{r_bar:g}" + (f"-eps{eps:g}" if eps != 1e-3 else "") + (
+        "-disturbed" if disturbed else "")
+    return Scenario(name, "minor-circle", env_kwargs=MC_DISTURBED if disturbed else {},
+                    loop=loop, r_bar=r_bar, eps=eps)
 
 
 def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
-    """The comparison scenarios and the variation-speed sweep.
+    """The comparison scenarios and the variation-speed sweeps.
 
     Parameters
     ----------
     full : bool
-        All scenarios and the whole sweep (``hypergym compare --all``), or the
+        All scenarios and the whole sweeps (``hypergym compare --all``), or the
         representative subset of ``make demo``.
 
     Returns
     -------
     main, sweep : list of Scenario
+        ``main``: re-entry (Shuttle, Betts' heat-limited optimum) clean and disturbed, and the
+        minor circles ``r_bar`` in {1.0, 0.5, 0.1}, longitudinal and lateral, at
+        ``eps = 1e-3`` clean and disturbed (the demo disturbs ``r_bar = 0.5`` only).
+        ``sweep``: the Shuttle entry compressed in time, and the minor circles over ``eps``
+        (the demo sweeps ``r_bar = 0.5`` only).
     """
     main = [Scenario("shuttle", "shuttle"),
             Scenario("shuttle-disturbed", "shuttle", env_kwargs=DISTURBED),
             Scenario("betts70", "betts70")]
     if full:
         main.append(Scenario("betts70-disturbed", "betts70", env_kwargs=DISTURBED))
+    for loop in ("long", "lat"):
+        main += [_mc(loop, r) for r in MC_CIRCLES]
+        main += [_mc(loop, r, disturbed=True) for r in (MC_CIRCLES if full else (0.5,))]
     factors = (1.0, 3.0, 10.0, 30.0, 100.0) if full else (1.0, 10.0, 100.0)
     sweep = [Scenario(f"shuttle-x{f:g}", "shuttle", compression=f) for f in factors]
+    eps_values = MC_EPS_SWEEP if full else (1e-4, 1e-3, 1e-2)
+    for loop in ("long", "lat"):
+        for r in (MC_CIRCLES if full else (0.5,)):
+            # the eps = 1e-3 point is the main scenario of the same name (flown once)
+            sweep += [_mc(loop, r, e) for e in eps_values]
     return main, sweep
 
 
@@ -139,6 +223,8 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CON
     unknown = sorted(set(names) - set(CONTROLLERS))
     if unknown:
         raise ValueError(f"unknown controller(s) {unknown}; known: {list(CONTROLLERS)}")
+    if scenario.loop is not None:
+        return _minor_circle_controllers(scenario, env, names, policy_dir)
     model = reentry_pitch(scenario.nominal())
     dmax = float(env.unwrapped.config.delta_e_max)
     t_range = (float(env.unwrapped.config.t0), float(model.t[-1]))
@@ -162,11 +248,76 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CON
         elif name == "open-loop":
             out.append(ZeroControl())
         else:
-            from controllers.learned import LearnedPolicy
-
-            path = policy_dir / f"{name}_reentry_pitch"
-            try:
-                out.append(LearnedPolicy(path))
-            except FileNotFoundError as exc:
-                skipped.append(f"{name}: {exc}")
+            _add_learned(out, skipped, name, policy_dir / f"{name}_reentry_pitch")
     return out, skipped
+
+
+def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Path) -> None:
+    """Append the saved policy at ``path``, or the reason it is missing to ``skipped``."""
+    from controllers.learned import LearnedPolicy
+
+    try:
+        out.append(LearnedPolicy(path))
+    except FileNotFoundError as exc:
+        skipped.append(f"{name}: {exc}")
+
+
+@cache
+def _mc_model(r_bar: float, eps: float) -> Any:
+    from hypergym.envs.minor_circle_config import cached_profile
+    from hypergym.models.minor_circle import minor_circle_ltv
+
+    return minor_circle_ltv(cached_profile(r_bar, eps, None))
+
+
+@cache
+def mc_schedule(loop: str, r_bar: float, eps: float, kind: str) -> Any:
+    """A minor-circle gain schedule of :mod:`controllers.design.minor_circle` (cached).
+
+    ``kind``: ``"gms"``, ``"gms-order0"``, ``"frozen-8"`` or ``"frozen-4-nearest"``, all with
+    the specification :data:`MC_SPEC`.
+    """
+    from controllers.design import minor_circle as mc
+
+    ltv = _mc_model(r_bar, eps)
+    if kind == "gms":
+        return mc.gms_schedule(ltv, loop, MC_SPEC, 1)  # type: ignore[arg-type]
+    if kind == "gms-order0":
+        return mc.gms_schedule(ltv, loop, MC_SPEC, 0)  # type: ignore[arg-type]
+    n, interp = {"frozen-8": (8, "linear"), "frozen-4-nearest": (4, "nearest")}[kind]
+    return mc.frozen_schedule(ltv, loop, MC_SPEC, n, interp)  # type: ignore[arg-type]
+
+
+def _minor_circle_controllers(scenario: Scenario, env: Any, names: tuple[str, ...],
+                              policy_dir: Path) -> tuple[list[Controller], list[str]]:
+    assert scenario.loop is not None
+    columns = [0] if scenario.loop == "long" else [0, 1]  # the designs use the surfaces only
+    out: list[Controller] = []
+    skipped: list[str] = []
+    for name in names:
+        if name == "tv-lqr":
+            out.append(TVLQR(env))
+        elif name in ("gms", "gms-order0", "frozen-8", "frozen-4-nearest"):
+            sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, name)
+            out.append(MatrixScheduledFeedback(sched, env, columns, name=name))
+        elif name == "open-loop":
+            out.append(ZeroControl(int(env.action_space.shape[0])))
+        else:
+            _add_learned(out, skipped, name, policy_dir / f"{name}_minor_circle_{scenario.loop}")
+    return out, skipped
+
+
+def spec_function(scenario: Scenario) -> SpecCheck:
+    """The scenario's specification check (for its clean runs).
+
+    Re-entry: the angle-of-attack envelope of :data:`DEFAULT_SPEC`
+    (:func:`~controllers.compare.metrics.pitch_spec_check`). Minor circle: the modal envelopes
+    of the specified pairs of :data:`MC_SPEC`, in the basis of the specified (order-0) closed
+    loop (:func:`controllers.design.minor_circle.spec_deviation`).
+    """
+    if scenario.loop is None:
+        return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
+    from controllers.design.minor_circle import spec_deviation
+
+    sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0")
+    return lambda rec: float(spec_deviation(sched, rec.t, rec.x, floor=MC_SPEC_FLOOR).deviation)

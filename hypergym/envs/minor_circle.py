@@ -196,7 +196,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ## Episode End
 
     1. Termination: a state beyond its divergence limit (true state; ``limits``, by default
-       50 m/s, 20 deg, 20 deg/s, 30 deg longitudinally and 20 deg, 40 deg/s, 20 deg/s,
+       200 m/s, 20 deg, 20 deg/s, 30 deg longitudinally and 20 deg, 40 deg/s, 20 deg/s,
        45 deg laterally).
     2. Truncation: the end of the speed program (``s = 1.4``), signalled by the environment
        itself (``truncated=True``): the nominal, and so the model, ends there, and its length

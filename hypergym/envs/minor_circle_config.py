@@ -20,10 +20,12 @@ Angles in rad and rates in rad/s inside; observations are in deg and deg/s.
 
 Cost weights (Bryson's rule, each weight the inverse square of the largest acceptable
 excursion, as for the re-entry env): 1 deg of angle of attack and sideslip, 1 deg/s of pitch
-and yaw rate, 2 deg/s of roll rate, 2 deg of pitch and bank attitude, 5 m/s of speed; 5 deg of
-every surface (a sixth of the elevon's +-30 deg, a third of the aileron's +-15 deg, a quarter of
-the rudder's +-20 deg) and 5 % of the weight of thrust. The speed and attitude weights are looser
-because the phugoid and spiral modes they measure are slow and need not be held as tightly.
+and yaw rate, 2 deg/s of roll rate, 2 deg of pitch and bank attitude, 20 m/s of speed (about
+1 % of the speed at the start of the program, 0.2 % at its end: the program is a schedule of
+speed, not a speed to hold to the metre per second); 5 deg of every surface (a sixth of the
+elevon's +-30 deg, a third of the aileron's +-15 deg, a quarter of the rudder's +-20 deg) and
+5 % of the weight of thrust. The speed and attitude weights are looser because the phugoid and
+spiral modes they measure are slow and need not be held as tightly.
 """
 
 from __future__ import annotations
@@ -116,8 +118,8 @@ class Loop:
 
 _LONG = dict(rows=(0, 1, 2, 3), states=("du", "d_alpha", "dq", "d_theta"),
              angle=(False, True, True, True), surfaces=(1,), gusts=(0, 2, 4),
-             q_scale=(5.0, DEG, DEG, 2 * DEG), init=(2.0, DEG, 0.5 * DEG, 0.5 * DEG),
-             limits=(50.0, 20 * DEG, 20 * DEG, 30 * DEG))
+             q_scale=(20.0, DEG, DEG, 2 * DEG), init=(2.0, DEG, 0.5 * DEG, 0.5 * DEG),
+             limits=(200.0, 20 * DEG, 20 * DEG, 30 * DEG))
 _LAT = dict(rows=(4, 5, 6, 7), states=("d_beta", "dp", "dr", "d_phi"),
             angle=(True, True, True, True), surfaces=(2, 3), gusts=(1, 3, 5),
             q_scale=(DEG, 2 * DEG, DEG, 2 * DEG), init=(DEG, DEG, 0.5 * DEG, DEG),

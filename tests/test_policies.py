@@ -1,0 +1,67 @@
+"""The controller wrappers in the minor-circle environments: exact answers only."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import hypergym  # noqa: F401
+from controllers.policies import TVLQR, MatrixScheduledFeedback, ZeroControl, env_io
+
+LAT = "hypergym/MinorCircleLateral-v0"
+
+
+class _Constant:
+    """A constant schedule: K(t) = K."""
+
+    name = "constant"
+
+    def __init__(self, K, t):
+        self.K, self.t = np.asarray(K), np.asarray(t)
+
+    def __call__(self, t):
+        return np.broadcast_to(self.K, (*np.shape(t), *self.K.shape)).copy()
+
+
+def test_constant_schedule_is_plain_state_feedback():
+    env = gym.make(LAT, disable_env_checker=True)
+    K = np.array([[0.1, 0.2, -0.3, 0.4], [-0.2, 0.05, 0.3, 0.1]])
+    ctrl = MatrixScheduledFeedback(_Constant(K, [0.0, 10.0]), env, [0, 1])
+    obs, info = env.reset(seed=0)
+    for _ in range(20):
+        a = ctrl.act(obs, 0.0)
+        obs, _, _, _, info_next = env.step(a)
+        u_expected = -K @ info["state"]  # rad; within the limits here, so not clipped
+        np.testing.assert_allclose(info_next["controls"], u_expected, rtol=1e-6, atol=1e-12)
+        info = info_next
+    with pytest.raises(ValueError, match="inputs"):
+        MatrixScheduledFeedback(_Constant(K, [0.0, 10.0]), env, [0])
+
+
+def test_tvlqr_cost_equals_its_predicted_optimum():
+    """Unsaturated and undisturbed, the episode cost under the TV-LQR is x0' P0 x0 exactly."""
+    env = gym.make(LAT, eps=1e-2, disable_env_checker=True)
+    ctrl = TVLQR(env)
+    x0 = np.array([0.005, 0.005, -0.002, 0.01])
+    obs, _ = env.reset(seed=0, options={"initial_state": x0})
+    ctrl.reset()
+    cost, done = 0.0, False
+    while not done:
+        obs, r, te, tr, info = env.step(ctrl.act(obs, info["t"] if cost else 0.0))
+        cost -= r
+        done = te or tr
+    assert ctrl.solution is not None
+    cfg = env.unwrapped.config
+    # the recursion's cost counts x_0'Q x_0 dt, which the environment (charging x_1..x_N)
+    # does not; the observation is float32, so the state it carries is rounded to 6e-8
+    predicted = ctrl.solution.cost(x0) - cfg.dt * x0 @ cfg.Q @ x0
+    assert cost == pytest.approx(predicted, rel=1e-5)
+
+
+def test_zero_control_and_io_scales():
+    env = gym.make(LAT, disable_env_checker=True)
+    to_state, u_max = env_io(env)
+    np.testing.assert_allclose(to_state, np.pi / 180)
+    np.testing.assert_allclose(u_max, np.radians([15.0, 20.0]))
+    assert ZeroControl(2).act(np.zeros(8), 0.0).shape == (2,)
