@@ -93,6 +93,8 @@ def test_report(results):
     assert "| shuttle-x100-disturbed | gms |" in text
     assert "| mc-lat-fast-disturbed | gms |" in text
     assert "Variation-speed sweep: minor circle r_bar = 0.5, lateral" in text
+    # at eps = 1e-2 the lateral design says it is outside its validity
+    assert "- mc-lat-fast / gms (warning):" in text
     assert (out / "cost_ratio.png").exists() and (out / "eps_sweep.png").exists()
 
 

@@ -229,6 +229,17 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
                   "Each cell: mean cost / LQR, mean specification deviation "
                   "|ln(achieved/spec)| (band ln 1.25 = 0.22), violations (and divergences).",
                   "", *_sweep_table(results, names, var), ""]
+    noted = [(sc, results["scenarios"][sc].get("design_notes") or {}) for sc in main + sweep]
+    noted = [(sc, n) for sc, n in noted if n]
+    if noted:
+        lines += ["## Design notes (warnings and stated assumptions of the scheduled designs)",
+                  ""]
+        for sc, notes in noted:
+            for ctrl, d in notes.items():
+                if ctrl in ("gms", "frozen-8") or d.get("warnings"):
+                    for kind in ("warnings", "assumptions"):
+                        lines += [f"- {sc} / {ctrl} ({kind[:-1]}): {x}" for x in d.get(kind, [])]
+        lines.append("")
     if results.get("skipped"):
         lines += ["## Skipped", ""] + [f"- {s}" for s in results["skipped"]] + [""]
     figs = _plots(results, main, sweep, out)

@@ -27,7 +27,7 @@ from controllers.compare.scenarios import (
 )
 from controllers.protocol import Controller
 
-__all__ = ["fly_episode", "run_comparison"]
+__all__ = ["design_notes", "fly_episode", "run_comparison"]
 
 
 def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
@@ -55,6 +55,17 @@ def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
             break
     return EpisodeRecord(t[:k + 1], x[:k + 1], u[:k], act[:k], cost, bool(terminated),
                          float(base.config.dt))
+
+
+def design_notes(controller: Controller) -> dict[str, list[str]]:
+    """The warnings and stated assumptions of a scheduled design (empty for other kinds)."""
+    sched = getattr(controller, "schedule", None)
+    if sched is None:
+        return {}
+    info = getattr(sched, "info", {}) or {}
+    warnings = list(getattr(sched, "warnings", None) or info.get("warnings", ()))
+    assumptions = list(getattr(sched, "assumptions", None) or ())
+    return {k: v for k, v in (("warnings", warnings), ("assumptions", assumptions)) if v}
 
 
 def _cache_path(out: Path, scenario: str, controller: str, seed: int) -> Path:
@@ -127,7 +138,9 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                     per[ctrl.name][seed] = m
                     bar.update(1)
             lqr = per.get("tv-lqr")
+            notes = {c.name: design_notes(c) for c in ctrls if design_notes(c)}
             results["scenarios"][sc.name] = {
+                "design_notes": notes,
                 "profile": sc.profile, "compression": sc.compression,
                 "disturbed": sc.disturbed, "loop": sc.loop, "r_bar": sc.r_bar, "eps": sc.eps,
                 "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
