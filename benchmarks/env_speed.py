@@ -8,8 +8,8 @@ In one process it measures
   ``hypergym/MinorCircle-v0`` (defaults, and with randomisation, turbulence and sensor noise)
   against ``Pendulum-v1``;
 * native vector environments at ``N = 1024`` made with
-  ``gym.make_vec(..., vectorization_mode="vector_entry_point")``: ReentryPitch against
-  Gymnasium's ``CartPoleVectorEnv``;
+  ``gym.make_vec(..., vectorization_mode="vector_entry_point")``: ReentryPitch and
+  MinorCircleLateral (defaults) against Gymnasium's ``CartPoleVectorEnv``;
 * the one-off cost of the transition table (11,100 steps) against ``scipy.linalg.expm`` on the
   stacked 6x6 augmented matrices.
 
@@ -145,10 +145,12 @@ def main() -> dict[str, Any]:
         f"ReentryPitch-v0 vector N={NUM_ENVS} (randomize)": {"randomize": True},
         f"ReentryPitch-v0 vector N={NUM_ENVS} (randomize, severe turbulence, sensor noise)":
             {"randomize": True, "turbulence": "severe", "sensor_noise": 1e-3},
+        f"MinorCircleLateral-v0 vector N={NUM_ENVS} (defaults)": {},
     }
     for name, kw in vector.items():
-        r = compare(lambda kw=kw: vec(ID, **kw), lambda: vec("CartPole-v1"), time_vector,
-                    N_VECTOR_STEPS)
+        env_id = "hypergym/" + name.split(" ")[0]
+        r = compare(lambda kw=kw, env_id=env_id: vec(env_id, **kw), lambda: vec("CartPole-v1"),
+                    time_vector, N_VECTOR_STEPS)
         results[f"vector: {name}"] = r
         rows.append((name, f"CartPoleVectorEnv N={NUM_ENVS}", r))
     results["transition table"] = table_cost()

@@ -119,9 +119,13 @@ def test_same_seed_gives_bit_identical_trajectories(env_id, case):
 
 @pytest.mark.parametrize("env_id", VECTOR_IDS)
 def test_vector_same_seed_gives_bit_identical_trajectories(env_id):
+    # short episodes: several autoresets in 50 steps (the minor-circle program at dt = 0.5 s
+    # has 112 steps)
+    kwargs = ({"dt": 5.0, **NOISY} if env_id == REENTRY_PITCH_ID else {"dt": 0.5, **MC_NOISY})
+
     def run():
         envs = gym.make_vec(env_id, num_envs=4, vectorization_mode="vector_entry_point",
-                            dt=5.0, max_episode_steps=20, **NOISY)
+                            max_episode_steps=20, **kwargs)
         envs.action_space.seed(5)
         out = list(envs.reset(seed=5)[:1])
         for _ in range(50):

@@ -44,11 +44,11 @@ def test_tvlqr_cost_equals_its_predicted_optimum():
     env = gym.make(LAT, eps=1e-2, disable_env_checker=True)
     ctrl = TVLQR(env)
     x0 = np.array([0.005, 0.005, -0.002, 0.01])
-    obs, _ = env.reset(seed=0, options={"initial_state": x0})
+    obs, info = env.reset(seed=0, options={"initial_state": x0})
     ctrl.reset()
     cost, done = 0.0, False
     while not done:
-        obs, r, te, tr, info = env.step(ctrl.act(obs, info["t"] if cost else 0.0))
+        obs, r, te, tr, info = env.step(ctrl.act(obs, info["t"]))
         cost -= r
         done = te or tr
     assert ctrl.solution is not None

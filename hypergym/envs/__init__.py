@@ -5,7 +5,9 @@
   :mod:`hypergym.envs.core`.
 * :class:`MinorCircleLongitudinalEnv`, :class:`MinorCircleLateralEnv` and the coupled
   :class:`MinorCircleEnv` (``hypergym/MinorCircleLongitudinal-v0``,
-  ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) over the n-state core of
+  ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) and their native vector envs
+  :class:`MinorCircleLongitudinalVectorEnv`, :class:`MinorCircleLateralVectorEnv` and
+  :class:`MinorCircleVectorEnv`, all over the n-state batched core of
   :mod:`hypergym.envs.ltv_core`.
 
 ``import hypergym`` registers the ids (:mod:`hypergym.envs.registration`); the environment
@@ -32,7 +34,10 @@ __all__ = [
     "REENTRY_PITCH_MAX_EPISODE_STEPS",
     "MinorCircleEnv",
     "MinorCircleLateralEnv",
+    "MinorCircleLateralVectorEnv",
     "MinorCircleLongitudinalEnv",
+    "MinorCircleLongitudinalVectorEnv",
+    "MinorCircleVectorEnv",
     "ReentryPitchEnv",
     "ReentryPitchVectorEnv",
     "register_envs",
@@ -44,6 +49,9 @@ _LAZY = {
     "MinorCircleEnv": "hypergym.envs.minor_circle",
     "MinorCircleLateralEnv": "hypergym.envs.minor_circle",
     "MinorCircleLongitudinalEnv": "hypergym.envs.minor_circle",
+    "MinorCircleLateralVectorEnv": "hypergym.envs.minor_circle_vector",
+    "MinorCircleLongitudinalVectorEnv": "hypergym.envs.minor_circle_vector",
+    "MinorCircleVectorEnv": "hypergym.envs.minor_circle_vector",
     "ReentryPitchEnv": "hypergym.envs.reentry_pitch",
     "ReentryPitchVectorEnv": "hypergym.envs.vector",
 }

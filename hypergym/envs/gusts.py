@@ -195,11 +195,18 @@ class BatchedGusts:
         Discretisations along the grid (:func:`gust_tables`).
     n_envs : int
         Number of environments.
+    rowwise : bool
+        Compute every environment's products on its own, in an order that depends neither on
+        ``n_envs`` nor on whether the environments share an update interval (``np.einsum``'s
+        loops instead of BLAS, whose ``gemv`` for one row and ``gemm`` for many round
+        differently): a batch of ``N`` then reproduces ``N`` batches of one bit for bit, at
+        some cost in speed for large ``N``. Default False (BLAS).
     """
 
-    def __init__(self, tables: GustTables, n_envs: int) -> None:
+    def __init__(self, tables: GustTables, n_envs: int, *, rowwise: bool = False) -> None:
         self.tables = tables
         self.n_envs = int(n_envs)
+        self.rowwise = bool(rowwise)
         self._x = np.zeros((self.n_envs, tables.n_states))
         self.noise = NormalStream((self.n_envs, tables.n_states))
 
@@ -211,7 +218,8 @@ class BatchedGusts:
         """
         n = len(range(self.n_envs)[index]) if isinstance(index, slice) else len(index)
         z = rng.standard_normal((n, self.tables.n_states)) if noise is None else noise
-        self._x[index] = z @ self.tables.P0_T
+        P0_T = self.tables.P0_T
+        self._x[index] = np.einsum("ni,ij->nj", z, P0_T) if self.rowwise else z @ P0_T
 
     def _intervals(self, k: int | NDArray[np.intp]) -> tuple[int | None, NDArray[np.intp]]:
         last = self.tables.Ad_T.shape[0] - 1
@@ -228,7 +236,8 @@ class BatchedGusts:
         """
         j0, j = self._intervals(k)
         if j0 is not None:
-            return self._x @ self.tables.C_T[j0]
+            C = self.tables.C_T[j0]
+            return np.einsum("ni,ij->nj", self._x, C) if self.rowwise else self._x @ C
         return np.einsum("ni,nij->nj", self._x, self.tables.C_T[j])
 
     def step(self, k: int | NDArray[np.intp], rng: np.random.Generator,
@@ -241,8 +250,12 @@ class BatchedGusts:
         """
         z = self.noise.next(rng) if noise is None else noise
         j0, j = self._intervals(k)
-        if j0 is not None:
-            self._x = self._x @ self.tables.Ad_T[j0] + z @ self.tables.F_T[j0]
+        tab = self.tables
+        if j0 is None:
+            self._x = (np.einsum("ni,nij->nj", self._x, tab.Ad_T[j])
+                       + np.einsum("ni,nij->nj", z, tab.F_T[j]))
+        elif self.rowwise:
+            self._x = (np.einsum("ni,ij->nj", self._x, tab.Ad_T[j0])
+                       + np.einsum("ni,ij->nj", z, tab.F_T[j0]))
         else:
-            self._x = (np.einsum("ni,nij->nj", self._x, self.tables.Ad_T[j])
-                       + np.einsum("ni,nij->nj", z, self.tables.F_T[j]))
+            self._x = self._x @ tab.Ad_T[j0] + z @ tab.F_T[j0]

@@ -29,6 +29,15 @@ Lazy tables. :class:`LazyTransitions` discretises an episode grid in chunks of
 one chunk, not the whole program (an episode that diverges early never pays for the rest). A
 chunk's values do not depend on which chunks were computed before it: the same parameters give
 bit-identical transitions however the episode got there.
+
+Batched stepping. :func:`step_rows` advances a batch of ``N`` systems, each by its own
+``[Phi_k, Gamma_k]``, and :func:`quadratic_rows` evaluates their step costs; the scalar
+environments call them with ``N = 1`` and the native vector environments
+(:mod:`hypergym.envs.minor_circle_vector`) with ``N`` sub-environments. Row ``i`` of either
+result depends on row ``i`` of the inputs only, through one fixed sequence of floating-point
+operations that does not depend on ``N`` (``np.einsum``'s loops, never BLAS, whose ``gemv``
+for one row and ``gemm`` for many round differently), so a batch of ``N`` reproduces ``N``
+batches of one bit for bit.
 """
 
 from __future__ import annotations
@@ -40,7 +49,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-__all__ = ["CHUNK", "LazyTransitions", "TransitionTable", "transition_table", "zoh"]
+__all__ = ["CHUNK", "LazyTransitions", "TransitionTable", "quadratic_rows", "step_rows",
+           "transition_table", "zoh"]
 
 CHUNK = 64
 """Steps discretised at a time by :class:`LazyTransitions`."""
@@ -87,6 +97,48 @@ def zoh(A: FloatArray, G: FloatArray, dt: float) -> tuple[FloatArray, FloatArray
     M[..., :n, n:] = G * dt
     E = linalg.expm(M)
     return np.ascontiguousarray(E[..., :n, :n]), np.ascontiguousarray(E[..., :n, n:])
+
+
+def step_rows(M: FloatArray, z: FloatArray) -> FloatArray:
+    r"""Advance a batch of discrete systems one step each: ``x'_i = M_i z_i``.
+
+    Parameters
+    ----------
+    M : ndarray, shape (N, n, n + m)
+        ``[Phi_k, Gamma_k]`` of each system at its own step (:meth:`LazyTransitions.row`).
+    z : ndarray, shape (N, n + m)
+        ``[x; u; w]`` of each system: state (SI), held inputs (N, rad) and gusts (m/s, rad/s).
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+        The states after the step (SI).
+
+    Notes
+    -----
+    Row ``i`` is summed over ``j`` in an order fixed by ``n + m`` alone, whatever ``N`` (module
+    notes): ``step_rows(M, z)[i]`` equals ``step_rows(M[i:i + 1], z[i:i + 1])[0]`` exactly.
+    """
+    return np.einsum("nij,nj->ni", M, z)
+
+
+def quadratic_rows(x: FloatArray, W: FloatArray) -> FloatArray:
+    r"""Quadratic forms ``x_i^T W x_i`` of a batch of vectors, row by row.
+
+    Parameters
+    ----------
+    x : ndarray, shape (N, n)
+        Vectors (SI: states or inputs).
+    W : ndarray, shape (n, n)
+        Weight matrix (inverse squared units of ``x``).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The forms (dimensionless for Bryson weights). As for :func:`step_rows`, row ``i``
+        does not depend on ``N`` or on the other rows, bit for bit.
+    """
+    return np.einsum("ni,ni->n", np.einsum("ij,nj->ni", W, x), x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,30 +197,48 @@ class LazyTransitions:
         Start and step of the grid (s).
     n_steps : int
         Steps of the grid.
+    cache : bool
+        Keep the chunks computed (default); ``False`` recomputes a chunk at every request, for
+        a caller that keeps its own copy (a vector env holding each sub-environment's current
+        chunk, so that memory does not grow with ``N`` times the episode).
     """
 
-    def __init__(self, model: Any, t0: float, dt: float, n_steps: int) -> None:
+    def __init__(self, model: Any, t0: float, dt: float, n_steps: int, *,
+                 cache: bool = True) -> None:
         self.model = model
         self.t0, self.dt, self.n_steps = float(t0), float(dt), int(n_steps)
+        self.cache = bool(cache)
         self._chunks: dict[int, FloatArray] = {}
 
-    def _chunk(self, j: int) -> FloatArray:
+    @property
+    def n_chunks(self) -> int:
+        """Chunks of the grid (the last one may hold fewer than :data:`CHUNK` steps)."""
+        return -(-self.n_steps // CHUNK)
+
+    def chunk(self, j: int) -> FloatArray:
+        """``[Phi_k, Gamma_k]`` of steps ``k = j CHUNK ...`` as one ``(<= CHUNK, n, n + m)`` array.
+
+        Do not write into it: with ``cache`` it is the stored chunk.
+        """
         M = self._chunks.get(j)
         if M is None:
+            if not 0 <= j < self.n_chunks:
+                raise IndexError(f"chunk {j} is outside the {self.n_chunks} chunks of the grid")
             k = np.arange(j * CHUNK, min((j + 1) * CHUNK, self.n_steps))
             A, B, E = self.model(self.t0 + self.dt * (k + 0.5))
             tab = transition_table(A, B, E, self.dt)
             M = np.ascontiguousarray(np.concatenate([tab.Phi, tab.Gamma], axis=-1))
-            self._chunks[j] = M
+            if self.cache:
+                self._chunks[j] = M
         return M
 
     def row(self, k: int) -> FloatArray:
         """``[Phi_k, Gamma_k]`` of step ``k`` as one ``(n, n + m)`` matrix."""
-        return self._chunk(k // CHUNK)[k % CHUNK]
+        return self.chunk(k // CHUNK)[k % CHUNK]
 
     def table(self) -> TransitionTable:
         """Every step (computing the chunks still missing)."""
-        M = np.concatenate([self._chunk(j) for j in range(-(-self.n_steps // CHUNK))])
+        M = np.concatenate([self.chunk(j) for j in range(self.n_chunks)])
         n = M.shape[1]
         _A, B, _ = self.model(np.array([self.t0 + 0.5 * self.dt]))
         return TransitionTable(M[:, :, :n].copy(), M[:, :, n:].copy(), int(B.shape[-1]))

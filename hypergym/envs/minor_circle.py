@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from hypergym.envs.ltv_core import LazyTransitions
+from hypergym.envs.ltv_core import LazyTransitions, quadratic_rows, step_rows
 from hypergym.envs.minor_circle_config import (
     MC_SCALE_KEYS,
     MinorCircleEnvConfig,
@@ -21,6 +21,7 @@ from hypergym.envs.noise import NormalStream
 from hypergym.envs.randomization import draw_scales
 
 if TYPE_CHECKING:
+    from hypergym.envs.gusts import BatchedGusts
     from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = [
@@ -29,7 +30,10 @@ __all__ = [
     "MinorCircleLateralEnv",
     "MinorCircleLongitudinalEnv",
     "check_actions",
+    "loop_gusts",
     "loop_model",
+    "loop_transitions",
+    "observe",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -95,21 +99,93 @@ def loop_model(config: MinorCircleEnvConfig, scales: tuple[float, ...] = _NOMINA
     return (A[:, rows][:, :, rows], B[:, rows][:, :, list(config.inputs)], E[:, rows])
 
 
-def _transitions(config: MinorCircleEnvConfig, scales: tuple[float, ...], with_gusts: bool
-                 ) -> LazyTransitions:
+def _transitions(config: MinorCircleEnvConfig, scales: tuple[float, ...], with_gusts: bool,
+                 cache: bool = True) -> LazyTransitions:
     gusts = list(config.loop.gusts)
 
     def model(t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray | None]:
         A, B, E = loop_model(config, scales, t)
         return A, B, (E[:, :, gusts] if with_gusts else None)
 
-    return LazyTransitions(model, float(config.profile.t[0]), config.dt, config.n_steps)
+    return LazyTransitions(model, float(config.profile.t[0]), config.dt, config.n_steps,
+                           cache=cache)
 
 
 @lru_cache(maxsize=32)
 def _nominal_transitions(config: MinorCircleEnvConfig, with_gusts: bool) -> LazyTransitions:
     # shared by every environment of this configuration in the process
     return _transitions(config, _NOMINAL, with_gusts)
+
+
+def loop_transitions(config: MinorCircleEnvConfig, scales: tuple[float, ...] = _NOMINAL, *,
+                     with_gusts: bool, cache: bool = True) -> LazyTransitions:
+    """The loop's discrete transitions for scale factors ``scales``, discretised lazily.
+
+    Parameters
+    ----------
+    config : MinorCircleEnvConfig
+        The environment's configuration.
+    scales : tuple of float
+        Scale factors in the order of :data:`~hypergym.envs.minor_circle_config.MC_SCALE_KEYS`.
+    with_gusts : bool
+        Append the loop's gust columns to ``Gamma`` (turbulence on).
+    cache : bool
+        Keep the computed chunks (:class:`~hypergym.envs.ltv_core.LazyTransitions`); ignored
+        for the nominal scales, whose transitions are cached and shared by every environment
+        of the configuration in the process.
+    """
+    if scales == _NOMINAL:
+        return _nominal_transitions(config, with_gusts)
+    return _transitions(config, scales, with_gusts, cache)
+
+
+def loop_gusts(config: MinorCircleEnvConfig, n_envs: int) -> BatchedGusts | None:
+    """Dryden gusts of ``n_envs`` environments of ``config`` (None without turbulence).
+
+    The flight condition is updated every :data:`GUST_UPDATE_INTERVAL`; the products are
+    row by row (``rowwise``), so that one environment's gusts do not depend on ``n_envs``.
+    """
+    if config.turbulence is None:
+        return None
+    from hypergym.envs.gusts import BatchedGusts
+    from hypergym.envs.gusts_minor_circle import minor_circle_gust_tables
+
+    # the speed grows sevenfold along the program: the flight condition of the gusts is
+    # updated every second (3.5 % of speed at eps = 1e-3)
+    tables = minor_circle_gust_tables(
+        config.profile, (float(config.profile.t[0]), config.dt, config.n_steps),
+        config.turbulence, update_interval=GUST_UPDATE_INTERVAL)
+    return BatchedGusts(tables, n_envs, rowwise=True)
+
+
+def observe(config: MinorCircleEnvConfig, x: FloatArray, k: int | NDArray[np.intp],
+            noise: FloatArray | None = None) -> NDArray[np.float32]:
+    """Observations of states ``x`` at steps ``k`` (see ``## Observation Space``).
+
+    Parameters
+    ----------
+    config : MinorCircleEnvConfig
+        The environment's configuration.
+    x : ndarray, shape (n,) or (N, n)
+        True state perturbations (SI).
+    k : int or ndarray of int, shape (N,)
+        Steps (0 at the start of the program).
+    noise : ndarray, shape of ``x``, optional
+        Standard-normal draws, scaled by ``config.sensor_noise`` (SI) and added to ``x``.
+
+    Returns
+    -------
+    ndarray of float32, shape (n + 4,) or (N, n + 4)
+        The measured states (deg, deg/s, m/s), clipped to the observation bounds, and the
+        scheduling variables of step ``k``.
+    """
+    if noise is not None and config.sensor_noise is not None:
+        x = x + config.sensor_noise * noise
+    rows = config.schedule_rows
+    obs = rows[k] if isinstance(k, np.ndarray) else rows[k].copy()
+    high = config.obs_high_states
+    obs[..., :config.loop.n] = np.minimum(np.maximum(x * config.to_obs, -high), high)
+    return obs
 
 
 class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -131,7 +207,11 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     The dynamics are the loop's block of the LTV model of
     :mod:`hypergym.models.minor_circle` (the 6-DoF model linearised about the trimmed
     nominal), ``x' = A(t) x + B(t) u + E(t) w``, advanced by the exact zero-order hold of
-    :mod:`hypergym.envs.ltv_core` over each control step ``dt``.
+    :mod:`hypergym.envs.ltv_core` over each control step ``dt``, stepped by its batched core
+    (:func:`~hypergym.envs.ltv_core.step_rows`) with one environment; the native vector env
+    :class:`~hypergym.envs.minor_circle_vector.MinorCircleVectorEnv`
+    (``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``) steps ``N`` of
+    them with the same core and reproduces ``N`` such envs bit for bit.
 
     Three loops are registered:
 
@@ -260,19 +340,10 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.dt}
         self.observation_space = cast("gym.Space[NDArray[np.float32]]", cfg.observation_space())
         self.action_space = cast("gym.Space[NDArray[np.float32]]", cfg.action_space())
-        self._gusts: Any = None
-        if cfg.turbulence is not None:
-            from hypergym.envs.gusts import BatchedGusts
-            from hypergym.envs.gusts_minor_circle import minor_circle_gust_tables
-
-            # the speed grows sevenfold along the program: the flight condition of the gusts
-            # is updated every second (3.5 % of speed at eps = 1e-3)
-            self._gusts = BatchedGusts(minor_circle_gust_tables(
-                cfg.profile, (float(cfg.profile.t[0]), cfg.dt, cfg.n_steps), cfg.turbulence,
-                update_interval=GUST_UPDATE_INTERVAL), 1)
+        self._gusts = loop_gusts(cfg, 1)
         self._with_gusts = self._gusts is not None
         self.scales: tuple[float, ...] = _NOMINAL
-        self._trans = _nominal_transitions(cfg, self._with_gusts)
+        self._trans = loop_transitions(cfg, with_gusts=self._with_gusts)
         n, m = cfg.loop.n, len(cfg.inputs)
         # z = [x; u; w], the state, held inputs and gusts of a step: x' = [Phi, Gamma] z
         self._z = np.zeros(n + m + (len(cfg.loop.gusts) if self._with_gusts else 0))
@@ -281,7 +352,6 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._k = 0
         self._needs_reset = True
         self._sensor = NormalStream((n,))
-        self._obs_high = cfg.obs_high[:n].astype(np.float64)
         self._history: list[tuple[float, FloatArray, FloatArray]] = []
         self._renderer: Any = None
         self._surface0 = len(cfg.inputs) - len(cfg.loop.surfaces)  # first surface (rendered)
@@ -321,8 +391,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         fixed, x0 = parse_options(cfg, options)
         scales = draw_scales(cfg.draws, self.np_random, fixed, keys=MC_SCALE_KEYS)
         if scales != self.scales:
-            self._trans = (_nominal_transitions(cfg, self._with_gusts) if scales == _NOMINAL
-                           else _transitions(cfg, scales, self._with_gusts))
+            self._trans = loop_transitions(cfg, scales, with_gusts=self._with_gusts)
             self.scales = scales
         if x0 is None:
             b = cfg.initial_bounds
@@ -362,10 +431,11 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if self._gusts is not None:
             z[n + m:] = self._gusts.value(k)[0, self._gust_cols]
             self._gusts.step(k, self.np_random)
-        x = self._x = self._trans.row(k) @ z
+        # the batched core with N = 1: bit-identical to the native vector env's sub-envs
+        x = self._x = step_rows(self._trans.row(k)[None], z[None])[0]
         self._k = k + 1
-        cost_state = float(x @ cfg.Q @ x)
-        cost_control = float(u @ cfg.R @ u)
+        cost_state = float(quadratic_rows(x[None], cfg.Q)[0])
+        cost_control = float(quadratic_rows(u[None], cfg.R)[0])
         reward = -(cost_state + cost_control) * cfg.dt
         terminated = not bool((np.abs(x) <= cfg.limits).all())  # False for NaN as well
         truncated = (k + 1 == cfg.n_steps) and not terminated
@@ -422,14 +492,8 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     # -------------------------------------------------------------------------- internals
     def _observe(self, k: int) -> NDArray[np.float32]:
-        cfg = self.config
-        x = self._x
-        if cfg.sensor_noise is not None:
-            x = x + cfg.sensor_noise * self._sensor.next(self.np_random)
-        obs = cfg.schedule_rows[k].copy()
-        obs[:cfg.loop.n] = np.minimum(np.maximum(x * cfg.to_obs, -self._obs_high),
-                                      self._obs_high)
-        return obs
+        noise = None if self.config.sensor_noise is None else self._sensor.next(self.np_random)
+        return observe(self.config, self._x, k, noise)
 
 
 class MinorCircleLongitudinalEnv(MinorCircleEnv):

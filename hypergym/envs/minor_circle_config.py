@@ -193,6 +193,11 @@ class MinorCircleEnvConfig:
         rows[:, self.loop.n:] = self.schedule
         return rows
 
+    @cached_property
+    def obs_high_states(self) -> FloatArray:
+        """Observation bounds of the states (deg, deg/s, m/s) as float64."""
+        return self.obs_high[:self.loop.n].astype(np.float64)
+
     def observation_space(self) -> spaces.Box:
         """Observation space (float32, finite bounds)."""
         return spaces.Box(self.obs_low, self.obs_high, dtype=np.float32)

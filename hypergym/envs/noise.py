@@ -5,14 +5,20 @@ noise (sensor noise, the Dryden filters' driving noise) is drawn for a block of 
 from the environment's ``np_random`` and handed out step by step. The sequence of values a
 seed gives is fixed, so runs stay bit-for-bit reproducible; an environment clears the block at
 ``reset()``, so an episode never depends on the one before it.
+
+:class:`NormalStreams` holds one such stream per sub-environment of a vector env, each drawn
+from that sub-environment's own generator, so that sub-environment ``i`` sees exactly the
+values a scalar env seeded alike would.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["BLOCK_VALUES", "NormalStream"]
+__all__ = ["BLOCK_VALUES", "NormalStream", "NormalStreams"]
 
 BLOCK_VALUES = 8192
 """Values drawn per block (the block holds at least one step)."""
@@ -45,4 +51,48 @@ class NormalStream:
             self._i = 0
         out = self._block[self._i]
         self._i += 1
+        return out
+
+
+class NormalStreams:
+    """One :class:`NormalStream` per environment of a batch, each fed its own generator.
+
+    Environment ``i`` draws exactly what ``NormalStream(shape)`` fed ``rngs[i]`` would: blocks
+    of the same size, refilled from ``rngs[i]`` when used up, discarded by :meth:`clear`.
+    The blocks are held for every environment (``BLOCK_VALUES`` float64 values, 64 KiB, each).
+
+    Parameters
+    ----------
+    n_envs : int
+        Number of environments.
+    shape : tuple of int
+        Shape of each environment's draw.
+    """
+
+    def __init__(self, n_envs: int, shape: tuple[int, ...]) -> None:
+        self.n_envs = int(n_envs)
+        self.shape = shape
+        self.steps = max(1, BLOCK_VALUES // max(1, int(np.prod(shape))))
+        self._blocks: NDArray[np.float64] = np.empty((self.n_envs, self.steps, *shape))
+        self._i = np.full(self.n_envs, self.steps, dtype=np.intp)
+        self._all = np.arange(self.n_envs, dtype=np.intp)
+
+    def clear(self, index: NDArray[np.intp] | slice) -> None:
+        """Discard the undrawn rest of the blocks of environments ``index``."""
+        self._i[index] = self.steps
+
+    def next(self, rngs: Sequence[np.random.Generator],
+             index: NDArray[np.intp] | None = None) -> NDArray[np.float64]:
+        """The next draw of environments ``index`` (default all), ``(len(index), *shape)``.
+
+        An environment whose block is used up refills it from its generator ``rngs[i]``.
+        """
+        idx = self._all if index is None else index
+        pos = self._i[idx]
+        for i in idx[pos >= self.steps]:
+            self._blocks[i] = rngs[i].standard_normal((self.steps, *self.shape))
+            self._i[i] = 0
+        pos = self._i[idx]
+        out = self._blocks[idx, pos]
+        self._i[idx] = pos + 1
         return out

@@ -35,6 +35,12 @@ _MINOR_CIRCLE = {
     MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle:MinorCircleLateralEnv",
     MINOR_CIRCLE_ID: "hypergym.envs.minor_circle:MinorCircleEnv",
 }
+_MINOR_CIRCLE_VECTOR = {
+    MINOR_CIRCLE_LONGITUDINAL_ID:
+        "hypergym.envs.minor_circle_vector:MinorCircleLongitudinalVectorEnv",
+    MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle_vector:MinorCircleLateralVectorEnv",
+    MINOR_CIRCLE_ID: "hypergym.envs.minor_circle_vector:MinorCircleVectorEnv",
+}
 ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE)
 """Every registered id."""
 
@@ -52,4 +58,5 @@ def register_envs() -> None:
     # whose length depends on eps and dt (see MinorCircleEnv, ``## Episode End``)
     for env_id, entry in _MINOR_CIRCLE.items():
         if env_id not in registry:
-            register(id=env_id, entry_point=entry)
+            register(id=env_id, entry_point=entry,
+                     vector_entry_point=_MINOR_CIRCLE_VECTOR[env_id])
