@@ -171,7 +171,9 @@ def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path
             for ax_, lab in zip(row, ("cost / LQR", "spec deviation |ln(achieved/spec)|"),
                                 strict=True):
                 ax_.set_xscale("log")
-                ax_.set_yscale("log")
+                ys = [y for line in ax_.get_lines() for y in np.asarray(line.get_ydata())]
+                if any(np.isfinite(y) and y > 0 for y in ys):  # (no LQR run: no ratios)
+                    ax_.set_yscale("log")
                 ax_.set_xlabel(var)
                 ax_.set_ylabel(lab)
                 ax_.set_title(title, fontsize=9)

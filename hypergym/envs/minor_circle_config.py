@@ -87,9 +87,9 @@ class Loop:
         Observation names of the states.
     angle : tuple of bool
         Whether each state is an angle or rate (observed in deg, deg/s) or a speed (m/s).
-    inputs : tuple of int
-        Columns of ``[T, delta_e, delta_a, delta_r]`` driven by the actions (thrust first when
-        enabled, then the surfaces in this order).
+    surfaces : tuple of int
+        Columns of ``[T, delta_e, delta_a, delta_r]`` of the loop's control surfaces, in action
+        order (the thrust, column 0, comes first when enabled).
     gusts : tuple of int
         Columns of ``[u_g, v_g, w_g, p_g, q_g, r_g]`` that act on the loop.
     q_scale : tuple of float
