@@ -61,8 +61,9 @@ open loop (``slow="auto"``: the elevon cannot move the pitch attitude where the 
 Dutch-roll frequency (``slow_floor=1.0``): a roll-mode time constant ``1/(0.7 omega)`` of
 1.8 s at the start of the program and 0.4 s at its end, inside the usual handling-quality limit
 of 1.4 s for most of it. The default floor of the design module, a quarter of that frequency,
-lets the bank drift to 7 deg from a 1 deg/s roll-rate upset (1 deg with the LQR) and costs 60x
-the LQR, against 3-4x here (four clean episodes, r_bar = 0.5, eps = 1e-3 and 1e-4)."""
+lets the bank drift to 7 deg from a 1 deg/s roll-rate upset (1 deg with the LQR) and costs 62x
+the LQR at eps = 1e-3 and 21x at 1e-4, against 4.3x and 2.9x here (four clean episodes,
+r_bar = 0.5)."""
 
 MC_SPEC_FLOOR = 1e-2
 """Decay over which the minor-circle specification is checked (two decades of each pair).
