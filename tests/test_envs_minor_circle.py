@@ -226,3 +226,13 @@ def test_render_rgb_array():
     frame = env.render()
     assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
     env.close()
+
+
+@pytest.mark.parametrize("r_bar", [0.5, 0.1])
+def test_every_observation_of_a_program_is_in_the_space(r_bar):
+    """The scheduling variables of the whole program (the bank passes 90 deg) are in bounds."""
+    env = gym.make(LAT, r_bar=r_bar, disable_env_checker=True)
+    cfg = env.unwrapped.config
+    space = env.observation_space
+    assert np.all(cfg.schedule >= space.low[4:]) and np.all(cfg.schedule <= space.high[4:])
+    assert cfg.schedule[:, 2].max() > 90.0  # the case the bounds must cover

@@ -242,11 +242,12 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     |-------|--------------------------------------------|------|-----|------|
     | n     | progress along the episode ``k / n_steps`` | 0    | 1   | -    |
     | n + 1 | speed ratio ``s``                          | 0    | 2   | -    |
-    | n + 2 | nominal bank angle                         | -90  | 90  | deg  |
+    | n + 2 | nominal bank angle                         | -180 | 180 | deg  |
     | n + 3 | dynamic pressure                           | 0    | 100 | kPa  |
 
-    The bank angle identifies the circle (0 on the great circle, about 60 deg on
-    ``r_bar = 0.5``), so one policy can be trained across circles.
+    The bank angle identifies the circle (0 on the great circle; 4 deg at the start on
+    ``r_bar = 0.5`` and 22 deg on ``r_bar = 0.1``, both passing 90 deg late in the program), so
+    one policy can be trained across circles.
 
     ## Rewards
 

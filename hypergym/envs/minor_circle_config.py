@@ -329,8 +329,9 @@ def make_config(
     rho = float(np.asarray(p.atmosphere.density(p.altitude)))
     qbar = 0.5 * rho * np.interp(t, p.t, p.speed) ** 2 / 1e3
     schedule = np.stack([np.arange(n_steps + 1) / n_steps, s, bank, qbar], axis=1)
-    high = np.concatenate([lim * to_obs, [1.0, 2.0, 90.0, max(100.0, math.ceil(qbar.max()))]])
-    low = np.concatenate([-lim * to_obs, [0.0, 0.0, -90.0, 0.0]])
+    # the bank passes 90 deg on banked circles at high speed (106 deg at the end on r_bar = 0.5)
+    high = np.concatenate([lim * to_obs, [1.0, 2.0, 180.0, max(100.0, math.ceil(qbar.max()))]])
+    low = np.concatenate([-lim * to_obs, [0.0, 0.0, -180.0, 0.0]])
     return MinorCircleEnvConfig(
         loop=lp, profile=p, dt=dt, n_steps=n_steps, thrust=thrust, inputs=inputs, u_max=u_max,
         turbulence=turbulence, draws=draws, sensor_noise=noise, initial_bounds=init,
