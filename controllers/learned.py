@@ -47,7 +47,8 @@ def _paths(path: str | Path) -> tuple[Path, Path, Path]:
 def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
           env_id: str = "hypergym/ReentryPitch-v0",
           env_kwargs: dict[str, Any] | list[dict[str, Any]] | None = None,
-          n_envs: int = 4, progress_bar: bool = True) -> dict[str, Any]:
+          n_envs: int = 4, progress_bar: bool = True,
+          log_std_init: float | None = None) -> dict[str, Any]:
     """Train a PPO or SAC policy and save it.
 
     Parameters
@@ -70,6 +71,9 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
         make-kwargs).
     progress_bar : bool
         Show SB3's progress bar.
+    log_std_init : float, optional
+        PPO's initial log standard deviation of the action noise (normalised actions), in
+        place of the default -1 (a smaller one explores less violently on unstable plants).
 
     Returns
     -------
@@ -106,9 +110,14 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
         kwargs = dict(TRAINING_ENV if env_kwargs is None else env_kwargs)
         n_envs = n_envs if algo == "ppo" else 1
         venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=kwargs)
-    venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=_HYPER[algo]["gamma"])
+    hyper = {**_HYPER[algo]}
+    if log_std_init is not None:
+        if algo != "ppo":
+            raise ValueError("log_std_init applies to PPO only")
+        hyper["policy_kwargs"] = {**hyper["policy_kwargs"], "log_std_init": float(log_std_init)}
+    venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=hyper["gamma"])
     cls = sb3.PPO if algo == "ppo" else sb3.SAC
-    model = cls("MlpPolicy", venv, seed=seed, verbose=0, device="cpu", **_HYPER[algo])
+    model = cls("MlpPolicy", venv, seed=seed, verbose=0, device="cpu", **hyper)
     t0 = time.perf_counter()
     model.learn(total_timesteps=int(timesteps), progress_bar=progress_bar)
     wall = time.perf_counter() - t0
@@ -118,7 +127,7 @@ def train(algo: Algorithm, path: str | Path, *, timesteps: int, seed: int = 0,
     venv.save(str(norm_path))
     meta = {"algo": algo, "env_id": env_id, "env_kwargs": kwargs, "timesteps": int(timesteps),
             "seed": seed, "n_envs": n_envs, "wall_time_s": wall,
-            "hyperparameters": _HYPER[algo], "versions": {
+            "hyperparameters": hyper, "versions": {
                 "stable_baselines3": sb3.__version__, "torch": torch.__version__,
                 "gymnasium": gym.__version__}}
     meta_path.write_text(json.dumps(meta, indent=2, default=str))

@@ -35,12 +35,15 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", required=True, help="output stem, e.g. policies/ppo")
     parser.add_argument("--n-envs", type=int, default=4, help="parallel envs (PPO)")
+    parser.add_argument("--log-std-init", type=float, default=None,
+                        help="PPO's initial log std of the action noise (default -1)")
     args = parser.parse_args()
     kwargs: dict | list = dict(TRAINING_ENV)
     if args.env != "reentry-pitch":
         kwargs = [{**TRAINING_ENV, "r_bar": r} for r in CIRCLES]
     meta = train(args.algo, args.out, timesteps=args.timesteps, seed=args.seed,
-                 env_id=ENVS[args.env], env_kwargs=kwargs, n_envs=args.n_envs)
+                 env_id=ENVS[args.env], env_kwargs=kwargs, n_envs=args.n_envs,
+                 log_std_init=args.log_std_init)
     print(json.dumps({k: meta[k] for k in ("algo", "timesteps", "seed", "wall_time_s")}))
 
 
