@@ -29,6 +29,7 @@ lint: $(STAMP)
 bench: $(STAMP)
 	MPLBACKEND=Agg $(PY) benchmarks/gms_accuracy_speed.py
 	MPLBACKEND=Agg $(PY) benchmarks/env_speed.py
+	MPLBACKEND=Agg $(PY) benchmarks/minor_circle_env.py
 
 figures: $(STAMP)
 	MPLBACKEND=Agg $(VENV)/bin/hypergym trajectory

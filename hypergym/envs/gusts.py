@@ -42,7 +42,7 @@ from hypergym.envs.noise import NormalStream
 from hypergym.trajectories import EntryProfile
 
 __all__ = ["CHANNELS", "UPDATE_INTERVAL", "BatchedGusts", "GustTables", "discretise_groups",
-           "gust_tables"]
+           "gust_tables", "reached_states"]
 
 FloatArray = NDArray[np.float64]
 
@@ -99,16 +99,21 @@ def _factor(Q: FloatArray) -> FloatArray:
         return np.asarray(U * np.sqrt(np.clip(lam, 0.0, None)), dtype=float)
 
 
+def reached_states(A: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
+    """Mask of the states of ``x' = A x + b n`` that the noise ``n`` reaches (a graph closure)."""
+    reach = b != 0
+    while True:
+        grown = reach | ((np.abs(A) @ reach) != 0)
+        if np.array_equal(grown, reach):
+            return reach
+        reach = grown
+
+
 def _groups(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[NDArray[np.intp], ...]:
     """States driven by each noise channel that reaches ``u``, ``w`` or ``q``."""
     out = []
     for j in range(B.shape[1]):
-        reach = B[:, j] != 0
-        while True:
-            grown = reach | ((np.abs(A) @ reach) != 0)
-            if np.array_equal(grown, reach):
-                break
-            reach = grown
+        reach = reached_states(A, B[:, j])
         if np.any(C[_OUT][:, reach] != 0):
             out.append(np.flatnonzero(reach))
     kept = np.concatenate(out)

@@ -52,7 +52,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym import turbulence
-from hypergym.envs.gusts import UPDATE_INTERVAL, GustTables, discretise_groups
+from hypergym.envs.gusts import (
+    UPDATE_INTERVAL,
+    GustTables,
+    discretise_groups,
+    reached_states,
+)
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = ["CHANNELS", "minor_circle_gust_tables", "noise_groups"]
@@ -72,15 +77,7 @@ def noise_groups(A: FloatArray, B: FloatArray) -> tuple[NDArray[np.intp], ...]:
         If two channels reach a common state (the groups would not be independent) or a
         state is reached by none.
     """
-    out = []
-    for j in range(B.shape[1]):
-        reach = B[:, j] != 0
-        while True:
-            grown = reach | ((np.abs(A) @ reach) != 0)
-            if np.array_equal(grown, reach):
-                break
-            reach = grown
-        out.append(np.flatnonzero(reach))
+    out = [np.flatnonzero(reached_states(A, B[:, j])) for j in range(B.shape[1])]
     kept = np.concatenate(out)
     if len(kept) != A.shape[0] or len(np.unique(kept)) != len(kept):
         raise RuntimeError("the Dryden noise channels do not drive disjoint groups covering "

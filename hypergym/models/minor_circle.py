@@ -81,6 +81,7 @@ __all__ = [
     "STEP_SCALE",
     "LinearisationCheck",
     "MinorCircleLTV",
+    "check_times",
     "linearisation_check",
     "local_jacobian",
     "minor_circle_ltv",
@@ -317,12 +318,7 @@ class MinorCircleLTV:
                   "coupled": (slice(0, 8), slice(0, 4)), "full": (slice(0, 12), slice(0, 4))}
         if block not in blocks:
             raise ValueError(f"unknown block {block!r}; known: {sorted(blocks)}")
-        tt = np.asarray(t, dtype=float)
-        lo, hi = float(self.t[0]), float(self.t[-1])
-        if not np.all(np.isfinite(tt)) or tt.min(initial=lo) < lo - 1e-9 * max(1.0, hi) or \
-                tt.max(initial=hi) > hi * (1 + 1e-12) + 1e-9:
-            raise ValueError(f"times must be finite and within the profile [{lo}, {hi}] s "
-                             f"(got {tt.min(initial=lo)} to {tt.max(initial=hi)})")
+        tt = check_times(t, self.t)
         rows, cols = blocks[block]
         sa, sb = self._splines
         return (np.asarray(sa(tt))[..., rows, rows], np.asarray(sb(tt))[..., rows, cols])
@@ -331,6 +327,23 @@ class MinorCircleLTV:
         """Frozen eigenvalues (n, 4) of a block (``"long"`` or ``"lat"``) or (n, 8) of A8."""
         mats = {"long": self.A_long, "lat": self.A_lat, "coupled": self.A8}[block]
         return np.array([np.linalg.eigvals(a) for a in mats])
+
+
+def check_times(t: ArrayLike, grid: FloatArray) -> FloatArray:
+    """``t`` as a float array, checked to be finite and within ``[grid[0], grid[-1]]`` (s).
+
+    Raises
+    ------
+    ValueError
+        Naming the range and the offending times.
+    """
+    tt = np.asarray(t, dtype=float)
+    lo, hi = float(grid[0]), float(grid[-1])
+    if not np.all(np.isfinite(tt)) or tt.min(initial=lo) < lo - 1e-9 * max(1.0, hi) or \
+            tt.max(initial=hi) > hi * (1 + 1e-12) + 1e-9:
+        raise ValueError(f"times must be finite and within the profile [{lo}, {hi}] s "
+                         f"(got {tt.min(initial=lo)} to {tt.max(initial=hi)})")
+    return tt
 
 
 def minor_circle_ltv(profile: MinorCircleProfile) -> MinorCircleLTV:

@@ -112,7 +112,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
-from hypergym.models.minor_circle import STEP_SCALE, local_jacobian
+from hypergym.models.minor_circle import STEP_SCALE, check_times, local_jacobian
 from hypergym.models.rigid_body import (
     RigidBodyParams,
     from_local,
@@ -210,20 +210,11 @@ class LTVParts:
         return CubicSpline(self.t, np.concatenate([p.reshape(n, -1) for p in parts], axis=1),
                            axis=0)
 
-    def _check_times(self, t: ArrayLike) -> FloatArray:
-        tt = np.asarray(t, dtype=float)
-        lo, hi = float(self.t[0]), float(self.t[-1])
-        if not np.all(np.isfinite(tt)) or tt.min(initial=lo) < lo - 1e-9 * max(1.0, hi) or \
-                tt.max(initial=hi) > hi * (1 + 1e-12) + 1e-9:
-            raise ValueError(f"times must be finite and within the profile [{lo}, {hi}] s "
-                             f"(got {tt.min(initial=lo)} to {tt.max(initial=hi)})")
-        return tt
-
     def _parts_at(self, t: ArrayLike | None) -> tuple[FloatArray, ...]:
         if t is None:
             return (self.A_kin, self.A_force, self.A_moment, self.B_kin, self.B_force,
                     self.B_moment, self.E_force, self.E_moment)
-        tt = self._check_times(t)
+        tt = check_times(t, self.t)
         flat = np.asarray(self._spline(tt))
         sizes = (144, 144, 144, 48, 48, 48, 72, 72)
         shapes = ((12, 12),) * 3 + ((12, 4),) * 3 + ((12, 6),) * 2
