@@ -1,0 +1,126 @@
+"""Record the reference rollouts of every registered env (``tests/data/reference_rollouts.npz``).
+
+Run from the repository root: ``.venv/bin/python tests/data/record_reference_rollouts.py``.
+
+The file pins the behaviour of the environments as they were before the env core was unified
+(commit dcc6cce): for every registered id, and for every combination of turbulence,
+randomisation and sensor noise listed in :data:`CASES`, a scalar env and a native vector env
+of :data:`NUM_ENVS` sub-environments are reset with fixed seeds and driven by fixed actions
+through terminations, truncations and (vector) autoresets. ``tests/test_envs_reference.py``
+replays the same runs and compares every observation, reward, flag and true state bit for
+bit. Do not re-record unless a change of behaviour is intended; say so in the README's
+version notes when you do.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import hypergym  # noqa: F401
+
+OUT = Path(__file__).resolve().parent / "reference_rollouts.npz"
+NUM_ENVS = 3
+SEED = 1234
+STEPS = {"hypergym/ReentryPitch-v0": 400}
+DEFAULT_STEPS = 250
+# short programs, so that truncations and autoresets happen within the run
+BASE: dict[str, dict[str, Any]] = {
+    "hypergym/ReentryPitch-v0": {},
+    "hypergym/MinorCircleLongitudinal-v0": {"eps": 1e-2},
+    "hypergym/MinorCircleLateral-v0": {"eps": 1e-2},
+    "hypergym/MinorCircle-v0": {"eps": 1e-2, "thrust": True},
+}
+VECTOR_KW: dict[str, dict[str, Any]] = {"hypergym/ReentryPitch-v0": {"max_episode_steps": 150}}
+CASES: dict[str, dict[str, Any]] = {
+    "clean": {},
+    "turbulence": {"turbulence": "severe"},
+    "randomize": {"randomize": True},
+    "noise": {"sensor_noise": 1e-3},
+    "all": {"turbulence": "severe", "randomize": True, "sensor_noise": 1e-3},
+}
+PITCH_EXTRA: dict[str, dict[str, Any]] = {
+    "nonlinear": {"fidelity": "nonlinear"},
+    "nonlinear_turbulence": {"fidelity": "nonlinear", "turbulence": "severe",
+                             "sensor_noise": 1e-3},
+}
+
+
+def cases() -> list[tuple[str, str, dict[str, Any]]]:
+    """``(env_id, case name, make-kwargs)`` of every recorded run."""
+    out = []
+    for env_id, base in BASE.items():
+        extra = PITCH_EXTRA if env_id == "hypergym/ReentryPitch-v0" else {}
+        for name, kw in {**CASES, **extra}.items():
+            out.append((env_id, name, {**base, **kw}))
+    return out
+
+
+def actions(env_id: str, m: int, n_envs: int) -> np.ndarray:
+    """Fixed actions: gentle noise (episodes run to truncation), then a held full deflection
+    of random sign (they diverge), then gentle noise again."""
+    steps = STEPS.get(env_id, DEFAULT_STEPS)
+    rng = np.random.default_rng(7)
+    a = 0.02 * rng.uniform(-1, 1, size=(steps, n_envs, m))
+    sign = rng.choice([-1.0, 1.0], size=(n_envs, m))
+    a[130:260] = sign
+    return a.astype(np.float32)
+
+
+def scalar_run(env_id: str, kw: dict[str, Any]) -> dict[str, np.ndarray]:
+    """One scalar env, reset with SEED and re-reset without a seed after every episode end."""
+    env = gym.make(env_id, max_episode_steps=None, **kw)
+    obs, info = env.reset(seed=SEED)
+    acts = actions(env_id, env.action_space.shape[0], 1)[:, 0]
+    rec: dict[str, list[Any]] = {"obs": [obs], "reward": [], "terminated": [], "truncated": [],
+                                 "state": [info["state"]]}
+    for a in acts:
+        obs, r, te, tr, info = env.step(a)
+        rec["obs"].append(obs)
+        rec["reward"].append(r)
+        rec["terminated"].append(te)
+        rec["truncated"].append(tr)
+        rec["state"].append(info["state"])
+        if te or tr:
+            obs, info = env.reset()
+            rec["obs"].append(obs)
+            rec["state"].append(info["state"])
+    return {k: np.asarray(v) for k, v in rec.items()}
+
+
+def vector_run(env_id: str, kw: dict[str, Any]) -> dict[str, np.ndarray]:
+    """A native vector env of NUM_ENVS sub-environments, reset with SEED."""
+    envs = gym.make_vec(env_id, num_envs=NUM_ENVS, vectorization_mode="vector_entry_point",
+                        **VECTOR_KW.get(env_id, {}), **kw)
+    obs, info = envs.reset(seed=SEED)
+    acts = actions(env_id, envs.single_action_space.shape[0], NUM_ENVS)
+    rec: dict[str, list[Any]] = {"obs": [obs], "reward": [], "terminated": [], "truncated": [],
+                                 "state": [info["state"]]}
+    for a in acts:
+        obs, r, te, tr, info = envs.step(a)
+        rec["obs"].append(obs)
+        rec["reward"].append(r)
+        rec["terminated"].append(te)
+        rec["truncated"].append(tr)
+        rec["state"].append(info["state"])
+    return {k: np.asarray(v) for k, v in rec.items()}
+
+
+def record() -> dict[str, np.ndarray]:
+    """Every run, flattened to ``"{env_id}|{case}|{scalar,vector}|{field}"`` arrays."""
+    out: dict[str, np.ndarray] = {}
+    for env_id, name, kw in cases():
+        for kind, run in (("scalar", scalar_run), ("vector", vector_run)):
+            for field, arr in run(env_id, kw).items():
+                out[f"{env_id}|{name}|{kind}|{field}"] = arr
+    return out
+
+
+if __name__ == "__main__":
+    data = record()
+    np.savez_compressed(OUT, **data)
+    print(f"wrote {len(data)} arrays to {OUT}", file=sys.stderr)
