@@ -4,14 +4,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad, solve_ivp
 
-from hypergym.models import (
-    RigidBodyParams,
-    linearisation_check,
-    local_jacobian,
-    minor_circle_ltv,
-    rigid_body_rates,
-    to_local,
-)
+from hypergym.flight import RigidBodyParams, rigid_body_rates, to_local
+from hypergym.models import linearisation_check, local_jacobian, minor_circle_ltv
 from hypergym.trajectories import minor_circle_profile
 
 EPS = 1e-3

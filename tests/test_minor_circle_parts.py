@@ -17,14 +17,15 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hypergym.models import RigidBodyParams, from_local, local_jacobian, minor_circle_ltv, to_local
+from hypergym.flight import RigidBodyParams, from_local, to_local
+from hypergym.flight.rigid_body import flight_condition, local_rates, rigid_body_rates
+from hypergym.models import local_jacobian, minor_circle_ltv
 from hypergym.models.minor_circle import STEP_SCALE
 from hypergym.models.minor_circle_parts import (
     GUST_STATES,
     check_scales,
     minor_circle_parts,
 )
-from hypergym.models.rigid_body import flight_condition, local_rates, rigid_body_rates
 from hypergym.trajectories import minor_circle_profile
 
 EPS = float(np.finfo(float).eps)

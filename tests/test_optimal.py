@@ -34,7 +34,8 @@ from scipy.integrate import solve_ivp
 
 from hypergym import units
 from hypergym.atmosphere import betts_exponential
-from hypergym.trajectories.dynamics import betts_earth, entry_rhs
+from hypergym.flight import betts_earth
+from hypergym.trajectories.dynamics import entry_rhs
 from hypergym.trajectories.optimal import (
     BETTS_HEAT_LIMITED,
     BETTS_UNCONSTRAINED,

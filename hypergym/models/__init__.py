@@ -1,5 +1,16 @@
 """Linear time-varying models built from nominal profiles."""
 
+from hypergym.flight import (  # re-exported: they lived here before hypergym.flight
+    DEFAULT_ALTITUDE,
+    LOCAL_STATE_NAMES,
+    MinorCircleTrim,
+    RigidBodyParams,
+    from_local,
+    local_dynamics,
+    rigid_body_rates,
+    to_local,
+    trim_minor_circle,
+)
 from hypergym.models.minor_circle import (
     LinearisationCheck,
     MinorCircleLTV,
@@ -9,15 +20,6 @@ from hypergym.models.minor_circle import (
 )
 from hypergym.models.pitch import PitchModel, reentry_pitch
 from hypergym.models.planar import PlanarTrim, planar_pitch_rates, planar_trim
-from hypergym.models.rigid_body import (
-    LOCAL_STATE_NAMES,
-    RigidBodyParams,
-    from_local,
-    local_dynamics,
-    rigid_body_rates,
-    to_local,
-)
-from hypergym.models.trim import DEFAULT_ALTITUDE, MinorCircleTrim, trim_minor_circle
 
 __all__ = ["PitchModel", "PlanarTrim", "planar_pitch_rates", "planar_trim", "reentry_pitch"]
 __all__ += [

@@ -2,9 +2,9 @@ r"""LTV longitudinal and lateral models along the accelerating minor-circle prog
 
 Linearisation
 -------------
-The 6-DoF model of :mod:`hypergym.models.rigid_body`, written in local coordinates
+The 6-DoF model of :mod:`hypergym.flight.rigid_body`, written in local coordinates
 ``y = [V, alpha, q, theta, beta, p, r, phi, psi, h, lat, lon]``
-(:func:`~hypergym.models.rigid_body.local_dynamics`), is differentiated by central differences
+(:func:`~hypergym.flight.rigid_body.local_dynamics`), is differentiated by central differences
 about the trimmed nominal of a :class:`~hypergym.trajectories.MinorCircleProfile`:
 
 .. math::
@@ -65,7 +65,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 from scipy.optimize import linear_sum_assignment
 
-from hypergym.models.rigid_body import (
+from hypergym.flight.rigid_body import (
     RigidBodyParams,
     from_local,
     local_dynamics,

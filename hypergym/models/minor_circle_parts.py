@@ -2,9 +2,9 @@ r"""Parameter-free parts of the minor-circle LTV model, its parameter scalings a
 
 Exact split
 -----------
-:func:`~hypergym.models.rigid_body.rigid_body_rates` multiplies the aerodynamic force by
+:func:`~hypergym.flight.rigid_body.rigid_body_rates` multiplies the aerodynamic force by
 ``force_scale`` and the aerodynamic moment by ``moment_scale``
-(:class:`~hypergym.models.rigid_body.RigidBodyParams`); thrust, gravity, the gyroscopic term and
+(:class:`~hypergym.flight.rigid_body.RigidBodyParams`); thrust, gravity, the gyroscopic term and
 the kinematics do not depend on them. The local-coordinate rates
 ``F(y, u) = local_rates(x(y), xdot)`` are affine in ``xdot`` for fixed ``x`` (the Euler-angle
 rows add the body rates to a term linear in the position rate), so ``F`` is affine in both
@@ -71,7 +71,7 @@ of :class:`hypergym.turbulence.DrydenGenerator` or
 Kinematics, gravity, thrust and the gyroscopic term see the body's motion. So a gust changes
 only the aerodynamic force and moment, and the local rates see that change through the body's
 own kinematic map ``L(x)``, the linear part of
-:func:`~hypergym.models.rigid_body.local_rates` at the body state:
+:func:`~hypergym.flight.rigid_body.local_rates` at the body state:
 
 .. math::
 
@@ -112,14 +112,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
-from hypergym.models.minor_circle import STEP_SCALE, check_times, local_jacobian
-from hypergym.models.rigid_body import (
+from hypergym.flight.rigid_body import (
     RigidBodyParams,
     from_local,
     local_rates,
     rigid_body_rates,
     to_local,
 )
+from hypergym.models.minor_circle import STEP_SCALE, check_times, local_jacobian
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = [

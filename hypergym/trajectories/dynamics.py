@@ -34,18 +34,20 @@ with ``r = R + h``, ``g = mu / r^2``, ``L = q S C_L``, ``D = q S C_D``, ``q = rh
 :func:`point_mass_rates` takes the density and speed of sound as arguments and uses only
 arithmetic and ``numpy`` ufuncs, so it accepts numpy arrays (batched over the last axis) and
 CasADi symbols alike; :func:`entry_rhs` wraps it for :func:`scipy.integrate.solve_ivp`.
+
+The planet model (:class:`Planet`, :func:`betts_earth`) lives in :mod:`hypergym.flight.planet`;
+it is re-exported here.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hypergym import units
 from hypergym.atmosphere import Atmosphere
+from hypergym.flight.planet import Planet, betts_earth
 from hypergym.vehicles import Vehicle
 
 __all__ = [
@@ -59,40 +61,6 @@ __all__ = [
 
 STATE_NAMES = ("altitude", "longitude", "latitude", "velocity", "flight_path_angle",
                "heading", "xi")
-
-
-@dataclass(frozen=True)
-class Planet:
-    """A spherical, non-rotating planet.
-
-    Parameters
-    ----------
-    radius : float
-        Radius (m).
-    mu : float
-        Gravitational parameter (m^3/s^2).
-    """
-
-    radius: float
-    mu: float
-
-    def __post_init__(self) -> None:
-        if not (self.radius > 0 and self.mu > 0):
-            raise ValueError(f"planet radius {self.radius!r} m and mu {self.mu!r} must be > 0")
-
-    def gravity(self, h: Any) -> Any:
-        """Gravitational acceleration (m/s^2) at altitude ``h`` (m)."""
-        return self.mu / (self.radius + h) ** 2
-
-    @property
-    def g0(self) -> float:
-        """Surface gravity (m/s^2)."""
-        return self.mu / self.radius**2
-
-
-def betts_earth() -> Planet:
-    """Earth as in Betts' Shuttle example: R = 20,902,900 ft, mu = 0.14076539e17 ft^3/s^2."""
-    return Planet(radius=20_902_900.0 * units.FT, mu=0.14076539e17 * units.FT**3)
 
 
 def point_mass_rates(

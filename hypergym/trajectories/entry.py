@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from hypergym import units
 from hypergym.atmosphere import Atmosphere, betts_exponential, ussa1976
-from hypergym.trajectories.dynamics import Planet, betts_earth
+from hypergym.flight.planet import Planet, betts_earth
 from hypergym.trajectories.profile import EntryProfile
 from hypergym.trajectories.simulate import EndConditions, Guidance, simulate_entry
 from hypergym.vehicles import Vehicle, shuttle_alpha_schedule, shuttle_orbiter
@@ -126,7 +126,7 @@ def shuttle_entry(
     atmosphere : Atmosphere, optional
         Default the 1976 U.S. Standard Atmosphere.
     planet : Planet, optional
-        Default :func:`~hypergym.trajectories.dynamics.betts_earth`.
+        Default :func:`~hypergym.flight.planet.betts_earth`.
     altitude : float
         Entry-interface altitude (m), default 400,000 ft.
     velocity : float

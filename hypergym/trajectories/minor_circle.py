@@ -52,7 +52,7 @@ nominal is built so that the 6-DoF model flown with its control history follows 
    (``T cos(alpha) - D ~ m dV/dt``) and the turning frame's angular acceleration;
 2. solve the trims of all grid points together with the first and second time derivatives
    of alpha and of the bank taken from their cubic splines over the grid (the body rates
-   ``omega_BN`` and angular accelerations they imply, see :mod:`hypergym.models.trim`), by
+   ``omega_BN`` and angular accelerations they imply, see :mod:`hypergym.flight.trim`), by
    Newton's method on all ``6 n`` unknowns: each point's derivatives depend on every point's
    values, so trimming point by point with lagged derivatives diverges at the ends.
 
@@ -74,8 +74,17 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
 from hypergym.atmosphere import Atmosphere, ussa1976
-from hypergym.trajectories.dynamics import Planet, betts_earth
-from hypergym.vehicles.generic import GenericVehicle
+from hypergym.flight.planet import Planet, betts_earth
+from hypergym.flight.rigid_body import RigidBodyParams
+from hypergym.flight.trim import (
+    DEFAULT_ALTITUDE,
+    check_limits,
+    circle_state,
+    symmetric_unknowns,
+    trim_minor_circle,
+    trim_residuals,
+)
+from hypergym.vehicles.generic import GenericVehicle, generic_hypersonic_vehicle
 
 __all__ = ["MinorCircleProfile", "minor_circle_profile"]
 
@@ -196,7 +205,7 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
     eps : float
         Slowness of the program (-), e.g. 1e-4 to 1e-3 (R 5.3) or larger.
     altitude : float, optional
-        Altitude (m); default :data:`hypergym.models.trim.DEFAULT_ALTITUDE`.
+        Altitude (m); default :data:`hypergym.flight.trim.DEFAULT_ALTITUDE`.
     vehicle : GenericVehicle, optional
         Default :func:`~hypergym.vehicles.generic_hypersonic_vehicle`.
     a0, a1, s_end : float
@@ -230,17 +239,6 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
     ValueError
         For bad program constants or where a trim fails (the message says where).
     """
-    from hypergym.models.rigid_body import RigidBodyParams
-    from hypergym.models.trim import (
-        DEFAULT_ALTITUDE,
-        check_limits,
-        circle_state,
-        symmetric_unknowns,
-        trim_minor_circle,
-        trim_residuals,
-    )
-    from hypergym.vehicles.generic import generic_hypersonic_vehicle
-
     if not (eps > 0 and a1 > 0 and 0 < a0 < s_end):
         raise ValueError(f"need eps > 0, a1 > 0 and 0 < a0 < s_end (got {eps}, {a1}, {a0}, "
                          f"{s_end})")

@@ -40,7 +40,8 @@ from scipy.interpolate import CubicHermiteSpline
 
 from hypergym import units
 from hypergym.atmosphere import ExponentialAtmosphere, betts_exponential
-from hypergym.trajectories.dynamics import Planet, betts_earth, point_mass_rates
+from hypergym.flight.planet import Planet, betts_earth
+from hypergym.trajectories.dynamics import point_mass_rates
 from hypergym.trajectories.profile import EntryProfile
 from hypergym.vehicles import Vehicle, shuttle_orbiter
 
@@ -414,7 +415,7 @@ def betts_max_crossrange(
     vehicle, atmosphere, planet
         Defaults :func:`~hypergym.vehicles.shuttle_orbiter`,
         :func:`~hypergym.atmosphere.betts_exponential`,
-        :func:`~hypergym.trajectories.dynamics.betts_earth`.
+        :func:`~hypergym.flight.planet.betts_earth`.
     initial_guess : EntryProfile, optional
         Warm start, stretched to the normalised time; default linear interpolation between
         the end conditions with ``alpha`` = 17 deg, ``bank`` = -75 deg, ``t_f`` = 2000 s.

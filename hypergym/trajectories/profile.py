@@ -18,7 +18,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
 from hypergym.atmosphere import Atmosphere
-from hypergym.trajectories.dynamics import Planet, specific_energy
+from hypergym.flight.planet import Planet
+from hypergym.trajectories.dynamics import specific_energy
 from hypergym.vehicles import Vehicle
 
 __all__ = ["EntryProfile"]

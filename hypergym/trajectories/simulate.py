@@ -11,7 +11,8 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from hypergym.atmosphere import Atmosphere
-from hypergym.trajectories.dynamics import Planet, entry_rhs
+from hypergym.flight.planet import Planet
+from hypergym.trajectories.dynamics import entry_rhs
 from hypergym.trajectories.profile import EntryProfile
 from hypergym.vehicles import Vehicle
 

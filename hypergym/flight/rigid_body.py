@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hypergym.atmosphere import Atmosphere
-from hypergym.trajectories.dynamics import Planet
+from hypergym.flight.planet import Planet
 from hypergym.vehicles.generic import GenericVehicle
 
 __all__ = [

@@ -13,7 +13,7 @@ it towards the axis. With ``r = R + h`` and ``g = mu / r^2`` the speed is
 Trim conditions
 ---------------
 Unknowns ``alpha, bank, T, delta_e, delta_a, delta_r`` (sideslip zero). The six equations are
-the 6-DoF equations of :mod:`hypergym.models.rigid_body` required to give
+the 6-DoF equations of :mod:`hypergym.flight.rigid_body` required to give
 
 .. math::
 
@@ -84,7 +84,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
 from hypergym.atmosphere import Atmosphere, ussa1976
-from hypergym.models.rigid_body import (
+from hypergym.flight.planet import Planet, betts_earth
+from hypergym.flight.rigid_body import (
     RigidBodyParams,
     dcm_from_quaternion,
     flight_condition,
@@ -92,7 +93,6 @@ from hypergym.models.rigid_body import (
     rigid_body_rates,
     to_local,
 )
-from hypergym.trajectories.dynamics import Planet, betts_earth
 from hypergym.vehicles.generic import GenericVehicle
 from hypergym.vehicles.panel import wind_axis_coefficients
 
@@ -325,7 +325,7 @@ def trim_minor_circle(vehicle: GenericVehicle, r_bar: float, s: float,
     acceleration : float
         Along-track ``dV/dt`` (m/s^2) the thrust must also supply.
     planet, atmosphere : optional
-        Default :func:`~hypergym.trajectories.betts_earth` and
+        Default :func:`~hypergym.flight.planet.betts_earth` and
         :func:`~hypergym.atmosphere.ussa1976`.
     branch : {"positive_lift", "upright"}
         Bank branch.

@@ -5,7 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hypergym.atmosphere import ussa1976
-from hypergym.models.rigid_body import (
+from hypergym.flight import betts_earth
+from hypergym.flight.rigid_body import (
     RigidBodyParams,
     dcm_from_quaternion,
     euler_from_quaternion,
@@ -17,8 +18,7 @@ from hypergym.models.rigid_body import (
     rigid_body_rates,
     to_local,
 )
-from hypergym.models.trim import circle_state
-from hypergym.trajectories import betts_earth
+from hypergym.flight.trim import circle_state
 from hypergym.vehicles import generic_hypersonic_vehicle
 
 

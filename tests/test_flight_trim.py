@@ -5,9 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hypergym.atmosphere import ussa1976
-from hypergym.models import DEFAULT_ALTITUDE, RigidBodyParams, trim_minor_circle
-from hypergym.models.rigid_body import local_rates, rigid_body_rates, to_local
-from hypergym.trajectories import betts_earth
+from hypergym.flight import DEFAULT_ALTITUDE, RigidBodyParams, betts_earth, trim_minor_circle
+from hypergym.flight.rigid_body import local_rates, rigid_body_rates, to_local
 from hypergym.vehicles import generic_hypersonic_vehicle
 
 S_GRID = (0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.4)
