@@ -24,8 +24,8 @@ from scipy.integrate import solve_ivp
 
 import hypergym  # noqa: F401
 from hypergym.envs.ltv_core import transition_table
-from hypergym.envs.minor_circle_config import cached_profile
 from hypergym.models.minor_circle import minor_circle_ltv
+from hypergym.trajectories import cached_profile
 
 RESULTS = Path(__file__).resolve().parent / "results" / "minor_circle_env.json"
 

@@ -8,8 +8,8 @@ from scipy.integrate import quad_vec, solve_ivp
 from scipy.linalg import expm
 
 from hypergym.envs.ltv_core import CHUNK, LazyTransitions, transition_table, zoh
-from hypergym.envs.minor_circle_config import cached_profile
 from hypergym.models.minor_circle import minor_circle_ltv
+from hypergym.trajectories import cached_profile
 
 
 @pytest.fixture(scope="module")

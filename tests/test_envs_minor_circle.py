@@ -12,8 +12,9 @@ from scipy.integrate import solve_ivp
 import hypergym  # noqa: F401
 from hypergym.envs.ltv_core import zoh
 from hypergym.envs.minor_circle import loop_model
-from hypergym.envs.minor_circle_config import MC_SCALE_KEYS, MC_SCALE_RANGES, cached_profile
+from hypergym.envs.minor_circle_config import MC_SCALE_KEYS, MC_SCALE_RANGES
 from hypergym.models.minor_circle import minor_circle_ltv
+from hypergym.trajectories import cached_profile
 
 LONG, LAT, COUPLED = ("hypergym/MinorCircleLongitudinal-v0", "hypergym/MinorCircleLateral-v0",
                       "hypergym/MinorCircle-v0")

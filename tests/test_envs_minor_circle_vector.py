@@ -19,7 +19,8 @@ from hypergym.envs import (
 from hypergym.envs.gusts import BatchedGusts
 from hypergym.envs.gusts_minor_circle import minor_circle_gust_tables
 from hypergym.envs.ltv_core import quadratic_rows, step_rows
-from hypergym.envs.minor_circle_config import MC_SCALE_KEYS, cached_profile
+from hypergym.envs.minor_circle_config import MC_SCALE_KEYS
+from hypergym.trajectories import cached_profile
 
 LONG, LAT, COUPLED = ("hypergym/MinorCircleLongitudinal-v0", "hypergym/MinorCircleLateral-v0",
                       "hypergym/MinorCircle-v0")

@@ -145,7 +145,7 @@ class Scenario:
     def nominal(self) -> Any:
         """The scenario's nominal: a (compressed) EntryProfile or a MinorCircleProfile."""
         if self.loop is not None:
-            from hypergym.envs.minor_circle_config import cached_profile
+            from hypergym.trajectories import cached_profile
 
             return cached_profile(float(self.r_bar), float(self.eps), None)
         return profile_by_name(self.profile).time_compressed(self.compression)
@@ -265,8 +265,8 @@ def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Pat
 
 @cache
 def _mc_model(r_bar: float, eps: float) -> Any:
-    from hypergym.envs.minor_circle_config import cached_profile
     from hypergym.models.minor_circle import minor_circle_ltv
+    from hypergym.trajectories import cached_profile
 
     return minor_circle_ltv(cached_profile(r_bar, eps, None))
 

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -41,7 +41,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from hypergym.envs.randomization import check_scale, parse_randomize
-from hypergym.trajectories.minor_circle import MinorCircleProfile
+from hypergym.trajectories.minor_circle import MinorCircleProfile, cached_profile
 
 __all__ = [
     "DEFAULT_DT",
@@ -153,14 +153,6 @@ forces, are the less certain); the inertia +-10 % (the uniform-pyramid estimate)
 effectiveness +-20 % (assumed, as for the Shuttle's ``C_m_delta_e``)."""
 MC_OPTION_KEYS = ("initial_state", *MC_SCALE_KEYS)
 """Keys accepted by ``reset(options=...)``."""
-
-
-@lru_cache(maxsize=16)
-def cached_profile(r_bar: float, eps: float, altitude: float | None) -> MinorCircleProfile:
-    """The trimmed minor-circle nominal, built once per process and argument set."""
-    from hypergym.trajectories import minor_circle_profile
-
-    return minor_circle_profile(r_bar, eps, altitude)
 
 
 @dataclass(frozen=True, eq=False)

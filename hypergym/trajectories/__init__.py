@@ -14,7 +14,11 @@ from hypergym.trajectories.entry import (
     shuttle_entry,
     steep_ballistic_entry,
 )
-from hypergym.trajectories.minor_circle import MinorCircleProfile, minor_circle_profile
+from hypergym.trajectories.minor_circle import (
+    MinorCircleProfile,
+    cached_profile,
+    minor_circle_profile,
+)
 from hypergym.trajectories.optimal import (
     BETTS_HEAT_LIMITED,
     BETTS_UNCONSTRAINED,
@@ -46,4 +50,4 @@ __all__ = [
     "specific_energy",
     "steep_ballistic_entry",
 ]
-__all__ += ["MinorCircleProfile", "minor_circle_profile"]
+__all__ += ["MinorCircleProfile", "cached_profile", "minor_circle_profile"]

@@ -66,7 +66,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
@@ -86,7 +86,7 @@ from hypergym.flight.trim import (
 )
 from hypergym.vehicles.generic import GenericVehicle, generic_hypersonic_vehicle
 
-__all__ = ["MinorCircleProfile", "minor_circle_profile"]
+__all__ = ["MinorCircleProfile", "cached_profile", "minor_circle_profile"]
 
 FloatArray = NDArray[np.float64]
 
@@ -317,6 +317,13 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
     return MinorCircleProfile(veh, planet, atmosphere, float(r_bar), float(eps), float(a0),
                               float(a1), h, bank_branch, nominal, t_star, t, s, V, acc,
                               z[:, 0], z[:, 1], z[:, 2], z[:, 3:6], states, res)
+
+
+
+@lru_cache(maxsize=16)
+def cached_profile(r_bar: float, eps: float, altitude: float | None) -> MinorCircleProfile:
+    """The trimmed minor-circle nominal, built once per process and argument set."""
+    return minor_circle_profile(r_bar, eps, altitude)
 
 
 def _global_jacobian(residuals: Callable[..., FloatArray], zs: FloatArray, D1: FloatArray,
