@@ -35,12 +35,9 @@ import scipy
 from scipy.linalg import expm
 
 import hypergym
-from hypergym.envs.config import default_profile
-from hypergym.envs.core import (
-    _table,
-    coefficient_parts,
-    continuous_matrices,
-)
+from hypergym.envs.reentry_pitch import default_profile
+from hypergym.models.discretize import EpisodeGrid, zoh
+from hypergym.models.pitch_plant import continuous_coefficients, pitch_plant
 
 ID = "hypergym/ReentryPitch-v0"
 N_SINGLE = 20_000
@@ -89,15 +86,18 @@ def compare(make_a: Any, make_b: Any, timer: Any, n: int) -> dict[str, float]:
 
 def table_cost() -> dict[str, float]:
     """Seconds to build one transition table: hypergym's ZOH vs stacked scipy expm."""
-    parts = coefficient_parts(default_profile(), 0.1, 220.77)
+    profile = default_profile()
+    plant = pitch_plant(profile, EpisodeGrid.span(220.77, float(profile.t[-1]), 0.1))
+    n_steps = plant.grid.n_steps
     scales = (1.0,) * 6
     ours = []
     for _ in range(REPEATS):
         t0 = time.perf_counter()
-        _table(parts, scales, 0, parts.n_steps)
+        A, B, E = plant.system(np.arange(n_steps), scales, True)
+        zoh(A, np.concatenate([B, E], axis=-1), 0.1)
         ours.append(time.perf_counter() - t0)
-    Z, Ma, Mq, Md, Maero, Mqg, lt = continuous_matrices(parts.parts, scales)
-    M = np.zeros((parts.n_steps, 6, 6))
+    Z, Ma, Mq, Md, Maero, Mqg, lt = continuous_coefficients(plant.parts, scales)
+    M = np.zeros((n_steps, 6, 6))
     M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1] = -Z, 1.0, Ma, Mq
     M[:, 1, 2], M[:, 0, 3], M[:, 0, 4], M[:, 1, 4], M[:, 1, 5] = Md, lt, -Z, Maero, Mqg
     sp = []
@@ -105,7 +105,7 @@ def table_cost() -> dict[str, float]:
         t0 = time.perf_counter()
         expm(0.1 * M)
         sp.append(time.perf_counter() - t0)
-    return {"steps": parts.n_steps, "hypergym_zoh_s": statistics.median(ours),
+    return {"steps": n_steps, "hypergym_zoh_s": statistics.median(ours),
             "scipy_expm_stacked_s": statistics.median(sp)}
 
 

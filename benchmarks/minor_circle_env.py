@@ -2,7 +2,7 @@
 
 Run from the repository root (``.venv/bin/python benchmarks/minor_circle_env.py``). It prints
 
-* the relative error of the midpoint ZOH (:mod:`hypergym.envs.ltv_core`) against
+* the relative error of the midpoint ZOH (:mod:`hypergym.models.discretize`) against
   ``solve_ivp`` of the LTV blocks with the same held input, over 10 s of r_bar = 0.5,
   eps = 1e-3, at dt = 0.2, 0.1 and 0.05 s (second order: about 4x per halving);
 * the mean episode length of the randomised, turbulent, noisy lateral env under random actions,
@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import hypergym  # noqa: F401
-from hypergym.envs.ltv_core import transition_table
+from hypergym.models.discretize import zoh
 from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.trajectories import cached_profile
 
@@ -40,10 +40,10 @@ def zoh_error(loop: str, dt: float, T: float = 10.0) -> float:
     n = round(T / dt)
     A, B = ltv.matrices(dt * (np.arange(n) + 0.5), loop)
     u = 0.01 * np.sin(0.3 * dt * np.arange(n))
-    tab = transition_table(A, B[:, :, col:col + 1], None, dt)
+    Phi, Gamma = zoh(A, B[:, :, col:col + 1], dt)
     x, ref = x0.copy(), x0.copy()
     for k in range(n):
-        x = tab.Phi[k] @ x + tab.Gamma[k][:, 0] * u[k]
+        x = Phi[k] @ x + Gamma[k][:, 0] * u[k]
 
         def rhs(t: float, y: np.ndarray, k: int = k) -> np.ndarray:
             Ak, Bk = ltv.matrices(t, loop)

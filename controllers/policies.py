@@ -49,10 +49,8 @@ def env_io(env: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     u_max : ndarray, shape (m,)
         ``u = action * u_max`` (SI: rad, N).
     """
-    cfg = env.unwrapped.config
-    if hasattr(cfg, "to_obs"):  # a minor-circle environment
-        return 1.0 / np.asarray(cfg.to_obs, dtype=float), np.asarray(cfg.u_max, dtype=float)
-    return np.full(2, _DEG), np.array([float(cfg.delta_e_max)])
+    spec = env.unwrapped.config
+    return 1.0 / np.asarray(spec.to_obs, dtype=float), np.asarray(spec.u_max, dtype=float)
 
 
 class _SampledLaw:
@@ -132,7 +130,7 @@ class TVLQR:
         cfg = self.env.config
         Phi, Gamma = self.env.transitions()
         m = len(self._u_max)
-        t0 = float(cfg.t0) if hasattr(cfg, "t0") else float(cfg.profile.t[0])
+        t0 = float(cfg.t0)
         # the environment charges x_{k+1}, k = 0..N-1: terminal weight Q dt, and x_0 is fixed
         self.solution = discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt,
                                        Q_f=cfg.Q * cfg.dt, t0=t0)

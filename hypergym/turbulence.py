@@ -80,6 +80,7 @@ __all__ = [
     "DrydenGenerator",
     "DrydenTurbulence",
     "Severity",
+    "discretise_group",
     "forming_filters",
     "forming_state_space",
     "high_altitude_intensity",
@@ -479,6 +480,38 @@ def _factor(Q: FloatArray) -> FloatArray:
     return factor
 
 
+def discretise_group(A: FloatArray, B: FloatArray, dt: float, *, stationary: bool = True
+                     ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+    """Exact discretisation of one independent group of forming filters ``x' = A x + B n``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix of the group (1/s).
+    B : ndarray, shape (n, m)
+        Noise input (per unit-intensity white noise).
+    dt : float
+        Step (s).
+    stationary : bool
+        Also return the factor of the stationary covariance.
+
+    Returns
+    -------
+    A_d : ndarray, shape (n, n)
+        Transition over ``dt`` (:func:`van_loan`).
+    F : ndarray, shape (n, n)
+        Factor of the discrete noise covariance, ``F F^T = Q_d``.
+    P_factor : ndarray, shape (n, n) or None
+        Factor of the stationary covariance ``P`` (``A P + P A^T + B B^T = 0``).
+    """
+    A_d, Q_d = van_loan(A, B, dt)
+    P_factor = None
+    if stationary:
+        P = linalg.solve_continuous_lyapunov(A, -B @ B.T)
+        P_factor = _factor(0.5 * (P + P.T))
+    return A_d, _factor(0.5 * (Q_d + Q_d.T)), P_factor
+
+
 # ----------------------------------------------------------------------------- parameters
 @dataclass(frozen=True)
 class DrydenTurbulence:
@@ -595,11 +628,7 @@ class DrydenGenerator:
         F = np.zeros_like(A)
         P_factor = np.zeros_like(A)
         for g in _GROUPS:
-            A_g, B_g = A[g, g], B[g]
-            A_d[g, g], Q_g = van_loan(A_g, B_g, params.dt)
-            F[g, g] = _factor(Q_g)
-            P_g = linalg.solve_continuous_lyapunov(A_g, -B_g @ B_g.T)
-            P_factor[g, g] = _factor(0.5 * (P_g + P_g.T))
+            A_d[g, g], F[g, g], P_factor[g, g] = discretise_group(A[g, g], B[g], params.dt)
         self._params = params
         self._Ad_T = A_d.T.copy()
         self._F_T = F.T.copy()

@@ -9,7 +9,7 @@ MODULES = [
     "hypergym.vehicles.shuttle",
     "hypergym.envs.reentry_pitch",
     "hypergym.envs.minor_circle",
-    "hypergym.envs.minor_circle_vector",
+    "hypergym.models.discretize",
     "controllers.gms",
     "controllers.gms.transfer",
 ]

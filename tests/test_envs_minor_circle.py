@@ -10,10 +10,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hypergym  # noqa: F401
-from hypergym.envs.ltv_core import zoh
-from hypergym.envs.minor_circle import loop_model
-from hypergym.envs.minor_circle_config import MC_SCALE_KEYS, MC_SCALE_RANGES
+from hypergym.envs.randomization import MC_SCALE_RANGES
+from hypergym.models.discretize import zoh
 from hypergym.models.minor_circle import minor_circle_ltv
+from hypergym.models.minor_circle_plant import MC_SCALE_KEYS
 from hypergym.trajectories import cached_profile
 
 LONG, LAT, COUPLED = ("hypergym/MinorCircleLongitudinal-v0", "hypergym/MinorCircleLateral-v0",
@@ -47,8 +47,9 @@ def test_spaces_observation_table_and_reward_formula(long):
     assert obs[4] == pytest.approx(1 / env.n_steps)
     # the bank-angle observation is the nominal's
     k = env.n_steps // 2
-    assert cfg.schedule[k, 2] == pytest.approx(
-        np.interp(k * cfg.dt, cfg.profile.t, cfg.profile.bank) / DEG, rel=1e-5)
+    schedule, profile = cfg.schedule_rows[:, cfg.n_states:], cfg.plant.profile
+    assert schedule[k, 2] == pytest.approx(
+        np.interp(k * cfg.dt, profile.t, profile.bank) / DEG, rel=1e-5)
 
 
 def test_actions_clip_and_bad_actions_raise(lat):
@@ -92,12 +93,12 @@ def test_episode_truncates_at_the_end_of_the_program_and_then_refuses():
     env = gym.make(LONG, eps=1e-2, disable_env_checker=True)  # a 5.6 s program
     env.reset(seed=0, options={"initial_state": np.zeros(4)})
     n = env.unwrapped.n_steps
-    assert n == int(np.floor(env.unwrapped.config.profile.t[-1] / 0.05 + 1e-9))
+    assert n == int(np.floor(env.unwrapped.config.plant.profile.t[-1] / 0.05 + 1e-9))
     for k in range(n):
         _, _, te, tr, info = env.step(np.zeros(1, dtype=np.float32))
         assert not te and tr == (k == n - 1)
     assert info["t"] == pytest.approx(n * 0.05)
-    with pytest.raises(RuntimeError, match="end of the speed program"):
+    with pytest.raises(RuntimeError, match="truncated at its end"):
         env.step(np.zeros(1, dtype=np.float32))
     with pytest.raises(RuntimeError, match="reset"):
         gym.make(LONG, eps=1e-2, disable_env_checker=True).unwrapped.step(np.zeros(1))
@@ -112,6 +113,8 @@ def test_divergence_terminates():
             break
     assert te and not tr
     assert np.any(np.abs(info["state"]) > env.unwrapped.config.limits)
+    with pytest.raises(RuntimeError, match="terminated"):
+        env.step(np.zeros(2, dtype=np.float32))
 
 
 def test_options_set_scales_and_the_discrete_model(lat):
@@ -119,18 +122,14 @@ def test_options_set_scales_and_the_discrete_model(lat):
     assert info["scales"]["moment_scale"] == 1.1 and info["scales"]["force_scale"] == 1.0
     Phi, Gamma = lat.unwrapped.transitions()
     cfg = lat.unwrapped.config
-    tm = cfg.dt * (np.arange(cfg.n_steps) + 0.5)
-    A, B, _ = loop_model(cfg, (0.9, 1.0, 1.1, 1.0, 1.0), tm)
+    A, B, E = cfg.plant.system(np.arange(cfg.n_steps), (0.9, 1.0, 1.1, 1.0, 1.0), False)
+    assert E is None
     k = cfg.n_steps // 3
     P, G = zoh(A[k], B[k], cfg.dt)
     np.testing.assert_allclose(Phi[k], P, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(Gamma[k], G, rtol=1e-12, atol=1e-15)
-    # and the nominal model is the linearisation of minor_circle_ltv
-    lat.reset(seed=0)
-    A0, B0, _ = loop_model(cfg, t=tm[:5])
-    A1, B1 = minor_circle_ltv(cfg.profile).matrices(tm[:5], "lat")
-    np.testing.assert_allclose(A0, A1, rtol=1e-9, atol=1e-12 * np.abs(A1).max())
-    np.testing.assert_allclose(B0, B1, rtol=1e-9, atol=1e-12 * np.abs(B1).max())
+    # the nominal plant is the linearisation of minor_circle_ltv:
+    # tests/test_models_minor_circle_plant.py
 
 
 def test_randomisation_draws_log_uniformly_within_the_ranges():
@@ -179,7 +178,7 @@ def test_zero_input_episode_follows_the_ltv_model(env_id):
     n = 200
     for _ in range(n):
         _, _, _, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
-    ltv = minor_circle_ltv(env.unwrapped.config.profile)
+    ltv = minor_circle_ltv(env.unwrapped.config.plant.profile)
     block = "long" if env_id == LONG else "lat"
     ref = solve_ivp(lambda t, y: ltv.matrices(t, block)[0] @ y, (0.0, n * 0.05), x0,
                     rtol=1e-11, atol=1e-14).y[:, -1]
@@ -214,7 +213,7 @@ def test_thrust_action_changes_the_speed():
     env.reset(seed=0, options={"initial_state": np.zeros(4)})
     _, _, _, _, info = env.step(np.array([0.5, 0.0], dtype=np.float32))
     cfg = env.unwrapped.config
-    assert info["controls"][0] == pytest.approx(0.5 * cfg.profile.vehicle.weight)
+    assert info["controls"][0] == pytest.approx(0.5 * cfg.plant.profile.vehicle.weight)
     # thrust along the body axis accelerates: du > 0 after one step, ~ T/m dt
     assert info["state"][0] == pytest.approx(0.5 * 9.8 * cfg.dt, rel=0.1)
 
@@ -235,5 +234,10 @@ def test_every_observation_of_a_program_is_in_the_space(r_bar):
     env = gym.make(LAT, r_bar=r_bar, disable_env_checker=True)
     cfg = env.unwrapped.config
     space = env.observation_space
-    assert np.all(cfg.schedule >= space.low[4:]) and np.all(cfg.schedule <= space.high[4:])
-    assert cfg.schedule[:, 2].max() > 90.0  # the case the bounds must cover
+    # the scheduling variables themselves (the observation rows are clipped to the bounds)
+    n = cfg.n_steps
+    schedule = np.concatenate([(np.arange(n + 1) / n)[:, None], cfg.plant.schedule],
+                              axis=1).astype(np.float32)
+    assert np.all(schedule >= space.low[4:]) and np.all(schedule <= space.high[4:])
+    assert schedule[:, 2].max() > 90.0  # the case the bounds must cover
+    np.testing.assert_array_equal(cfg.schedule_rows[:, 4:], schedule)

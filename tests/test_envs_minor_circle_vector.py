@@ -16,11 +16,7 @@ from hypergym.envs import (
     MinorCircleLongitudinalVectorEnv,
     MinorCircleVectorEnv,
 )
-from hypergym.envs.gusts import BatchedGusts
-from hypergym.envs.gusts_minor_circle import minor_circle_gust_tables
-from hypergym.envs.ltv_core import quadratic_rows, step_rows
-from hypergym.envs.minor_circle_config import MC_SCALE_KEYS
-from hypergym.trajectories import cached_profile
+from hypergym.models.minor_circle_plant import MC_SCALE_KEYS
 
 LONG, LAT, COUPLED = ("hypergym/MinorCircleLongitudinal-v0", "hypergym/MinorCircleLateral-v0",
                       "hypergym/MinorCircle-v0")
@@ -193,14 +189,14 @@ def test_bad_inputs_raise_naming_them():
         envs.reset(options={"moment_scale": np.array([1.0, 5.0, 1.0])})
     with pytest.raises(ValueError, match="initial_state"):
         envs.reset(options={"initial_state": np.ones((3, 4))})
-    with pytest.raises(ValueError, match="seeds"):
+    with pytest.raises(ValueError, match=r"seed must be .* sequence of 3"):
         envs.reset(seed=[1, 2])
     with pytest.raises(ValueError, match="max_episode_steps"):
         make_vec(LAT, 2, max_episode_steps=113, **FAST)
     with pytest.raises(ValueError, match="num_envs"):
         MinorCircleLateralVectorEnv(num_envs=0)
     with pytest.raises(ValueError, match="render_mode"):
-        make_vec(LAT, 2, render_mode="rgb_array")
+        make_vec(LAT, 2, render_mode="human")
     with pytest.raises(ValueError, match="thrust"):
         make_vec(LAT, 2, thrust=True)
     with pytest.raises(TypeError, match="wingspan"):
@@ -237,31 +233,14 @@ def test_observations_stay_in_the_space_with_every_disturbance():
         assert np.all(np.isfinite(r)) and info["_state"].all()
 
 
-def test_the_batched_core_does_not_depend_on_the_batch():
-    """Row i of every batched product is the same for a batch of N and for a batch of one."""
-    rng = np.random.default_rng(0)
-    for n, c in ((4, 9), (8, 17), (4, 6)):
-        M, z = rng.standard_normal((257, n, c)), rng.standard_normal((257, c))
-        W = rng.standard_normal((n, n))
-        full, quad = step_rows(M, z), quadratic_rows(z[:, :n], W)
-        for i in (0, 100, 256):
-            np.testing.assert_array_equal(full[i], step_rows(M[i:i + 1], z[i:i + 1])[0])
-            np.testing.assert_array_equal(quad[i], quadratic_rows(z[i:i + 1, :n], W)[0])
-    # the gusts, also when the envs are in different update intervals
-    tables = minor_circle_gust_tables(cached_profile(0.5, 1e-2, None), (0.0, 0.05, 112),
-                                      update_interval=1.0)
-    N = 33
-    batch = BatchedGusts(tables, N, rowwise=True)
-    ones = [BatchedGusts(tables, 1, rowwise=True) for _ in range(N)]
-    z0 = rng.standard_normal((N, tables.n_states))
-    batch.reset(np.arange(N), rng, noise=z0)
-    for i, g in enumerate(ones):
-        g.reset(slice(None), rng, noise=z0[i:i + 1])
-    for step in range(60):
-        k = np.full(N, step) if step < 30 else step + np.arange(N)  # shared, then mixed
-        w = rng.standard_normal((N, tables.n_states))
-        v = batch.value(k)
-        batch.step(k, rng, noise=w)
-        for i, g in enumerate(ones):
-            np.testing.assert_array_equal(v[i], g.value(int(k[i]))[0])
-            g.step(int(k[i]), rng, noise=w[i:i + 1])
+def test_render_gives_one_frame_per_env():
+    envs = make_vec(LAT, 2, render_mode="rgb_array", **FAST)
+    envs.reset(seed=0)
+    envs.action_space.seed(0)
+    for _ in range(120):  # through an autoreset at the end of the program
+        envs.step(envs.action_space.sample())
+    frames = envs.render()
+    assert len(frames) == 2
+    for f in frames:
+        assert f.dtype == np.uint8 and f.ndim == 3 and f.shape[2] == 3 and f.std() > 0
+    envs.close()

@@ -11,9 +11,9 @@ import pytest
 
 import hypergym  # noqa: F401
 from hypergym.envs import DEFAULT_Q, DEFAULT_R, REENTRY_PITCH_ID, ReentryPitchEnv
-from hypergym.envs.config import PITCH_JETS_OFF_QBAR, default_profile
-from hypergym.envs.core import transition_table
+from hypergym.envs.core import transitions
 from hypergym.envs.randomization import SCALE_KEYS, default_ranges
+from hypergym.envs.reentry_pitch import PITCH_JETS_OFF_QBAR, default_profile
 
 DEG = math.pi / 180.0
 
@@ -39,6 +39,7 @@ def test_observation_table_and_reward_formula(env):
     obs, r, te, tr, info = env.step(np.array([0.3], dtype=np.float32))
     x, u = info["state"], info["delta_e"]
     assert u == pytest.approx(0.3 * math.radians(30.0), rel=1e-6)
+    np.testing.assert_array_equal(info["controls"], [u])  # every env's info has "controls"
     assert info["cost_state"] == pytest.approx(x @ DEFAULT_Q @ x, rel=1e-12)
     assert info["cost_control"] == pytest.approx(DEFAULT_R[0, 0] * u * u, rel=1e-12)
     assert r == pytest.approx(-(info["cost_state"] + info["cost_control"]) * 0.1, rel=1e-12)
@@ -59,7 +60,7 @@ def test_non_finite_action_raises(env, bad):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="not finite"):
         env.step(np.array([bad], dtype=np.float32))
-    with pytest.raises(ValueError, match="exactly one"):
+    with pytest.raises(ValueError, match=r"exactly 1 number"):
         env.step(np.array([0.1, 0.2]))
 
 
@@ -127,6 +128,8 @@ def test_divergence_terminates():
     assert te and not tr
     assert abs(info["state"][1]) > 20 * DEG or abs(info["state"][0]) > 20 * DEG
     assert env.observation_space.contains(obs)  # clipped to the bounds
+    with pytest.raises(RuntimeError, match="terminated"):
+        env.step(np.zeros(1, dtype=np.float32))
 
 
 def test_options_set_scales_and_the_discrete_model(env):
@@ -135,11 +138,17 @@ def test_options_set_scales_and_the_discrete_model(env):
     expected = tuple(scales.get(k, 1.0) for k in SCALE_KEYS)
     assert tuple(info["scales"].values()) == expected
     Phi, Gamma = env.unwrapped.transitions()
-    tab = transition_table(env.unwrapped.parts, expected)
-    np.testing.assert_array_equal(Phi[17].ravel(), tab[:4, 17])
-    np.testing.assert_array_equal(Gamma[17].ravel(), tab[4:, 17])
+    tab_Phi, tab_Gamma = transitions(env.unwrapped.config.plant, expected, True).table()
+    np.testing.assert_array_equal(Phi[17], tab_Phi[17])
+    np.testing.assert_array_equal(Gamma[17], tab_Gamma[17, :, :1])  # no turbulence: elevon
     _, info = env.reset(seed=0)
     assert tuple(info["scales"].values()) == (1.0,) * 6  # options apply to one reset only
+    # with turbulence, the gust columns [u_g / V, alpha_g, q_g] as well
+    turbulent = gym.make(REENTRY_PITCH_ID, turbulence="severe")
+    turbulent.reset(seed=0, options=scales)
+    Phi, Gamma = turbulent.unwrapped.transitions()
+    np.testing.assert_array_equal(Phi[17], tab_Phi[17])
+    np.testing.assert_array_equal(Gamma[17], tab_Gamma[17])
 
 
 def test_randomisation_draws_log_uniformly_within_the_ranges():

@@ -22,8 +22,14 @@ record = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(record)
 
 REFERENCE = np.load(DATA / "reference_rollouts.npz")
-CHANGED: set[tuple[str, str, str]] = set()
-"""Runs whose behaviour was changed on purpose (see the README's version notes)."""
+CHANGED: set[tuple[str, str, str]] = {
+    ("hypergym/ReentryPitch-v0", case, "vector")
+    for case in ("turbulence", "noise", "all", "nonlinear_turbulence")
+}
+"""Runs whose behaviour was changed on purpose (see the README's version notes): the re-entry
+vector env with per-step noise used to draw that noise for all sub-environments from one
+generator; it now draws each sub-environment's from its own, as the scalar env does, so that
+it equals N scalar envs bit for bit (``tests/test_envs_ltv_vector.py``)."""
 
 
 @pytest.mark.parametrize(("env_id", "case", "kw"), record.cases(),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import warnings
 
 import gymnasium as gym
@@ -16,7 +17,7 @@ from gymnasium.wrappers import PassiveEnvChecker
 
 import hypergym
 from hypergym.envs import ENV_IDS, REENTRY_PITCH_ID, REENTRY_PITCH_MAX_EPISODE_STEPS
-from hypergym.envs.config import default_profile
+from hypergym.envs.reentry_pitch import default_profile
 
 # determinism must also hold with every source of randomness switched on
 NOISY = {"turbulence": "severe", "randomize": True, "sensor_noise": (1e-3, 1e-3)}
@@ -44,7 +45,11 @@ def test_import_registers_every_id():
         spec = gym.spec(env_id)
         assert env_id.startswith("hypergym/") and env_id.endswith("-v0")
         assert isinstance(spec.entry_point, str)
-    assert REENTRY_PITCH_ID in VECTOR_IDS
+        # scalar and native vector env of the family's module, both exported by hypergym.envs
+        for entry in (spec.entry_point, spec.vector_entry_point):
+            module, name = entry.split(":")
+            assert getattr(importlib.import_module(module), name) is getattr(hypergym.envs, name)
+    assert VECTOR_IDS == ENV_IDS
     hypergym.envs.register_envs()  # idempotent, no "overriding" warning
     assert gym.spec(REENTRY_PITCH_ID).max_episode_steps == REENTRY_PITCH_MAX_EPISODE_STEPS
 
@@ -53,7 +58,8 @@ def test_registered_time_limit_is_the_end_of_the_profile():
     env = gym.make(REENTRY_PITCH_ID)
     assert env.unwrapped.n_steps == REENTRY_PITCH_MAX_EPISODE_STEPS
     cfg = env.unwrapped.config
-    assert cfg.t0 + cfg.n_steps * cfg.dt <= cfg.profile.t[-1] < cfg.t0 + (cfg.n_steps + 1) * cfg.dt
+    t_end = cfg.plant.profile.t[-1]
+    assert cfg.t0 + cfg.n_steps * cfg.dt <= t_end < cfg.t0 + (cfg.n_steps + 1) * cfg.dt
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -93,8 +99,7 @@ def _rollout(env, seed, n):
     out = [obs, info["state"]]
     for _ in range(n):
         obs, r, te, tr, info = env.step(env.action_space.sample())
-        u = info["controls"] if "controls" in info else info["delta_e"]
-        out += [obs, np.array([r, te, tr]), info["state"], np.atleast_1d(u)]
+        out += [obs, np.array([r, te, tr]), info["state"], info["controls"]]
         if te or tr:
             obs, info = env.reset()
             out += [obs, info["state"]]

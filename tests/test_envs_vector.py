@@ -11,6 +11,7 @@ from gymnasium.vector import AutoresetMode
 
 import hypergym  # noqa: F401
 from hypergym.envs import REENTRY_PITCH_ID, ReentryPitchVectorEnv
+from hypergym.envs.core import nominal_transitions
 
 DEG = math.pi / 180.0
 SHORT = {"dt": 5.0, "max_episode_steps": 20}  # 100 s episodes: many autoresets in a test
@@ -65,8 +66,15 @@ def _vector_run(n, seed, actions, **kwargs):
     return out
 
 
-@pytest.mark.parametrize("kwargs", [{}, {"randomize": True}])
+@pytest.mark.parametrize("kwargs", [
+    {},
+    {"randomize": True},
+    {"turbulence": "severe"},
+    {"sensor_noise": (0.2 * DEG, 0.1 * DEG)},
+    {"turbulence": "severe", "sensor_noise": 0.2 * DEG, "randomize": True},
+])
 def test_vector_env_equals_scalar_envs_bit_for_bit(kwargs):
+    """Every sub-environment draws its noise from its own generator, as a scalar env does."""
     n, seed = 4, 100
     rng = np.random.default_rng(0)
     # gentle commands for two envs (they truncate), violent ones for two (they terminate)
@@ -80,10 +88,11 @@ def test_vector_env_equals_scalar_envs_bit_for_bit(kwargs):
     assert terminated.any() and truncated.any()  # both kinds of autoreset were exercised
 
 
-def test_nonlinear_vector_env_equals_scalar_envs():
+@pytest.mark.parametrize("noise", [{}, {"turbulence": "severe", "sensor_noise": 0.2 * DEG}])
+def test_nonlinear_vector_env_equals_scalar_envs(noise):
     n, seed = 2, 3
     actions = np.random.default_rng(1).uniform(-0.2, 0.2, size=(15, n, 1)).astype(np.float32)
-    kw = {"fidelity": "nonlinear", "dt": 1.0, "max_episode_steps": 10}
+    kw = {"fidelity": "nonlinear", "dt": 1.0, "max_episode_steps": 10, **noise}
     vec = _vector_run(n, seed, actions, **kw)
     ref = _scalar_reference(n, seed, actions, **kw)
     for x, y in zip(vec, ref, strict=True):
@@ -98,9 +107,11 @@ def test_per_env_options():
     _obs, info = envs.reset(seed=0, options={"C_m_q_scale": scales, "initial_state": x0,
                                             "density_scale": 1.1})
     np.testing.assert_array_equal(info["state"], x0)
-    assert not envs.unwrapped.core.shared
-    np.testing.assert_array_equal(envs.unwrapped.core.scales[3], scales)
-    np.testing.assert_array_equal(envs.unwrapped.core.scales[0], [1.1] * 3)
+    core = envs.unwrapped.core
+    nominal = nominal_transitions(envs.unwrapped.config.plant, False)
+    assert all(t is not nominal for t in core.trans) and len({id(t) for t in core.trans}) == n
+    np.testing.assert_array_equal(core.scales[:, 3], scales)
+    np.testing.assert_array_equal(core.scales[:, 0], [1.1] * 3)
     acts = np.zeros((n, 1), dtype=np.float32)
     got = [envs.step(acts)[4]["state"] for _ in range(30)]
     for i in range(n):
@@ -115,8 +126,10 @@ def test_bad_inputs_raise():
     envs.reset(seed=0)
     with pytest.raises(ValueError, match=r"sub-environments \[1\]"):
         envs.step(np.array([[0.0], [np.nan], [0.0]], dtype=np.float32))
-    with pytest.raises(ValueError, match="shape"):
-        envs.step(np.zeros((2, 1), dtype=np.float32))
+    for shape in ((2, 1), (3, 1, 1), (1, 3), (3, 2), (6,)):  # (N, m) or (N,) only
+        with pytest.raises(ValueError, match="shape"):
+            envs.step(np.zeros(shape, dtype=np.float32))
+    envs.step(np.zeros(3, dtype=np.float32))
     with pytest.raises(ValueError, match="bogus"):
         envs.reset(options={"bogus": 1})
     with pytest.raises(ValueError, match="C_m_alpha_scale"):

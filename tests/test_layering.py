@@ -18,13 +18,23 @@ RULES = [
     ("hypergym/flight", ("hypergym.trajectories", "hypergym.models", "hypergym.envs")),
     ("hypergym/trajectories", ("hypergym.models", "hypergym.envs")),
     ("hypergym", ("controllers",)),
-    ("controllers", ("hypergym.envs.minor_circle_config", "hypergym.envs.config")),
+    ("controllers", ("hypergym.envs.minor_circle_config", "hypergym.envs.config",
+                     "hypergym.envs.core", "hypergym.envs.spec")),
 ]
 """(folder, module prefixes that no module below it may import)."""
 
 FLIGHT_MAY_IMPORT = ("hypergym.atmosphere", "hypergym.vehicles", "hypergym.units",
                      "hypergym.flight")
 """The only hypergym modules that :mod:`hypergym.flight` may import."""
+
+ENVS_PHYSICS = ("hypergym.models.pitch", "hypergym.models.minor_circle",
+                "hypergym.models.minor_circle_parts", "hypergym.models.planar", "scipy.linalg",
+                "scipy.integrate")
+"""Physics that :mod:`hypergym.envs` must not import: the environments own no physics."""
+ENVS_MAY_IMPORT_MODELS = ("hypergym.models.plant", "hypergym.models.discretize",
+                          "hypergym.models.pitch_plant", "hypergym.models.minor_circle_plant")
+"""The only parts of :mod:`hypergym.models` that :mod:`hypergym.envs` may import: the plants
+and their discretisation (not the package itself, which re-exports the models)."""
 
 
 def imported_modules(path: Path) -> list[tuple[int, str]]:
@@ -76,8 +86,18 @@ def test_flight_imports_only_atmosphere_vehicles_units():
                        + "\n".join(found))
 
 
+def test_envs_own_no_physics():
+    def bad(name: str) -> bool:
+        return _within(name, ENVS_PHYSICS) or (_within(name, ("hypergym.models",))
+                                               and not _within(name, ENVS_MAY_IMPORT_MODELS))
+
+    found = _offences("hypergym/envs", bad)
+    assert not found, (f"modules under hypergym/envs/ must not import {', '.join(ENVS_PHYSICS)}"
+                       f" and may import from hypergym.models only "
+                       f"{', '.join(ENVS_MAY_IMPORT_MODELS)}:\n" + "\n".join(found))
+
+
 def test_moved_names_stay_importable_from_the_old_packages():
-    import hypergym.envs.minor_circle_config as mc_config
     import hypergym.flight as flight
     import hypergym.models as models
     import hypergym.trajectories as trajectories
@@ -89,6 +109,5 @@ def test_moved_names_stay_importable_from_the_old_packages():
                  "LOCAL_STATE_NAMES", "from_local", "to_local", "local_dynamics",
                  "rigid_body_rates"):
         assert getattr(models, name) is getattr(flight, name), name
-    assert mc_config.cached_profile is trajectories.cached_profile
     assert not (ROOT / "hypergym/models/rigid_body.py").exists()
     assert not (ROOT / "hypergym/models/trim.py").exists()

@@ -227,7 +227,7 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CON
     if scenario.loop is not None:
         return _minor_circle_controllers(scenario, env, names, policy_dir)
     model = reentry_pitch(scenario.nominal())
-    dmax = float(env.unwrapped.config.delta_e_max)
+    dmax = float(env.unwrapped.config.u_max[0])
     t_range = (float(env.unwrapped.config.t0), float(model.t[-1]))
     out: list[Controller] = []
     skipped: list[str] = []

@@ -1,14 +1,15 @@
-"""Gymnasium environments: thin shells over the LTV pitch model (spaces, reward, termination).
+"""Gymnasium environments: specifications over the LTV plants of :mod:`hypergym.models`.
 
-* :class:`ReentryPitchEnv` (``hypergym/ReentryPitch-v0``) and its native vector env
-  :class:`ReentryPitchVectorEnv`, both over the batched physics core of
-  :mod:`hypergym.envs.core`.
+One generic scalar env, :class:`~hypergym.envs.ltv_env.LTVEnv`, and one native vector env,
+:class:`~hypergym.envs.ltv_vector.LTVVectorEnv`, both over the batched core of
+:mod:`hypergym.envs.core`; each registered id is a specification (:mod:`hypergym.envs.spec`):
+
+* :class:`ReentryPitchEnv` (``hypergym/ReentryPitch-v0``) and :class:`ReentryPitchVectorEnv`;
 * :class:`MinorCircleLongitudinalEnv`, :class:`MinorCircleLateralEnv` and the coupled
   :class:`MinorCircleEnv` (``hypergym/MinorCircleLongitudinal-v0``,
   ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) and their native vector envs
   :class:`MinorCircleLongitudinalVectorEnv`, :class:`MinorCircleLateralVectorEnv` and
-  :class:`MinorCircleVectorEnv`, all over the n-state batched core of
-  :mod:`hypergym.envs.ltv_core`.
+  :class:`MinorCircleVectorEnv`.
 
 ``import hypergym`` registers the ids (:mod:`hypergym.envs.registration`); the environment
 classes and the cost weights are imported from here lazily, so registering stays cheap.
@@ -44,16 +45,16 @@ __all__ = [
 ]
 
 _LAZY = {
-    "DEFAULT_Q": "hypergym.envs.config",
-    "DEFAULT_R": "hypergym.envs.config",
+    "DEFAULT_Q": "hypergym.envs.reentry_pitch",
+    "DEFAULT_R": "hypergym.envs.reentry_pitch",
     "MinorCircleEnv": "hypergym.envs.minor_circle",
     "MinorCircleLateralEnv": "hypergym.envs.minor_circle",
     "MinorCircleLongitudinalEnv": "hypergym.envs.minor_circle",
-    "MinorCircleLateralVectorEnv": "hypergym.envs.minor_circle_vector",
-    "MinorCircleLongitudinalVectorEnv": "hypergym.envs.minor_circle_vector",
-    "MinorCircleVectorEnv": "hypergym.envs.minor_circle_vector",
+    "MinorCircleLateralVectorEnv": "hypergym.envs.minor_circle",
+    "MinorCircleLongitudinalVectorEnv": "hypergym.envs.minor_circle",
+    "MinorCircleVectorEnv": "hypergym.envs.minor_circle",
     "ReentryPitchEnv": "hypergym.envs.reentry_pitch",
-    "ReentryPitchVectorEnv": "hypergym.envs.vector",
+    "ReentryPitchVectorEnv": "hypergym.envs.reentry_pitch",
 }
 
 

@@ -1,310 +1,407 @@
-r"""The batched LTV physics core shared by the scalar and the vector re-entry pitch envs.
+r"""The batched core of every hypergym environment: ``N`` copies of one spec over one plant.
 
-Model
------
-The state ``x = [d_alpha (rad), d_q (rad/s)]`` obeys the LTV pitch model of
-:func:`hypergym.models.reentry_pitch` with elevon input ``u = d_delta_e`` (rad) and gust input
-``w = [u_g / V, alpha_g, q_g]`` (-, rad, rad/s):
+:class:`LTVCore` holds, for ``N`` environments, what changes along an episode: the state
+perturbations, the step index and the episode's end, the scale factors and their transitions,
+the Dryden filter states, the measurement noise and each environment's random generator. The
+scalar env (:class:`~hypergym.envs.ltv_env.LTVEnv`) is a core of one environment fed its
+``np_random``; the native vector env (:class:`~hypergym.envs.ltv_vector.LTVVectorEnv`) is a
+core of ``N`` fed one generator per sub-environment. Neither owns an equation.
 
-.. math::
+Step
+----
+Step ``k`` runs from ``t_k`` to ``t_{k+1}`` with the inputs ``u`` and gusts ``w`` held:
+``x_{k+1} = [Phi_k, Gamma_k] [x_k; u_k; w_k]`` with the exact zero-order hold of the plant's
+step-midpoint matrices (:mod:`hypergym.models.discretize`), or the plant's nonlinear stepper
+in the nonlinear-fidelity mode. The reward is ``-(x_{k+1}' Q x_{k+1} + u_k' R u_k) dt``; the
+environment terminates when a state leaves its divergence limits (or is NaN).
 
-    \dot x = A(t) x + B(t) u + E(t) w, \qquad
-    A = \begin{bmatrix} -Z & 1 \\ M_\alpha & M_q \end{bmatrix}, \quad
-    B = \begin{bmatrix} 0 \\ M_\delta \end{bmatrix}, \quad
-    E = \begin{bmatrix} -2 a_L / V & -Z & 0 \\ 0 & M_\alpha^{aero} & M_{q_g} \end{bmatrix}.
+Arithmetic kernels
+------------------
+Row ``i`` of every batched result depends on row ``i`` of the inputs only, through one fixed
+sequence of floating-point operations whatever ``N``, so ``N`` environments reproduce ``N``
+environments of one bit for bit. Two kernels do this:
 
-Gust input (derivation). A gust changes the air-relative motion, not the body's: the
-aerodynamic angle of attack is ``alpha + alpha_g`` (``alpha_g = w_g / V``), the aerodynamic
-pitch rate ``q + q_g`` and the airspeed ``V (1 + u_g / V)``, while the kinematics (``d_alpha' =
-d_q - turning of the velocity``) and the gravity-gradient torque (which acts on the attitude)
-see the body's ``alpha``. In the model's derivation (:mod:`hypergym.models.pitch`) the lift
-term ``-Z d_alpha`` is aerodynamic, so ``alpha_g`` adds ``-Z alpha_g`` to ``d_alpha'``. In
-``d_q'`` every part of ``M_alpha`` but the gravity gradient is aerodynamic:
-``M_alpha^aero = (delta sigma V^2 / L^2)(C_m_alpha - delta C_m_alpha_dot C_L_alpha)``, where the
-second term is ``C_m_alpha_dot`` acting on the lift part of ``alpha_dot``; a constant
-``alpha_g`` therefore acts exactly as an angle-of-attack offset in every aerodynamic term,
-``E[:, 1] = A[:, 0] - [0, M_alpha^gg]`` (checked in the tests). The pitch-rate gust enters
-through ``C_m_q`` only: ``M_qg = (delta sigma V / L) C_m_q``. The airspeed gust scales the
-dynamic pressure by ``1 + 2 u_g / V``: the nominal lift's turning rate ``a_L / V`` gives
-``-2 a_L / V``; the nominal (trimmed) aerodynamic moment it would scale only supplies the slow
-nominal pitch acceleration and is at most 1.1e-3 of the ``alpha_g`` moment term along the
-Shuttle entry, so it is dropped. Also dropped is ``C_m_alpha_dot`` acting on ``d alpha_g / dt``: the
-Dryden ``w`` has no finite-variance derivative (its filter has relative degree one); the
-point-vehicle Dryden model applies ``alpha_g`` and ``q_g`` as quasi-steady inputs.
+* two-state plants (the re-entry pitch plant): the products are written out entry by entry
+  (:func:`pair_advance`, :func:`pair_cost`), as plain operators that work alike on Python
+  floats and on numpy columns; the scalar env runs them on floats, which is several times
+  faster than numpy on one-element arrays. Gust filters use one BLAS product per row.
+* larger plants: ``np.einsum``'s loops (:func:`step_rows`, :func:`quadratic_rows`; never one
+  BLAS call over the batch, whose ``gemm`` rounds differently from ``gemv``).
 
-Parameter dependence. Each coefficient is split, once, into parameter-free parts by evaluating
-the model with derivatives zeroed (it is affine in each of them), and the scale factors of
-:mod:`hypergym.envs.randomization` are applied to the parts by their exact dependence on
-density ``rho``, ``C_L_alpha``, the three ``C_m`` derivatives and ``I_y``: every aerodynamic
-term carries ``delta ~ rho``, the moment terms also ``sigma ~ 1/I_y``, the ``C_m_alpha_dot``
-part of ``M_alpha`` carries ``delta^2 C_L_alpha``, and the gravity-gradient part of
-``M_alpha`` carries ``nu ~ 1/I_y`` only. The nominal trajectory is held.
+The two kernels round differently from each other; each plant keeps its own, so that every
+environment reproduces its reference rollouts (``tests/data``).
 
-Discretisation
---------------
-Step ``k`` runs from ``t_k = t_0 + k dt`` to ``t_{k+1}`` with ``u`` and ``w`` held. ``A``, ``B``
-and ``E`` are frozen at the step midpoint and the step is the exact zero-order hold of the
-frozen system (:mod:`hypergym.envs.discretize`): ``x_{k+1} = Phi_k x_k + Gamma_k [u, w]``. It is
-exact for any ``dt`` except for the time variation of the coefficients over a step, an
-``O(dt^2)`` global error; the coefficients vary over hundreds of seconds, and against
-``solve_ivp`` of the LTV ODE with the same held input the error over 300 s of the Shuttle
-entry is 9e-7 of the amplitude at ``dt = 0.1 s`` and 9e-5 at ``dt = 1 s``
-(``tests/test_envs_core.py``). Unlike a fixed-step explicit integrator it adds no spurious
-damping or growth of the short-period oscillation at any ``dt``.
+Randomness
+----------
+Every random quantity of environment ``i`` comes from its own generator, in one order: at a
+reset the scale factors, the start of a task window, the initial state and the stationary gust
+state; then, step by step, the gusts' driving noise and the sensor noise, each drawn in blocks
+(:class:`~hypergym.envs.noise.NormalStreams`). So environment ``i`` of a vector env is, bit
+for bit, a scalar env reset with the same seed and given the same actions.
 
-Tables and caching. For one scale vector the transitions of all steps are one batched,
-elementwise evaluation (about 1-2 ms for 11,000 steps) kept in an LRU cache keyed on
-``(profile, dt, t_0, scales)``. A vector env whose sub-environments have different scale
-factors evaluates the ``N`` transitions of the current step on the fly instead (a per-env table
-would be 11,000 x 12 doubles per env, 1.1 GB at ``N = 1024``); the evaluation is elementwise, so
-it gives bit for bit the transitions a table would.
+Transitions
+-----------
+Environments at the nominal scale factors share the process-wide transitions of the plant
+(:func:`nominal_transitions`); drawn or fixed scale factors get their own
+:class:`~hypergym.models.discretize.LazyTransitions`, discretised chunk by chunk as the episode
+reaches them (a vector env keeps only each sub-environment's current chunk).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hypergym.envs.discretize import zoh_entries
-from hypergym.models import reentry_pitch
-from hypergym.trajectories import EntryProfile
+from hypergym.envs.gusts import BatchedGusts, dryden_tables
+from hypergym.envs.noise import NormalStreams
+from hypergym.envs.randomization import draw_scales
+from hypergym.envs.spec import EnvSpec, ResetOptions
+from hypergym.models.discretize import CHUNK, LazyTransitions
+from hypergym.models.plant import LTVPlant
 
-__all__ = [
-    "N_COEFFICIENTS",
-    "PART_NAMES",
-    "BatchedLTV",
-    "CoefficientParts",
-    "advance",
-    "coefficient_parts",
-    "continuous_matrices",
-    "transition_coefficients",
-    "transition_rows",
-    "transition_table",
-]
+__all__ = ["LTVCore", "nominal_transitions", "pair_advance", "pair_cost", "quadratic_rows",
+           "step_rows", "transitions"]
 
 FloatArray = NDArray[np.float64]
 
-PART_NAMES = ("Z", "M_alpha_static", "M_alpha_dot", "M_alpha_gg", "M_q_q", "M_q_alpha_dot",
-              "M_delta", "lift_turn")
-"""Parameter-free parts of the coefficients, rows of :attr:`CoefficientParts.parts`."""
-N_COEFFICIENTS = 12
-"""Entries of one transition: ``Phi`` (row-major 2x2) then ``Gamma`` (row-major 2x4)."""
+try:  # np.einsum without its dispatch (optimize=False calls exactly this), a few us a call
+    from numpy._core._multiarray_umath import c_einsum as _einsum
+except ImportError:  # pragma: no cover - another numpy layout
+    _einsum = np.einsum
 
 
-@dataclass(frozen=True, eq=False)
-class CoefficientParts:
-    """Parameter-free coefficient parts at the step midpoints of an episode grid.
-
-    Attributes
-    ----------
-    profile : EntryProfile
-        The nominal.
-    dt : float
-        Control step (s).
-    t0 : float
-        Episode start (s).
-    n_steps : int
-        Steps from ``t0`` to the end of the profile.
-    t : ndarray, shape (n_steps + 1,)
-        Step boundaries ``t0 + k dt`` (s).
-    parts : ndarray, shape (8, n_steps)
-        Rows :data:`PART_NAMES` at the midpoints ``t_k + dt/2``: ``Z`` (1/s); the
-        ``C_m_alpha``, ``C_m_alpha_dot`` and gravity-gradient parts of ``M_alpha`` (1/s^2);
-        the ``C_m_q`` and ``C_m_alpha_dot`` parts of ``M_q`` (1/s); ``M_delta`` (1/s^2);
-        ``-2 a_L / V`` (1/s).
-    velocity : ndarray, shape (n_steps + 1,)
-        Nominal airspeed at the boundaries (m/s).
-    """
-
-    profile: EntryProfile
-    dt: float
-    t0: float
-    n_steps: int
-    t: FloatArray
-    parts: FloatArray
-    velocity: FloatArray
-
-
-@lru_cache(maxsize=16)
-def coefficient_parts(profile: EntryProfile, dt: float, t0: float) -> CoefficientParts:
-    """Split the LTV coefficients along ``profile`` into parameter-free parts (cached).
+def pair_advance(r0: Sequence[Any], r1: Sequence[Any], x0: Any, x1: Any,
+                 v: Sequence[Any]) -> tuple[Any, Any]:
+    """One step of a two-state plant, entry by entry (floats or arrays alike).
 
     Parameters
     ----------
-    profile : EntryProfile
-        Nominal trajectory.
-    dt : float
-        Control step (s), ``> 0``.
-    t0 : float
-        Episode start (s), inside the profile.
-
-    Returns
-    -------
-    CoefficientParts
-    """
-    n_steps = int(np.floor((profile.t[-1] - t0) / dt + 1e-9))
-    if n_steps < 1:
-        raise ValueError(f"no full control step of dt={dt} s fits between t0={t0} s and the "
-                         f"end of the profile at {profile.t[-1]} s")
-    t = np.asarray(t0 + dt * np.arange(n_steps + 1), dtype=np.float64)
-    tm = t[:-1] + 0.5 * dt
-    full = reentry_pitch(profile)
-    no_dot = reentry_pitch(profile, C_m_alpha_dot=0.0)
-    no_static = reentry_pitch(profile, C_m_alpha=0.0)
-    gravity_only = reentry_pitch(profile, C_m_alpha=0.0, C_m_alpha_dot=0.0)
-    A = full.A(tm)
-    gg = gravity_only.A(tm)[:, 1, 0]
-    A_nd = no_dot.A(tm)
-    m_q_q = A_nd[:, 1, 1]
-    v_mid = profile.interpolate("velocity", t=tm)
-    parts = np.stack([
-        -A[:, 0, 0],
-        A_nd[:, 1, 0] - gg,
-        no_static.A(tm)[:, 1, 0] - gg,
-        gg,
-        m_q_q,
-        A[:, 1, 1] - m_q_q,
-        full.B(tm)[:, 1, 0],
-        -2.0 * profile.interpolate("lift_acceleration", t=tm) / v_mid,
-    ])
-    return CoefficientParts(profile=profile, dt=float(dt), t0=float(t0), n_steps=n_steps, t=t,
-                            parts=np.ascontiguousarray(parts),
-                            velocity=profile.interpolate("velocity", t=t))
-
-
-def continuous_matrices(parts: Any, scales: Any) -> tuple[Any, ...]:
-    """Scaled continuous-time coefficients from parts (elementwise, any broadcastable shapes).
-
-    Parameters
-    ----------
-    parts : sequence of 8 arrays or floats
-        Rows :data:`PART_NAMES`.
-    scales : sequence of 6 arrays or floats
-        Scale factors in the order of :data:`~hypergym.envs.randomization.SCALE_NAMES`.
+    r0, r1 : sequence
+        Rows of ``[Phi_k, Gamma_k]``: ``2 + len(v)`` entries each.
+    x0, x1 : float or ndarray
+        The state (SI).
+    v : sequence
+        The held inputs, then the gusts (SI).
 
     Returns
     -------
     tuple
-        ``(Z, M_alpha, M_q, M_delta, M_alpha_aero, M_qg, lift_turn)``: ``A = [[-Z, 1],
-        [M_alpha, M_q]]``, ``B = [0, M_delta]``, ``E = [[lift_turn, -Z, 0], [0, M_alpha_aero,
-        M_qg]]``.
+        The state after the step, each row summed left to right.
     """
-    z, m_static, m_adot, m_gg, mq_q, mq_adot, m_delta, lift_turn = parts
-    k_rho, k_la, k_ma, k_mq, k_md, k_iyy = scales
-    inv_i = 1.0 / k_iyy
-    rho_i = k_rho * inv_i
-    Z = (k_rho * k_la) * z
-    m_aero = (rho_i * k_ma) * m_static + (rho_i * k_rho * k_la) * m_adot
-    m_qg = (rho_i * k_mq) * mq_q
-    return (Z, m_aero + inv_i * m_gg, m_qg + rho_i * mq_adot, (rho_i * k_md) * m_delta, m_aero,
-            m_qg, k_rho * lift_turn)
-
-
-def transition_coefficients(parts: Any, scales: Any, dt: float) -> tuple[Any, ...]:
-    """The 12 entries of ``[Phi | Gamma]`` of the exact ZOH step (elementwise).
-
-    ``Gamma`` columns are ``[delta_e, u_g / V, alpha_g, q_g]``; the result is ordered
-    ``Phi00, Phi01, Phi10, Phi11, Gamma00..03, Gamma10..13``.
-    """
-    Z, m_alpha, m_q, m_delta, m_aero, m_qg, lift_turn = continuous_matrices(parts, scales)
-    p00, p01, p10, p11, s00, s01, s10, s11 = zoh_entries(-Z, 1.0, m_alpha, m_q, dt)
-    # Gamma = Psi G with G = [[0, lift_turn, -Z, 0], [M_delta, 0, M_aero, M_qg]]
-    return (p00, p01, p10, p11,
-            s01 * m_delta, s00 * lift_turn, s01 * m_aero - s00 * Z, s01 * m_qg,
-            s11 * m_delta, s10 * lift_turn, s11 * m_aero - s10 * Z, s11 * m_qg)
-
-
-def _table(parts: CoefficientParts, scales: tuple[float, ...], start: int, stop: int) -> FloatArray:
-    coeffs = transition_coefficients(parts.parts[:, start:stop], scales, parts.dt)
-    table = np.empty((N_COEFFICIENTS, stop - start))
-    for i, c in enumerate(coeffs):
-        table[i] = c
-    return table
-
-
-@lru_cache(maxsize=64)
-def transition_table(parts: CoefficientParts, scales: tuple[float, ...]) -> FloatArray:
-    """Transitions of every step for one scale vector, shape ``(12, n_steps)`` (cached)."""
-    return _table(parts, scales, 0, parts.n_steps)
-
-
-def transition_rows(parts: CoefficientParts, scales: tuple[float, ...], start: int, stop: int,
-                    cached: bool = True) -> list[list[float]]:
-    """Transitions of steps ``start:stop`` as lists of 12 Python floats.
-
-    With ``cached`` they are sliced from :func:`transition_table`, otherwise computed for these
-    steps only (for one-off scale vectors; the values are the same bit for bit).
-    """
-    tab = transition_table(parts, scales)[:, start:stop] if cached else _table(
-        parts, scales, start, stop)
-    rows: list[list[float]] = np.ascontiguousarray(tab.T).tolist()
-    return rows
-
-
-def advance(c: Any, x0: Any, x1: Any, u: Any, w: Any = None) -> tuple[Any, Any]:
-    """One ZOH step ``x <- Phi x + Gamma [u, w]`` (floats or arrays alike).
-
-    Parameters
-    ----------
-    c : sequence of 12
-        Transition entries (:func:`transition_coefficients`).
-    x0, x1 : float or ndarray
-        ``d_alpha`` (rad), ``d_q`` (rad/s).
-    u : float or ndarray
-        Elevon deflection (rad).
-    w : sequence of 3, optional
-        Gust input ``[u_g / V, alpha_g, q_g]``; ``None`` for no gusts.
-    """
-    y0 = c[0] * x0 + c[1] * x1 + c[4] * u
-    y1 = c[2] * x0 + c[3] * x1 + c[8] * u
-    if w is not None:
-        y0 = y0 + c[5] * w[0] + c[6] * w[1] + c[7] * w[2]
-        y1 = y1 + c[9] * w[0] + c[10] * w[1] + c[11] * w[2]
+    y0 = r0[0] * x0 + r0[1] * x1
+    y1 = r1[0] * x0 + r1[1] * x1
+    for j, vj in enumerate(v, 2):
+        y0 = y0 + r0[j] * vj
+        y1 = y1 + r1[j] * vj
     return y0, y1
 
 
-class BatchedLTV:
-    """``N`` copies of the LTV pitch model, each with its own step index and scale factors.
+def pair_cost(x0: Any, x1: Any, q: tuple[float, float, float]) -> Any:
+    """``x' Q x`` of a two-state vector, ``q = (Q00, 2 Q01, Q11)`` (floats or arrays)."""
+    return q[0] * x0 * x0 + q[1] * x0 * x1 + q[2] * x1 * x1
+
+
+def step_rows(M: FloatArray, z: FloatArray) -> FloatArray:
+    r"""Advance a batch of discrete systems one step each: ``x'_i = M_i z_i``.
 
     Parameters
     ----------
-    parts : CoefficientParts
-        Coefficient parts of the episode grid.
+    M : ndarray, shape (N, n, n + m)
+        ``[Phi_k, Gamma_k]`` of each system at its own step.
+    z : ndarray, shape (N, n + m)
+        ``[x; u; w]`` of each system: state (SI), held inputs (N, rad) and gusts (m/s, rad/s).
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+        The states after the step (SI). Row ``i`` is summed in an order fixed by ``n + m``
+        alone, whatever ``N``: ``step_rows(M, z)[i]`` equals
+        ``step_rows(M[i:i + 1], z[i:i + 1])[0]`` exactly.
+    """
+    return _einsum("nij,nj->ni", M, z)
+
+
+def quadratic_rows(x: FloatArray, W: FloatArray) -> FloatArray:
+    r"""Quadratic forms ``x_i^T W x_i`` of a batch of vectors, row by row.
+
+    Parameters
+    ----------
+    x : ndarray, shape (N, n)
+        Vectors (SI: states or inputs).
+    W : ndarray, shape (n, n)
+        Weight matrix (inverse squared units of ``x``).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The forms (dimensionless for Bryson weights). As for :func:`step_rows`, row ``i``
+        does not depend on ``N`` or on the other rows, bit for bit.
+    """
+    return _einsum("ni,ni->n", _einsum("ij,nj->ni", W, x), x)
+
+
+@lru_cache(maxsize=64)
+def nominal_transitions(plant: LTVPlant, with_gusts: bool) -> LazyTransitions:
+    """The plant's transitions at the nominal scale factors, shared in the process."""
+    return transitions(plant, plant.nominal_scales, with_gusts)
+
+
+def transitions(plant: LTVPlant, scales: tuple[float, ...], with_gusts: bool,
+                cache: bool = True) -> LazyTransitions:
+    """The plant's transitions for scale factors ``scales`` (the gust columns if asked)."""
+
+    def model(k: NDArray[np.intp]) -> tuple[Any, Any, Any]:
+        return plant.system(k, scales, with_gusts)
+
+    return LazyTransitions(model, plant.grid, cache=cache)
+
+
+class LTVCore:
+    """``N`` environments of one spec: state, transitions, disturbances, costs, termination.
+
+    Parameters
+    ----------
+    spec : EnvSpec
+        The environment specification (and its plant).
     n_envs : int
-        Number of copies.
+        Number of environments.
+    per_env_chunks : bool
+        Keep each environment's current chunk of transitions in a buffer (vector envs), rather
+        than the whole table of its episode (scalar envs).
     """
 
-    def __init__(self, parts: CoefficientParts, n_envs: int) -> None:
-        self.parts = parts
-        self.n_envs = int(n_envs)
-        self.scales = np.ones((6, self.n_envs))
-        self._table: FloatArray | None = transition_table(parts, (1.0,) * 6)
+    def __init__(self, spec: EnvSpec, n_envs: int, *, per_env_chunks: bool) -> None:
+        self.spec = spec
+        plant = spec.plant
+        N, n, m = int(n_envs), spec.n_states, spec.n_actions
+        self.n_envs, self.n, self.m = N, n, m
+        self.pair = n == 2
+        self.per_env_chunks = bool(per_env_chunks)
+        self.gusts: BatchedGusts | None = None
+        self.gust_cols = np.empty(0, dtype=np.intp)
+        n_w = 0
+        if spec.turbulence is not None:
+            tables = dryden_tables(plant, spec.turbulence, spec.gust_update_interval)
+            self.gusts = BatchedGusts(tables, N, rowwise=not self.pair)
+            self.gust_cols = np.array([tables.channels.index(c) for c in plant.gust_channels])
+            n_w = len(self.gust_cols)
+        self.with_gusts = self.gusts is not None
+        self.divisors = plant.gust_divisors
+        self.stepper = plant.nonlinear_stepper() if spec.fidelity == "nonlinear" else None
+        self.planar: FloatArray | None = None
+        nominal = nominal_transitions(plant, self.with_gusts)
+        self.trans: list[LazyTransitions] = [nominal] * N
+        self.scales = np.ones((N, len(plant.scale_keys)))
+        self._scale_tuples: list[tuple[float, ...]] = [plant.nominal_scales] * N
+        self.is_nominal = np.ones(N, dtype=bool)
+        self.x = np.zeros((N, n))
+        self.k = np.zeros(N, dtype=np.intp)
+        self.k0 = np.zeros(N, dtype=np.intp)
+        self.k_end = np.full(N, spec.n_steps, dtype=np.intp)
+        self.rngs: list[np.random.Generator] = []
+        self.sensor = NormalStreams(N, (n,)) if spec.sensor_noise is not None else None
+        self.gust_noise = (NormalStreams(N, (self.gusts.n_states,))
+                           if self.gusts is not None else None)
+        self.all = np.arange(N, dtype=np.intp)
+        if self.per_env_chunks:
+            self.slots = np.zeros((N, CHUNK, n, n + m + n_w))
+            self.slot_j = np.full(N, -1, dtype=np.intp)
+        self.z = np.zeros((N, n + m + n_w))
+        q = spec.Q
+        self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
+        self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
 
-    def set_scales(self, index: NDArray[np.intp], scales: FloatArray) -> None:
-        """Set the scale factors of copies ``index`` to the columns of ``scales`` (6, n)."""
-        self.scales[:, index] = scales
-        first = self.scales[:, :1]
-        if np.all(self.scales == first):
-            self._table = transition_table(self.parts, tuple(float(s) for s in first[:, 0]))
-        else:
-            self._table = None
+    # ---------------------------------------------------------------------------- resets
+    def reset(self, idx: NDArray[np.intp], options: Sequence[ResetOptions]) -> None:
+        """Reset environments ``idx``, drawing from their generators in the documented order.
+
+        Parameters
+        ----------
+        idx : ndarray of int
+            The environments.
+        options : sequence of ResetOptions
+            One per environment of ``idx`` (validated).
+        """
+        spec = self.spec
+        plant = spec.plant
+        b = spec.initial_bounds
+        dt, n_steps, window = spec.dt, spec.n_steps, spec.window
+        nominal = plant.nominal_scales
+        draws, keys = spec.draws, plant.scale_keys
+        z0 = np.empty((idx.size, self.gusts.n_states)) if self.gusts is not None else None
+        k0 = np.zeros(idx.size, dtype=np.intp)
+        k_end = np.full(idx.size, n_steps, dtype=np.intp)
+        x0 = np.empty((idx.size, self.n))
+        n, low = self.n, -b
+        span = b - low
+        for j, i in enumerate(idx):
+            opt = options[j]
+            rng = self.rngs[i]
+            scales = draw_scales(draws, rng, opt.scales, keys=keys) if (
+                draws or opt.scales) else nominal
+            if scales != self._scale_tuples[i]:
+                # without cache in a vector env: each chunk is computed once, when the env
+                # enters it, and kept in its buffer only
+                self.trans[i] = (nominal_transitions(plant, self.with_gusts)
+                                 if scales == nominal else
+                                 transitions(plant, scales, self.with_gusts,
+                                             cache=not self.per_env_chunks))
+                self._scale_tuples[i] = scales
+                self.scales[i] = scales
+                self.is_nominal[i] = scales == nominal
+            start = opt.start
+            if start is None and window is not None:
+                start = float(rng.uniform(window.start_min, window.start_max))
+            if start is not None:
+                k0[j] = min(round(start / dt), n_steps - 1)
+            if window is not None:
+                k_end[j] = min(int(k0[j]) + max(1, round(window.duration / dt)), n_steps)
+            # = rng.uniform(-b, b), bit for bit (low + range * next_double), without its checks
+            x0[j] = low + span * rng.random(n) if opt.initial_state is None else opt.initial_state
+            if z0 is not None:
+                z0[j] = rng.standard_normal((1, z0.shape[1]))[0]
+        self.k0[idx] = k0
+        self.k[idx] = k0
+        self.k_end[idx] = k_end
+        self.x[idx] = x0
+        if self.per_env_chunks:
+            self.slot_j[idx] = -1
+        if self.stepper is not None:
+            if self.planar is None:
+                self.planar = self.stepper.initial(np.zeros(self.n_envs), np.zeros(self.n_envs))
+            self.planar[:, idx] = self.stepper.initial(self.x[idx, 0], self.x[idx, 1],
+                                                       self.k0[idx])
+        if self.gusts is not None and self.gust_noise is not None and z0 is not None:
+            self.gusts.reset(idx, z0)
+            self.gust_noise.clear(idx)
+        if self.sensor is not None:
+            self.sensor.clear(idx)
 
     @property
-    def shared(self) -> bool:
-        """Whether all copies share one scale vector (and so one cached table)."""
-        return self._table is not None
+    def started_late(self) -> NDArray[np.bool_]:
+        """Whether each environment's episode is not the whole grid (a start or window)."""
+        return (self.k0 != 0) | (self.k_end != self.spec.n_steps)
 
-    def coefficients(self, k: NDArray[np.intp]) -> Any:
-        """Transition entries ``(12, N)`` of each copy at its step index ``k``."""
-        if self._table is not None:
-            return self._table[:, k]
-        return transition_coefficients(self.parts.parts[:, k], self.scales, self.parts.dt)
+    # -------------------------------------------------------------------------- stepping
+    def load_chunks(self, k: NDArray[np.intp]) -> FloatArray:
+        """``[Phi_k, Gamma_k]`` of every environment at its step ``k``, ``(N, n, n + m)``.
 
-    def step(self, x0: FloatArray, x1: FloatArray, k: NDArray[np.intp], u: FloatArray,
-             w: Any = None) -> tuple[FloatArray, FloatArray]:
-        """Advance every copy by one control step (see :func:`advance`)."""
-        return advance(self.coefficients(k), x0, x1, u, w)
+        Environments at the nominal scale factors read the shared table; the others read the
+        chunk of their own transitions held in their buffer (loaded when they enter it).
+        """
+        M = nominal_transitions(self.spec.plant, self.with_gusts).array()[k]
+        if self.is_nominal.all():
+            return M
+        own = np.flatnonzero(~self.is_nominal)
+        j = k[own] // CHUNK
+        for i, ji in zip(own[j != self.slot_j[own]], j[j != self.slot_j[own]], strict=True):
+            c = self.trans[i].chunk(int(ji))
+            self.slots[i, :c.shape[0]] = c
+            self.slot_j[i] = ji
+        M[own] = self.slots[own, k[own] % CHUNK]
+        return M
+
+    def gust_input(self, k: NDArray[np.intp]) -> FloatArray | None:
+        """The plant's gust inputs ``(N, n_w)`` at steps ``k`` (None without turbulence)."""
+        if self.gusts is None:
+            return None
+        return self.gusts.value(k)[:, self.gust_cols] / self.divisors[k]
+
+    def advance_gusts(self, k: NDArray[np.intp], done: NDArray[np.bool_] | None = None) -> None:
+        """Step the gust filters; environments ``done`` (discarded steps) draw no noise."""
+        if self.gusts is None or self.gust_noise is None:
+            return
+        if done is not None:
+            active = np.flatnonzero(~done)
+            w = np.zeros((self.n_envs, self.gusts.n_states))
+            w[active] = self.gust_noise.next(self.rngs, active)
+        else:
+            w = self.gust_noise.next(self.rngs)
+        self.gusts.step(k, w)
+
+    def advance(self, k: NDArray[np.intp], u: FloatArray, w: FloatArray | None,
+                blank: NDArray[np.intp] | None = None) -> FloatArray:
+        """The states after one step from steps ``k`` with inputs ``u (N, m)`` and gusts ``w``.
+
+        ``blank`` environments (discarded steps) step with zero state, input and gust.
+        """
+        if self.stepper is not None:
+            return self._advance_nonlinear(k, u, w)
+        M = self.load_chunks(k)
+        if self.pair:
+            v = [u[:, j] for j in range(self.m)]
+            if w is not None:
+                v += [w[:, j] for j in range(w.shape[1])]
+            x0, x1 = self.x[:, 0], self.x[:, 1]
+            if blank is not None and blank.size:
+                x0, x1 = x0.copy(), x1.copy()
+                x0[blank] = 0.0
+                x1[blank] = 0.0
+                v = [c.copy() for c in v]
+                for c in v:
+                    c[blank] = 0.0
+            y0, y1 = pair_advance([M[:, 0, c] for c in range(M.shape[2])],
+                                  [M[:, 1, c] for c in range(M.shape[2])], x0, x1, v)
+            return np.stack([y0, y1], axis=1)
+        z = self.z
+        n, m = self.n, self.m
+        z[:, :n] = self.x
+        z[:, n:n + m] = u
+        if w is not None:
+            z[:, n + m:] = w
+        if blank is not None and blank.size:
+            z[blank] = 0.0
+        return step_rows(M, z)
+
+    def _advance_nonlinear(self, k: NDArray[np.intp], u: FloatArray,
+                           w: FloatArray | None) -> FloatArray:
+        assert self.stepper is not None and self.planar is not None
+        rates = None
+        if w is not None:
+            rates = self.spec.plant.gust_rates(k, (w[:, 0], w[:, 1], w[:, 2]))  # type: ignore[attr-defined]
+        self.planar = self.stepper.step(self.planar, k, u[:, 0], rates)
+        da, dq = self.stepper.perturbation(self.planar, k + 1)
+        return np.stack([da, dq], axis=1)
+
+    def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``x' Q x`` and ``u' R u`` of every environment (SI weights)."""
+        if self.q_pair is not None:
+            cost_state = pair_cost(x[:, 0], x[:, 1], self.q_pair)
+            if self.r_pair is not None:
+                return cost_state, self.r_pair * u[:, 0] * u[:, 0]
+            return cost_state, quadratic_rows(u, self.spec.R)
+        return quadratic_rows(x, self.spec.Q), quadratic_rows(u, self.spec.R)
+
+    def outside(self, x: FloatArray) -> NDArray[np.bool_]:
+        """Whether each state is beyond its divergence limits (a NaN state is)."""
+        return np.asarray(~(np.abs(x) <= self.spec.limits).all(axis=1))
+
+    def observe(self) -> NDArray[np.float32]:
+        """Observations of every environment: measured states, progress, scheduling."""
+        spec = self.spec
+        x = self.x
+        if self.sensor is not None and spec.sensor_noise is not None:
+            x = x + spec.sensor_noise * self.sensor.next(self.rngs)
+        obs = spec.schedule_rows[self.k]
+        high = spec.obs_high_states
+        v = x * spec.to_obs
+        # clipped to the bounds; a NaN (a diverged nonlinear flight) is observed at the top
+        obs[:, :self.n] = np.maximum(np.fmin(v, high), -high)
+        return obs
+
+    def truncations(self, k: NDArray[np.intp], terminated: NDArray[np.bool_],
+                    max_steps: int | None) -> NDArray[np.bool_]:
+        """Truncation flags after a step to ``k``.
+
+        An episode is truncated at its own end (if the env signals it) or after ``max_steps``
+        steps since its reset (a time limit).
+        """
+        own = self.spec.signals_end | self.started_late
+        truncated = own & (k >= self.k_end) & ~terminated
+        if max_steps is not None:
+            truncated |= (k - self.k0) >= max_steps
+        return np.asarray(truncated)

@@ -1,81 +1,89 @@
-"""Dryden gusts along a profile for a batch of environments at different points of it.
+"""Dryden gusts along an episode for a batch of environments at different points of it.
 
 :class:`hypergym.turbulence.DrydenGenerator` shares one flight condition among its
-realisations. The sub-environments of a vector env drift apart in time after autoresets, so
-the gusts here hold one discretisation per *update interval* of the profile and let every
-environment use the one of its own time:
+realisations. The sub-environments of a vector env drift apart in time after autoresets (and
+task windows start them anywhere), so the gusts here hold one discretisation per *update
+interval* of the episode grid and let every environment use the one of its own time:
 
-* The flight condition ``(V, h)`` is updated every :data:`UPDATE_INTERVAL` (10 s) of flight:
-  interval ``j`` (steps ``[j m, (j + 1) m)`` with ``m = round(10 s / dt)``) uses the nominal
-  airspeed and altitude at its midpoint. Over 10 s the Shuttle's speed changes by a few per cent
-  at most, and the intensity table of MIL-F-8785C is a chart reading; finer updates would buy
-  nothing.
+* The flight condition ``(V, h)`` comes from the plant (``plant.flight_condition``) at the
+  midpoint of each interval of ``m = round(update_interval / dt)`` steps, clipped to the end
+  of the nominal. The re-entry envs update it every 10 s (over 10 s the Shuttle's speed changes
+  by a few per cent at most, and the intensity table of MIL-F-8785C is a chart reading); the
+  minor-circle programs accelerate sevenfold in 56 s at ``eps = 1e-3``, so they update it
+  every second (3.5 % of speed).
 * Each interval's forming filters come from :func:`hypergym.turbulence.forming_state_space`
   (the generator's realisation, driven by unit-intensity noise after scaling its input by
   ``sqrt(pi)``) and are discretised exactly with :func:`hypergym.turbulence.van_loan`, group by
   independent group; the state is drawn from the stationary distribution of the first interval
   at reset and is kept across interval changes, exactly as
   :meth:`DrydenGenerator.set_flight_condition` does. Fed the generator's noise, the output
-  equals the generator's (``tests/test_envs_core.py``).
+  equals the generator's (tests).
+* Only the filter states that drive the channels the plant simulates
+  (``plant.dryden_channels``) are kept: ``u, w, q`` for the re-entry pitch plant (4 of the 8
+  states: a pitch-plane model has no sideslip or roll for ``v, p, r`` to act on), all six for
+  the minor-circle plants, whose loops then take their own channels.
 
-Only the longitudinal channels ``u, w, q`` are simulated (4 of the 8 filter states): this is a
-pitch-plane model, and the lateral channels ``v, p, r`` would act on sideslip and roll, which it
-does not have.
+Speed changes. In the frozen-field Dryden model every filter state is a spatial quantity (the
+translational states are time-scale invariant and the rotary ones are spatial gradients seen
+through a lag of fixed length ``4b / pi``, ``3b / pi``), so the stationary covariance of the
+states does not depend on ``V`` (checked to 1e-15 in the tests): at constant altitude the
+process stays exactly stationary across the updates and only its correlation time ``L / V``
+jumps.
 
-Note that above 65,000 ft MIL-F-8785C gives zero intensity for "light" and "moderate"
+Sign convention. The plants' gust inputs are the perturbation of the *air-relative* motion;
+that is the Dryden field with all six signs flipped, which has the same distribution, so the
+output is fed in as it is.
+
+Intensity. Above 65,000 ft MIL-F-8785C gives zero intensity for "light" and "moderate"
 turbulence (its probability-of-exceedance chart, :data:`hypergym.turbulence.POE_SIGMA_FPS`);
-the Shuttle entry flies above 76,000 ft, so only "severe" (about 1.6-1.9 m/s rms) is non-zero
-on it.
+the Shuttle entry flies above 76,000 ft and the minor circles at 33 km, so only "severe"
+(about 1.6-1.9 m/s rms) is non-zero on them. "light" and "moderate" tables are valid and give
+zero gusts.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import linalg
 
 from hypergym import turbulence
-from hypergym.envs.noise import NormalStream
-from hypergym.trajectories import EntryProfile
 
-__all__ = ["CHANNELS", "UPDATE_INTERVAL", "BatchedGusts", "GustTables", "discretise_groups",
-           "gust_tables", "reached_states"]
+__all__ = ["BatchedGusts", "GustTables", "discretise_groups", "dryden_tables", "noise_groups",
+           "reached_states"]
 
 FloatArray = NDArray[np.float64]
 
-UPDATE_INTERVAL = 10.0
-"""Interval between updates of the turbulence flight condition (s)."""
-CHANNELS = ("u", "w", "q")
-"""Channels returned by :meth:`BatchedGusts.value`: u, w (m/s), q (rad/s)."""
-_OUT = [turbulence.CHANNELS.index(c) for c in CHANNELS]
 _NO_INDEX = np.empty(0, dtype=np.intp)
 
 
 @dataclass(frozen=True, eq=False)
 class GustTables:
-    """Per-interval discretisations of the longitudinal Dryden filters along an episode grid.
+    """Per-interval discretisations of the Dryden filters along an episode grid.
 
-    Only the filter states that drive ``u``, ``w`` and ``q`` are kept (the ``u`` filter and the
-    ``w`` filter with its rotary ``q`` lag: 4 of the 8 states, 2 of the 4 noise channels).
+    Only the filter states that drive the simulated channels are kept (module notes).
 
     Attributes
     ----------
+    channels : tuple of str
+        The simulated channels, columns of :meth:`BatchedGusts.value`.
     steps_per_interval : int
         Control steps per condition update.
     groups : tuple of ndarray
         Indices, into the 8 states of :func:`hypergym.turbulence.forming_state_space`, of the
         independent groups kept (one noise channel each), concatenated in the state order here.
-    Ad_T, F_T : ndarray, shape (n_intervals, 4, 4)
+    Ad_T, F_T : ndarray, shape (n_intervals, n_kept, n_kept)
         Transposed transition matrix and noise factor of each interval.
-    C_T : ndarray, shape (n_intervals, 4, 3)
-        Transposed output matrix to ``u, w, q``.
-    P0_T : ndarray, shape (4, 4)
+    C_T : ndarray, shape (n_intervals, n_kept, n_channels)
+        Transposed output matrix to the channels.
+    P0_T : ndarray, shape (n_kept, n_kept)
         Transposed factor of the stationary covariance of the first interval.
     """
 
+    channels: tuple[str, ...]
     steps_per_interval: int
     groups: tuple[NDArray[np.intp], ...]
     Ad_T: FloatArray
@@ -89,16 +97,6 @@ class GustTables:
         return int(self.Ad_T.shape[1])
 
 
-def _factor(Q: FloatArray) -> FloatArray:
-    """Return ``F`` with ``F F^T = Q`` (Cholesky, or an eigen-factor if semi-definite)."""
-    Q = 0.5 * (Q + Q.T)
-    try:
-        return np.asarray(np.linalg.cholesky(Q), dtype=float)
-    except np.linalg.LinAlgError:
-        lam, U = np.linalg.eigh(Q)
-        return np.asarray(U * np.sqrt(np.clip(lam, 0.0, None)), dtype=float)
-
-
 def reached_states(A: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
     """Mask of the states of ``x' = A x + b n`` that the noise ``n`` reaches (a graph closure)."""
     reach = b != 0
@@ -109,16 +107,25 @@ def reached_states(A: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
         reach = grown
 
 
-def _groups(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[NDArray[np.intp], ...]:
-    """States driven by each noise channel that reaches ``u``, ``w`` or ``q``."""
+def noise_groups(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[NDArray[np.intp], ...]:
+    """States driven by each noise channel of ``x' = A x + B n`` that reaches ``y = C x``.
+
+    Raises
+    ------
+    RuntimeError
+        If two channels reach a common state (the groups would not be independent) or ``y``
+        depends on a state no kept channel reaches.
+    """
     out = []
     for j in range(B.shape[1]):
         reach = reached_states(A, B[:, j])
-        if np.any(C[_OUT][:, reach] != 0):
+        if np.any(C[:, reach] != 0):
             out.append(np.flatnonzero(reach))
     kept = np.concatenate(out)
-    if np.any(C[_OUT][:, np.setdiff1d(np.arange(A.shape[0]), kept)] != 0):
-        raise RuntimeError("the longitudinal gust outputs depend on an unexpected filter state")
+    if len(np.unique(kept)) != len(kept):
+        raise RuntimeError("the Dryden noise channels do not drive disjoint groups of states")
+    if np.any(C[:, np.setdiff1d(np.arange(A.shape[0]), kept)] != 0):
+        raise RuntimeError("the gust outputs depend on an unexpected filter state")
     return tuple(out)
 
 
@@ -128,84 +135,90 @@ def discretise_groups(A: FloatArray, B: FloatArray, groups: tuple[NDArray[np.int
     """Discretise the forming filters ``x' = A x + B n`` group by independent group, in place.
 
     Group ``g``'s block of ``Ad_T`` and ``F_T`` (the kept states in group order) receives the
-    transposed Van Loan transition and noise factor over ``dt``; with ``P0`` also the
-    transposed factor of its stationary covariance.
+    transposed transition and noise factor over ``dt`` of
+    :func:`hypergym.turbulence.discretise_group` (the generator's); with ``P0`` also the
+    factor of its stationary covariance.
     """
     i0 = 0
     for g in groups:
         sl = slice(i0, i0 + g.size)
-        A_g, B_g = A[np.ix_(g, g)], B[g]
-        Ad, Qd = turbulence.van_loan(A_g, B_g, dt)
-        Ad_T[sl, sl], F_T[sl, sl] = Ad.T, _factor(Qd).T
-        if P0 is not None:
-            P0[sl, sl] = _factor(linalg.solve_continuous_lyapunov(A_g, -B_g @ B_g.T))
+        Ad, F, P = turbulence.discretise_group(A[np.ix_(g, g)], B[g], dt,
+                                               stationary=P0 is not None)
+        Ad_T[sl, sl], F_T[sl, sl] = Ad.T, F.T
+        if P0 is not None and P is not None:
+            P0[sl, sl] = P
         i0 += g.size
 
 
-@lru_cache(maxsize=16)
-def gust_tables(profile: EntryProfile, t: tuple[float, float, int], severity: str,
-                span: float) -> GustTables:
-    """Build the per-interval Dryden discretisations (cached).
+@lru_cache(maxsize=32)
+def dryden_tables(plant: Any, severity: str, update_interval: float) -> GustTables:
+    """Build the per-interval Dryden discretisations along a plant's grid (cached).
 
     Each independent group of filter states is discretised on its own with
     :func:`hypergym.turbulence.van_loan`, as :class:`~hypergym.turbulence.DrydenGenerator`
-    does, so the matrices are the generator's (``tests/test_envs_core.py``).
+    does, so the matrices are the generator's.
 
     Parameters
     ----------
-    profile : EntryProfile
-        Nominal (airspeed and altitude).
-    t : tuple
-        ``(t0, dt, n_steps)``: episode start (s), control step (s), number of steps.
+    plant : LTVPlant
+        Gives the grid, ``flight_condition(t) -> (V, h)``, ``span`` (m, of the rotary filters)
+        and ``dryden_channels`` (of ``u v w p q r``, the channels simulated).
     severity : {"light", "moderate", "severe"}
         Turbulence severity.
-    span : float
-        Wingspan (m) of the rotary filters.
+    update_interval : float
+        Time between flight-condition updates (s), ``> 0``.
     """
-    t0, dt, n_steps = t
-    m = max(1, round(UPDATE_INTERVAL / dt))
+    grid = plant.grid
+    t0, dt, n_steps = grid.t0, grid.dt, grid.n_steps
+    if not update_interval > 0:
+        raise ValueError(f"update_interval must be > 0 s, got {update_interval!r}")
+    out = [turbulence.CHANNELS.index(c) for c in plant.dryden_channels]
+    m = max(1, round(update_interval / dt))
     n_int = -(-n_steps // m)
-    mids = np.minimum(t0 + dt * (np.arange(n_int) * m + 0.5 * m), profile.t[-1])
-    V = profile.interpolate("velocity", t=mids)
-    h = profile.interpolate("altitude", t=mids)
-    groups: tuple[NDArray[np.intp], ...] = ()
-    Ad_T = F_T = C_T = P0 = np.empty(0)
+    V, h = plant.flight_condition(t0 + dt * (np.arange(n_int) * m + 0.5 * m))
+    span = plant.span
+    # the structure, from a unit-intensity realisation (sigma may be zero)
+    unit = turbulence.forming_state_space(float(V[0]), span, (1.0, 1.0, 1.0),
+                                          turbulence.scale_lengths(float(h[0])))
+    groups = noise_groups(np.asarray(unit.A, dtype=float), np.asarray(unit.B, dtype=float),
+                          np.asarray(unit.C, dtype=float)[out])
+    kept = np.concatenate(groups)
+    n = kept.size
+    Ad_T, F_T = np.zeros((n_int, n, n)), np.zeros((n_int, n, n))
+    C_T, P0 = np.empty((n_int, n, len(out))), np.zeros((n, n))
     for j in range(n_int):
         sys = turbulence.forming_state_space(
             float(V[j]), span, turbulence.intensities(float(h[j]), severity),  # type: ignore[arg-type]
             turbulence.scale_lengths(float(h[j])))
         A = np.asarray(sys.A, dtype=float)
         B = np.asarray(sys.B, dtype=float) * np.sqrt(np.pi)  # unit-intensity noise
-        C = np.asarray(sys.C, dtype=float)
-        if j == 0:  # the structure, from a unit-intensity realisation (sigma may be zero)
-            unit = turbulence.forming_state_space(float(V[j]), span, (1.0, 1.0, 1.0),
-                                                  turbulence.scale_lengths(float(h[j])))
-            groups = _groups(np.asarray(unit.A), np.asarray(unit.B), np.asarray(unit.C))
-            n = sum(g.size for g in groups)
-            Ad_T, F_T = np.zeros((n_int, n, n)), np.zeros((n_int, n, n))
-            C_T, P0 = np.empty((n_int, n, len(CHANNELS))), np.zeros((n, n))
-        kept = np.concatenate(groups)
-        C_T[j] = C[_OUT][:, kept].T
+        C_T[j] = np.asarray(sys.C, dtype=float)[out][:, kept].T
         discretise_groups(A, B, groups, dt, Ad_T[j], F_T[j], P0 if j == 0 else None)
-    return GustTables(steps_per_interval=m, groups=groups, Ad_T=Ad_T, F_T=F_T, C_T=C_T,
-                      P0_T=P0.T.copy())
+    return GustTables(channels=tuple(plant.dryden_channels), steps_per_interval=m,
+                      groups=groups, Ad_T=Ad_T, F_T=F_T, C_T=C_T, P0_T=P0.T.copy())
 
 
 class BatchedGusts:
     """Dryden gusts of ``n_envs`` environments, each at its own step of the episode grid.
 
+    The driving noise is handed in by the caller (standard normal, one row per environment,
+    drawn from each environment's own generator), so that environment ``i`` of a batch sees
+    exactly what a batch of one fed the same noise sees.
+
     Parameters
     ----------
     tables : GustTables
-        Discretisations along the grid (:func:`gust_tables`).
+        Discretisations along the grid (:func:`dryden_tables`).
     n_envs : int
         Number of environments.
     rowwise : bool
-        Compute every environment's products on its own, in an order that depends neither on
-        ``n_envs`` nor on whether the environments share an update interval (``np.einsum``'s
-        loops instead of BLAS, whose ``gemv`` for one row and ``gemm`` for many round
-        differently): a batch of ``N`` then reproduces ``N`` batches of one bit for bit, at
-        some cost in speed for large ``N``. Default False (BLAS).
+        How the products are formed; either way row ``i`` of every result depends on row ``i``
+        of the inputs only, through the same floating-point operations whatever ``n_envs`` and
+        whether the environments share an update interval. ``True``: ``np.einsum``'s loops.
+        ``False``: one BLAS product per row (a stacked ``matmul`` of ``(1, n)`` rows, which
+        rounds as a single environment's ``(1, n) @ (n, c)`` does, where one ``gemm`` over
+        all rows would round differently). The two round differently from each other; a
+        plant's environments keep one of them (:mod:`hypergym.envs.core`).
     """
 
     def __init__(self, tables: GustTables, n_envs: int, *, rowwise: bool = False) -> None:
@@ -213,54 +226,43 @@ class BatchedGusts:
         self.n_envs = int(n_envs)
         self.rowwise = bool(rowwise)
         self._x = np.zeros((self.n_envs, tables.n_states))
-        self.noise = NormalStream((self.n_envs, tables.n_states))
 
-    def reset(self, index: NDArray[np.intp] | slice, rng: np.random.Generator,
-              noise: FloatArray | None = None) -> None:
+    @property
+    def n_states(self) -> int:
+        """Filter states per environment (standard normals per reset and per step)."""
+        return self.tables.n_states
+
+    def _times(self, x: FloatArray, M: FloatArray) -> FloatArray:
+        """``x_i M`` (or ``x_i M_i`` for a stack ``M``), row by row (class notes)."""
+        if self.rowwise:
+            return np.einsum("ni,nij->nj" if M.ndim == 3 else "ni,ij->nj", x, M)
+        return np.matmul(x[:, None, :], M)[:, 0]
+
+    def reset(self, index: NDArray[np.intp] | slice, noise: FloatArray) -> None:
         """Draw the filter states of environments ``index`` from the stationary distribution.
 
-        ``noise`` (standard normal, ``(len(index), n_states)``) replaces the draw from ``rng``.
+        ``noise`` is standard normal, ``(len(index), n_states)``.
         """
-        n = len(range(self.n_envs)[index]) if isinstance(index, slice) else len(index)
-        z = rng.standard_normal((n, self.tables.n_states)) if noise is None else noise
-        P0_T = self.tables.P0_T
-        self._x[index] = np.einsum("ni,ij->nj", z, P0_T) if self.rowwise else z @ P0_T
+        self._x[index] = self._times(noise, self.tables.P0_T)
 
-    def _intervals(self, k: int | NDArray[np.intp]) -> tuple[int | None, NDArray[np.intp]]:
+    def _intervals(self, k: NDArray[np.intp]) -> tuple[int | None, NDArray[np.intp]]:
         last = self.tables.Ad_T.shape[0] - 1
-        if isinstance(k, int):
-            return min(k // self.tables.steps_per_interval, last), _NO_INDEX
         j = np.minimum(k // self.tables.steps_per_interval, last)
         j0 = int(j[0])
         return (j0 if bool(np.all(j == j0)) else None), j
 
-    def value(self, k: int | NDArray[np.intp]) -> FloatArray:
-        """Current gusts ``(N, 3)``: u, w (m/s), q (rad/s) of environments at steps ``k``.
-
-        ``k`` is one step index per environment, or an ``int`` shared by all.
-        """
+    def value(self, k: NDArray[np.intp]) -> FloatArray:
+        """Current gusts ``(N, n_channels)`` (m/s, rad/s) of environments at steps ``k``."""
         j0, j = self._intervals(k)
-        if j0 is not None:
-            C = self.tables.C_T[j0]
-            return np.einsum("ni,ij->nj", self._x, C) if self.rowwise else self._x @ C
-        return np.einsum("ni,nij->nj", self._x, self.tables.C_T[j])
+        return self._times(self._x, self.tables.C_T[j] if j0 is None else self.tables.C_T[j0])
 
-    def step(self, k: int | NDArray[np.intp], rng: np.random.Generator,
-             noise: FloatArray | None = None) -> None:
+    def step(self, k: NDArray[np.intp], noise: FloatArray) -> None:
         """Advance every environment by one control step from its step ``k``.
 
-        The driving noise comes from ``rng`` through :attr:`noise` (drawn in blocks; clear it
-        when the environment is reset); ``noise`` (standard normal, ``(n_envs, n_states)``)
-        replaces it.
+        ``noise`` is standard normal, ``(n_envs, n_states)`` (zeros for an environment whose
+        step is discarded).
         """
-        z = self.noise.next(rng) if noise is None else noise
         j0, j = self._intervals(k)
         tab = self.tables
-        if j0 is None:
-            self._x = (np.einsum("ni,nij->nj", self._x, tab.Ad_T[j])
-                       + np.einsum("ni,nij->nj", z, tab.F_T[j]))
-        elif self.rowwise:
-            self._x = (np.einsum("ni,ij->nj", self._x, tab.Ad_T[j0])
-                       + np.einsum("ni,ij->nj", z, tab.F_T[j0]))
-        else:
-            self._x = self._x @ tab.Ad_T[j0] + z @ tab.F_T[j0]
+        Ad, F = (tab.Ad_T[j], tab.F_T[j]) if j0 is None else (tab.Ad_T[j0], tab.F_T[j0])
+        self._x = self._times(self._x, Ad) + self._times(noise, F)

@@ -1,194 +1,186 @@
-"""``hypergym/MinorCircle*-v0``: hold a hypersonic vehicle on an accelerating minor circle."""
+"""``hypergym/MinorCircle*-v0``: hold a hypersonic vehicle on an accelerating minor circle.
+
+The envs are specifications over the minor-circle plants
+(:class:`~hypergym.models.minor_circle_plant.MinorCirclePlant`): :class:`MinorCircleParams`
+holds the make-kwargs and their defaults, once, and builds the
+:class:`~hypergym.envs.spec.EnvSpec` that the scalar envs (:class:`MinorCircleEnv` and its
+loops) and the native vector envs share.
+
+Cost weights (Bryson's rule, each weight the inverse square of the largest acceptable
+excursion, as for the re-entry env): 1 deg of angle of attack and sideslip, 1 deg/s of pitch
+and yaw rate, 2 deg/s of roll rate, 2 deg of pitch and bank attitude, 20 m/s of speed (about
+1 % of the speed at the start of the program, 0.2 % at its end: the program is a schedule of
+speed, not a speed to hold to the metre per second); 5 deg of every surface (a sixth of the
+elevon's +-30 deg, a third of the aileron's +-15 deg, a quarter of the rudder's +-20 deg) and
+5 % of the weight of thrust. The speed and attitude weights are looser because the phugoid and
+spiral modes they measure are slow and need not be held as tightly.
+"""
 
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-from typing import TYPE_CHECKING, Any, cast
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
-import gymnasium as gym
 import numpy as np
-from numpy.typing import NDArray
 
-from hypergym.envs.ltv_core import LazyTransitions, quadratic_rows, step_rows
-from hypergym.envs.minor_circle_config import (
-    MC_SCALE_KEYS,
-    MinorCircleEnvConfig,
-    make_config,
-    parse_options,
+from hypergym.envs.ltv_env import LTVEnv
+from hypergym.envs.ltv_vector import LTVVectorEnv
+from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
+from hypergym.envs.spec import (
+    EnvParams,
+    EnvSpec,
+    bounds_within,
+    ceil_bound,
+    noise_vector,
+    parse_window,
+    positive_dt,
+    severity,
 )
-from hypergym.envs.noise import NormalStream
-from hypergym.envs.randomization import draw_scales
-
-if TYPE_CHECKING:
-    from hypergym.envs.gusts import BatchedGusts
-    from hypergym.trajectories.minor_circle import MinorCircleProfile
+from hypergym.envs.validate import choice, flag, real, real_vector, weight
+from hypergym.models.discretize import EpisodeGrid
+from hypergym.models.minor_circle_plant import LOOPS, minor_circle_plant
+from hypergym.trajectories.minor_circle import MinorCircleProfile, cached_profile
 
 __all__ = [
+    "DEFAULT_DT",
+    "DEFAULT_EPS",
+    "DEFAULT_R_BAR",
     "GUST_UPDATE_INTERVAL",
+    "LOOP_WEIGHTS",
+    "THRUST_PER_ACTION",
     "MinorCircleEnv",
     "MinorCircleLateralEnv",
+    "MinorCircleLateralVectorEnv",
     "MinorCircleLongitudinalEnv",
-    "check_actions",
-    "loop_gusts",
-    "loop_model",
-    "loop_transitions",
-    "observe",
+    "MinorCircleLongitudinalVectorEnv",
+    "MinorCircleParams",
+    "MinorCircleVectorEnv",
 ]
 
-FloatArray = NDArray[np.float64]
-_RAD2DEG = 180.0 / math.pi
-_NOMINAL = (1.0,) * len(MC_SCALE_KEYS)
+DEG = math.pi / 180.0
+DEFAULT_DT = 0.05
+"""Default control step (s): 13 steps per period of the fastest mode (short period at
+``s = 1.4``, 4.7 rad/s)."""
+DEFAULT_R_BAR = 0.5
+"""Default normalised circle radius (-)."""
+DEFAULT_EPS = 1e-3
+"""Default speed of the speed program (-): 56 s from ``s = 0.2`` to 1.4 at 33 km."""
+THRUST_PER_ACTION = 1.0
+"""Thrust change of a unit thrust action, in weights (-): a tenth of the engine's 0-10 W."""
 GUST_UPDATE_INTERVAL = 1.0
 """Interval between updates of the gusts' flight condition (s)."""
 
+_LONG = {"angle": (False, True, True, True), "q_scale": (20.0, DEG, DEG, 2 * DEG),
+         "init": (2.0, DEG, 0.5 * DEG, 0.5 * DEG), "limits": (200.0, 20 * DEG, 20 * DEG, 30 * DEG)}
+_LAT = {"angle": (True, True, True, True), "q_scale": (DEG, 2 * DEG, DEG, 2 * DEG),
+        "init": (DEG, DEG, 0.5 * DEG, DEG), "limits": (20 * DEG, 40 * DEG, 20 * DEG, 45 * DEG)}
+LOOP_WEIGHTS: dict[str, dict[str, tuple[Any, ...]]] = {
+    "long": _LONG, "lat": _LAT,
+    "coupled": {key: _LONG[key] + _LAT[key] for key in _LONG},
+}
+"""Per loop: which states are angles or rates (observed in deg, deg/s; else m/s), their
+Bryson excursions (SI, ``Q = diag(1 / q_scale^2)``), the half-widths of the uniform initial
+state (SI) and the divergence limits (SI)."""
 
-def check_actions(action: Any, n: int) -> FloatArray:
-    """Return a single-env action of ``n`` values as float64, clipped to ``[-1, 1]``.
 
-    Raises
-    ------
-    ValueError
-        If the action does not hold exactly ``n`` numbers, or any is NaN or infinite.
+@dataclass(frozen=True)
+class MinorCircleParams(EnvParams):
+    """The make-kwargs of the ``hypergym/MinorCircle*-v0`` envs and their defaults.
+
+    See :class:`MinorCircleEnv`, ``## Arguments``; :meth:`spec` validates them.
     """
-    try:
-        a = np.asarray(action, dtype=np.float64).reshape(n)
-    except (TypeError, ValueError):
-        raise ValueError(f"action must hold exactly {n} number(s), got {action!r}") from None
-    if not np.isfinite(a).all():
-        raise ValueError(f"action {action!r} is not finite: NaN or inf is not a valid command")
-    # ufuncs rather than np.clip: the same values, without np.clip's dispatch overhead
-    return np.minimum(np.maximum(a, -1.0), 1.0)
+
+    family = "MinorCircle-v0"
+
+    loop: str = "coupled"
+    r_bar: float = DEFAULT_R_BAR
+    eps: float = DEFAULT_EPS
+    altitude: float | None = None
+    profile: MinorCircleProfile | None = None
+    dt: float = DEFAULT_DT
+    thrust: bool = False
+    turbulence: str | None = None
+    randomize: bool | Mapping[str, Any] = False
+    sensor_noise: Any = None
+    initial_bounds: Any = None
+    Q: Any = None
+    R: Any = None
+    limits: Any = None
+    window: Any = None
+
+    def spec(self) -> EnvSpec:
+        """The validated :class:`~hypergym.envs.spec.EnvSpec`.
+
+        Raises
+        ------
+        ValueError
+            For any out-of-range or malformed value (the message names it), including a
+            circle and speed program that cannot be trimmed.
+        """
+        loop = choice("loop", self.loop, tuple(LOOPS))
+        lw = LOOP_WEIGHTS[loop]
+        if self.profile is None:
+            r_bar = real("r_bar", self.r_bar, low=0.0)
+            eps = real("eps", self.eps, low=0.0)
+            if r_bar > 1.0:
+                raise ValueError(f"r_bar={self.r_bar!r} must be in (0, 1] (1 is the great "
+                                 "circle)")
+            alt = None if self.altitude is None else real("altitude", self.altitude, low=0.0,
+                                                          unit="m")
+            p = cached_profile(r_bar, eps, alt)
+        elif isinstance(self.profile, MinorCircleProfile):
+            p = self.profile
+        else:
+            raise ValueError(f"profile must be a MinorCircleProfile, got "
+                             f"{type(self.profile).__name__}")
+        dt = positive_dt(self.dt)
+        grid = EpisodeGrid.span(float(p.t[0]), float(p.t[-1]), dt)
+        thrust = flag("thrust", self.thrust)
+        if thrust and loop == "lat":
+            raise ValueError("thrust=True needs the 'long' or 'coupled' loop: thrust does not "
+                             "act on the lateral states")
+        turb = severity(self.turbulence)
+        draws = parse_randomize(self.randomize, MC_SCALE_RANGES)
+        n = len(lw["angle"])
+        noise = noise_vector(self.sensor_noise, n)
+        lim = real_vector("limits", lw["limits"] if self.limits is None else self.limits, n,
+                          allow_zero=False)
+        init = real_vector("initial_bounds", lw["init"] if self.initial_bounds is None
+                           else self.initial_bounds, n, allow_zero=True)
+        bounds_within(init, lim, init.tolist())
+        plant = minor_circle_plant(p, loop, thrust, grid)
+        veh = p.vehicle
+        lims = veh.limits
+        surf_max = {i: float(np.max(np.abs(r))) for i, r in
+                    ((1, lims.delta_e), (2, lims.delta_a), (3, lims.delta_r))}
+        inputs = plant.input_columns
+        u_max = np.array([THRUST_PER_ACTION * veh.weight if i == 0 else surf_max[i]
+                          for i in inputs])
+        r_scale = np.array([0.05 * veh.weight if i == 0 else 5 * DEG for i in inputs])
+        Qd = np.diag(1.0 / np.asarray(lw["q_scale"]) ** 2)
+        to_obs = np.array([1.0 / DEG if a else 1.0 for a in lw["angle"]])
+        qbar = plant.schedule[:, 2]
+        # the bank passes 90 deg on banked circles at high speed (106 deg at the end on
+        # r_bar = 0.5)
+        high = np.concatenate([lim * to_obs, [1.0, 2.0, 180.0, ceil_bound(100.0, qbar)]])
+        low = np.concatenate([-lim * to_obs, [0.0, 0.0, -180.0, 0.0]])
+        names = (*(s.name for s in plant.states), "progress", "speed_ratio", "bank_deg",
+                 "dynamic_pressure_kPa")
+        return EnvSpec(
+            name=f"MinorCircle-v0 ({loop})", plant=plant, obs_names=names, to_obs=to_obs,
+            obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
+            Q=weight("Q", Qd if self.Q is None else self.Q, n),
+            R=weight("R", np.diag(1.0 / r_scale**2) if self.R is None else self.R,
+                     len(inputs)),
+            limits=lim, initial_bounds=init, scale_ranges=dict(MC_SCALE_RANGES), draws=draws,
+            sensor_noise=noise, turbulence=turb, gust_update_interval=GUST_UPDATE_INTERVAL,
+            fidelity="linear", window=parse_window(self.window, grid.n_steps * dt),
+            signals_end=True)
 
 
-@lru_cache(maxsize=8)
-def _parts(profile: MinorCircleProfile) -> Any:
-    from hypergym.models.minor_circle_parts import minor_circle_parts
-
-    return minor_circle_parts(profile)
-
-
-def loop_model(config: MinorCircleEnvConfig, scales: tuple[float, ...] = _NOMINAL,
-               t: FloatArray | None = None) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The loop's continuous model at times ``t`` (default: the step midpoints).
-
-    Parameters
-    ----------
-    config : MinorCircleEnvConfig
-        The environment's configuration.
-    scales : tuple of float
-        Scale factors in the order of :data:`~hypergym.envs.minor_circle_config.MC_SCALE_KEYS`.
-    t : ndarray, optional
-        Times (s).
-
-    Returns
-    -------
-    A : ndarray, shape (len(t), n, n)
-        State matrices (1/s).
-    B : ndarray, shape (len(t), n, m_u)
-        Input matrices of the action's inputs, in action order (SI).
-    E : ndarray, shape (len(t), n, 6)
-        Gust matrices of ``[u_g, v_g, w_g (m/s), p_g, q_g, r_g (rad/s)]``.
-    """
-    if t is None:
-        t = config.profile.t[0] + config.dt * (np.arange(config.n_steps) + 0.5)
-    factors = {key.removesuffix("_scale"): v for key, v in zip(MC_SCALE_KEYS, scales,
-                                                                strict=True)}
-    A, B, E = _parts(config.profile).system(t, "full", **factors)
-    rows = np.asarray(config.loop.rows)
-    return (A[:, rows][:, :, rows], B[:, rows][:, :, list(config.inputs)], E[:, rows])
-
-
-def _transitions(config: MinorCircleEnvConfig, scales: tuple[float, ...], with_gusts: bool,
-                 cache: bool = True) -> LazyTransitions:
-    gusts = list(config.loop.gusts)
-
-    def model(t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray | None]:
-        A, B, E = loop_model(config, scales, t)
-        return A, B, (E[:, :, gusts] if with_gusts else None)
-
-    return LazyTransitions(model, float(config.profile.t[0]), config.dt, config.n_steps,
-                           cache=cache)
-
-
-@lru_cache(maxsize=32)
-def _nominal_transitions(config: MinorCircleEnvConfig, with_gusts: bool) -> LazyTransitions:
-    # shared by every environment of this configuration in the process
-    return _transitions(config, _NOMINAL, with_gusts)
-
-
-def loop_transitions(config: MinorCircleEnvConfig, scales: tuple[float, ...] = _NOMINAL, *,
-                     with_gusts: bool, cache: bool = True) -> LazyTransitions:
-    """The loop's discrete transitions for scale factors ``scales``, discretised lazily.
-
-    Parameters
-    ----------
-    config : MinorCircleEnvConfig
-        The environment's configuration.
-    scales : tuple of float
-        Scale factors in the order of :data:`~hypergym.envs.minor_circle_config.MC_SCALE_KEYS`.
-    with_gusts : bool
-        Append the loop's gust columns to ``Gamma`` (turbulence on).
-    cache : bool
-        Keep the computed chunks (:class:`~hypergym.envs.ltv_core.LazyTransitions`); ignored
-        for the nominal scales, whose transitions are cached and shared by every environment
-        of the configuration in the process.
-    """
-    if scales == _NOMINAL:
-        return _nominal_transitions(config, with_gusts)
-    return _transitions(config, scales, with_gusts, cache)
-
-
-def loop_gusts(config: MinorCircleEnvConfig, n_envs: int) -> BatchedGusts | None:
-    """Dryden gusts of ``n_envs`` environments of ``config`` (None without turbulence).
-
-    The flight condition is updated every :data:`GUST_UPDATE_INTERVAL`; the products are
-    row by row (``rowwise``), so that one environment's gusts do not depend on ``n_envs``.
-    """
-    if config.turbulence is None:
-        return None
-    from hypergym.envs.gusts import BatchedGusts
-    from hypergym.envs.gusts_minor_circle import minor_circle_gust_tables
-
-    # the speed grows sevenfold along the program: the flight condition of the gusts is
-    # updated every second (3.5 % of speed at eps = 1e-3)
-    tables = minor_circle_gust_tables(
-        config.profile, (float(config.profile.t[0]), config.dt, config.n_steps),
-        config.turbulence, update_interval=GUST_UPDATE_INTERVAL)
-    return BatchedGusts(tables, n_envs, rowwise=True)
-
-
-def observe(config: MinorCircleEnvConfig, x: FloatArray, k: int | NDArray[np.intp],
-            noise: FloatArray | None = None) -> NDArray[np.float32]:
-    """Observations of states ``x`` at steps ``k`` (see ``## Observation Space``).
-
-    Parameters
-    ----------
-    config : MinorCircleEnvConfig
-        The environment's configuration.
-    x : ndarray, shape (n,) or (N, n)
-        True state perturbations (SI).
-    k : int or ndarray of int, shape (N,)
-        Steps (0 at the start of the program).
-    noise : ndarray, shape of ``x``, optional
-        Standard-normal draws, scaled by ``config.sensor_noise`` (SI) and added to ``x``.
-
-    Returns
-    -------
-    ndarray of float32, shape (n + 4,) or (N, n + 4)
-        The measured states (deg, deg/s, m/s), clipped to the observation bounds, and the
-        scheduling variables of step ``k``.
-    """
-    if noise is not None and config.sensor_noise is not None:
-        x = x + config.sensor_noise * noise
-    rows = config.schedule_rows
-    obs = rows[k] if isinstance(k, np.ndarray) else rows[k].copy()
-    high = config.obs_high_states
-    obs[..., :config.loop.n] = np.minimum(np.maximum(x * config.to_obs, -high), high)
-    return obs
-
-
-class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
+class MinorCircleEnv(LTVEnv):
     r"""Hold a hypersonic vehicle on its nominal along an accelerating minor circle.
 
     ## Description
@@ -206,10 +198,11 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     The dynamics are the loop's block of the LTV model of
     :mod:`hypergym.models.minor_circle` (the 6-DoF model linearised about the trimmed
-    nominal), ``x' = A(t) x + B(t) u + E(t) w``, advanced by the exact zero-order hold of
-    :mod:`hypergym.envs.ltv_core` over each control step ``dt``, stepped by its batched core
-    (:func:`~hypergym.envs.ltv_core.step_rows`) with one environment; the native vector env
-    :class:`~hypergym.envs.minor_circle_vector.MinorCircleVectorEnv`
+    nominal, :class:`~hypergym.models.minor_circle_plant.MinorCirclePlant`),
+    ``x' = A(t) x + B(t) u + E(t) w``, advanced by the exact zero-order hold of
+    :mod:`hypergym.models.discretize` over each control step ``dt``, stepped by the batched
+    core (:mod:`hypergym.envs.core`) with one environment; the native vector env
+    :class:`MinorCircleVectorEnv`
     (``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``) steps ``N`` of
     them with the same core and reproduces ``N`` such envs bit for bit.
 
@@ -229,7 +222,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ``Box(-1, 1, (m,), float32)``: each input's change from trim as a fraction of its limit,
     in the order (thrust,) elevon, aileron, rudder: 30 deg of elevon, 15 deg of aileron,
     20 deg of rudder and 1 weight of thrust
-    (:data:`~hypergym.envs.minor_circle_config.THRUST_PER_ACTION`). Values outside
+    (:data:`THRUST_PER_ACTION`). Values outside
     ``[-1, 1]`` are clipped to it; a NaN or infinite action raises :class:`ValueError`.
 
     ## Observation Space
@@ -258,7 +251,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
         r_k = -\left(x_{k+1}^T Q\, x_{k+1} + u_k^T R\, u_k\right) dt,
 
-    with Bryson weights by default (:mod:`hypergym.envs.minor_circle_config`).
+    with Bryson weights by default (see the module notes).
     ``info["cost_state"]`` and ``info["cost_control"]`` are the unscaled terms.
 
     ## Starting State
@@ -267,7 +260,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ``initial_bounds`` (default 2 m/s, 1 deg, 0.5 deg/s, 0.5 deg longitudinally; 1 deg,
     1 deg/s, 0.5 deg/s, 1 deg laterally), unless ``reset(options={"initial_state": x0})``
     sets it (SI). With ``randomize`` the scale factors
-    :data:`~hypergym.envs.minor_circle_config.MC_SCALE_KEYS` (density, aerodynamic force and
+    :data:`~hypergym.models.minor_circle_plant.MC_SCALE_KEYS` (density, aerodynamic force and
     moment coefficients, inertia, control effectiveness) are drawn log-uniformly at every
     reset from ``np_random``; ``reset(options={"moment_scale": 0.9, ...})`` sets them for one
     episode. The nominal is held (it is not re-trimmed for the drawn parameters), as in the
@@ -282,7 +275,8 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     2. Truncation: the end of the speed program (``s = 1.4``), signalled by the environment
        itself (``truncated=True``): the nominal, and so the model, ends there, and its length
        depends on ``eps`` and ``dt`` (``env.unwrapped.n_steps``), so the registrations carry
-       no ``max_episode_steps``. A step after it raises :class:`RuntimeError`.
+       no ``max_episode_steps``. A step after it, or after a termination, raises
+       :class:`RuntimeError`.
 
     ## Arguments
 
@@ -304,7 +298,7 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     * ``dt`` (float): control step (s), default 0.05.
     * ``thrust`` (bool): add the thrust to the actions (longitudinal and coupled loops).
     * ``turbulence`` (None, "light", "moderate", "severe"): Dryden gusts
-      (:mod:`hypergym.envs.gusts_minor_circle`); MIL-F-8785C gives zero intensity for light
+      (:mod:`hypergym.envs.gusts`); MIL-F-8785C gives zero intensity for light
       and moderate turbulence above 65,000 ft, so at 33 km only "severe" is non-zero.
     * ``randomize`` (bool or dict): ``True`` draws every scale factor over its documented
       range, a dict ``{"moment_scale": (0.9, 1.1), ...}`` draws the given ones.
@@ -312,189 +306,25 @@ class MinorCircleEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       noise on the states (SI), drawn every step.
     * ``initial_bounds``, ``limits`` (n floats): see above (SI).
     * ``Q`` (n x n), ``R`` (m x m): cost weights (or their diagonals).
+    * ``window`` (None or ``(start_min, start_max, duration)``, s): a task window. Each
+      episode starts at a time drawn uniformly in ``[start_min, start_max]`` after the start of
+      the program, from the usual initial dispersion, and is truncated (not terminated) after
+      ``duration`` s or at the end of the program; ``reset(options={"start": s})`` fixes the
+      start with or without a window. The progress row of the observation stays the progress
+      along the whole program. Default None: the whole program.
     * ``render_mode`` (None, "rgb_array", "human").
 
-    Unknown keyword arguments raise :class:`TypeError` naming them.
+    Unknown keyword arguments raise :class:`TypeError` naming them; a bad value raises
+    :class:`ValueError` naming it. The make-kwargs and their defaults are the fields of
+    :class:`MinorCircleParams`.
 
     ## Version History
 
     * v0: Initial version.
     """
 
+    params_type = MinorCircleParams
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 20}  # noqa: RUF012
-
-    def __init__(self, *, loop: str = "coupled", r_bar: float = 0.5, eps: float = 1e-3,
-                 altitude: float | None = None, profile: MinorCircleProfile | None = None,
-                 dt: float = 0.05, thrust: bool = False, turbulence: str | None = None,
-                 randomize: bool | dict[str, Any] = False, sensor_noise: Any = None,
-                 initial_bounds: Any = None, Q: Any = None, R: Any = None,
-                 limits: Any = None, render_mode: str | None = None) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or one of "
-                             f"{self.metadata['render_modes']}, got {render_mode!r}")
-        cfg = make_config(loop, r_bar=r_bar, eps=eps, altitude=altitude, profile=profile,
-                          dt=dt, thrust=thrust, turbulence=turbulence, randomize=randomize,
-                          sensor_noise=sensor_noise, initial_bounds=initial_bounds, Q=Q, R=R,
-                          limits=limits)
-        self.config: MinorCircleEnvConfig = cfg
-        self.render_mode = render_mode
-        self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.dt}
-        self.observation_space = cast("gym.Space[NDArray[np.float32]]", cfg.observation_space())
-        self.action_space = cast("gym.Space[NDArray[np.float32]]", cfg.action_space())
-        self._gusts = loop_gusts(cfg, 1)
-        self._with_gusts = self._gusts is not None
-        self.scales: tuple[float, ...] = _NOMINAL
-        self._trans = loop_transitions(cfg, with_gusts=self._with_gusts)
-        n, m = cfg.loop.n, len(cfg.inputs)
-        # z = [x; u; w], the state, held inputs and gusts of a step: x' = [Phi, Gamma] z
-        self._z = np.zeros(n + m + (len(cfg.loop.gusts) if self._with_gusts else 0))
-        self._gust_cols = np.asarray(cfg.loop.gusts)
-        self._x = np.zeros(n)
-        self._k = 0
-        self._needs_reset = True
-        self._sensor = NormalStream((n,))
-        self._history: list[tuple[float, FloatArray, FloatArray]] = []
-        self._renderer: Any = None
-        self._surface0 = len(cfg.inputs) - len(cfg.loop.surfaces)  # first surface (rendered)
-
-    # ------------------------------------------------------------------------- properties
-    @property
-    def n_steps(self) -> int:
-        """Control steps from the start to the end of the speed program."""
-        return self.config.n_steps
-
-    @property
-    def state(self) -> FloatArray:
-        """True state perturbations (SI, the loop's order)."""
-        return self._x.copy()
-
-    @property
-    def time(self) -> float:
-        """Current time along the profile (s)."""
-        return float(self.config.profile.t[0]) + self._k * self.config.dt
-
-    def transitions(self) -> tuple[FloatArray, FloatArray]:
-        """Discrete model of the current episode: ``Phi (n_steps, n, n)``, ``Gamma``.
-
-        ``x_{k+1} = Phi_k x_k + Gamma_k [u; w]_k`` with ``u`` the inputs in action order (SI:
-        N, rad) and ``w`` the loop's gusts (if turbulence is on), for the current episode's
-        scale factors.
-        """
-        tab = self._trans.table()
-        return tab.Phi, tab.Gamma
-
-    # ------------------------------------------------------------------------------- API
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Start an episode (see ``## Starting State``)."""
-        super().reset(seed=seed)
-        cfg = self.config
-        fixed, x0 = parse_options(cfg, options)
-        scales = draw_scales(cfg.draws, self.np_random, fixed, keys=MC_SCALE_KEYS)
-        if scales != self.scales:
-            self._trans = loop_transitions(cfg, scales, with_gusts=self._with_gusts)
-            self.scales = scales
-        if x0 is None:
-            b = cfg.initial_bounds
-            x0 = self.np_random.uniform(-b, b)
-        self._x = np.array(x0, dtype=np.float64)
-        self._k = 0
-        self._needs_reset = False
-        if self._gusts is not None:
-            self._gusts.noise.clear()
-            self._gusts.reset(slice(None), self.np_random)
-        self._sensor.clear()
-        if self.render_mode is not None:
-            self._history = [(float(cfg.profile.t[0]), self._x.copy(),
-                              np.full(len(cfg.inputs), np.nan))]
-        info = {"state": self._x.copy(), "t": float(cfg.profile.t[0]),
-                "scales": dict(zip(MC_SCALE_KEYS, self.scales, strict=True))}
-        obs = self._observe(0)
-        if self.render_mode == "human":
-            self.render()
-        return obs, info
-
-    def step(self, action: NDArray[np.float32]
-             ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """Apply one command for ``dt`` (see the class docstring)."""
-        k = self._k
-        cfg = self.config
-        if self._needs_reset:
-            raise RuntimeError("call reset() before step()")
-        if k >= cfg.n_steps:
-            raise RuntimeError(f"the episode has reached the end of the speed program "
-                               f"(t={self.time:.6g} s, {k} steps of dt={cfg.dt} s); call reset()")
-        u = check_actions(action, len(cfg.inputs)) * cfg.u_max
-        z = self._z
-        n, m = cfg.loop.n, len(cfg.inputs)
-        z[:n] = self._x
-        z[n:n + m] = u
-        if self._gusts is not None:
-            z[n + m:] = self._gusts.value(k)[0, self._gust_cols]
-            self._gusts.step(k, self.np_random)
-        # the batched core with N = 1: bit-identical to the native vector env's sub-envs
-        x = self._x = step_rows(self._trans.row(k)[None], z[None])[0]
-        self._k = k + 1
-        cost_state = float(quadratic_rows(x[None], cfg.Q)[0])
-        cost_control = float(quadratic_rows(u[None], cfg.R)[0])
-        reward = -(cost_state + cost_control) * cfg.dt
-        terminated = not bool((np.abs(x) <= cfg.limits).all())  # False for NaN as well
-        truncated = (k + 1 == cfg.n_steps) and not terminated
-        t = float(cfg.profile.t[0]) + (k + 1) * cfg.dt
-        if self.render_mode is not None:
-            self._history.append((t, x.copy(), u.copy()))
-            if self.render_mode == "human":
-                self.render()
-        info = {"cost_state": cost_state, "cost_control": cost_control, "state": x.copy(),
-                "t": t, "controls": u}
-        return self._observe(k + 1), reward, terminated, truncated, info
-
-    def render(self) -> NDArray[np.uint8] | None:
-        """Render the episode so far (``rgb_array``: an ``(H, W, 3)`` uint8 frame)."""
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode="
-                            "'rgb_array' or 'human' to gym.make")
-            return None
-        from hypergym.envs.render import PitchRenderer
-
-        cfg = self.config
-        t0 = float(cfg.profile.t[0])
-        if self._renderer is None:
-            # the two leading angle-or-rate states of the loop (alpha, q or beta, p) and the
-            # first surface
-            j = [i for i, a in enumerate(cfg.loop.angle) if a][:2]
-            self._render_rows = j
-            self._renderer = PitchRenderer(
-                (t0, t0 + cfg.n_steps * cfg.dt),
-                (float(cfg.obs_high[j[0]]), float(cfg.obs_high[j[1]])),
-                float(cfg.u_max[self._surface0] * _RAD2DEG))
-        if self.render_mode == "human" and not self._renderer.can_show():
-            return None
-        j = self._render_rows
-        t = np.array([h[0] for h in self._history]) if self._history else np.array([t0])
-        xs = (np.array([h[1][j] for h in self._history]) * cfg.to_obs[j] if self._history
-              else np.zeros((1, 2)))
-        us = np.array([h[2][self._surface0] for h in self._history[1:]]) * _RAD2DEG
-        k = min(self._k, cfg.n_steps)
-        s, bank = cfg.schedule[k, 1], cfg.schedule[k, 2]
-        title = (f"{cfg.loop.name}: t = {t[-1]:.1f} s   s = {s:.2f}   bank {bank:.0f} deg   "
-                 f"{cfg.loop.states[j[0]]}, {cfg.loop.states[j[1]]}")
-        image: NDArray[np.uint8] = self._renderer.frame(t, xs, us, title)
-        if self.render_mode == "human":
-            self._renderer.show(image, self.metadata["render_fps"])
-            return None
-        return image
-
-    def close(self) -> None:
-        """Release the renderer."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-    # -------------------------------------------------------------------------- internals
-    def _observe(self, k: int) -> NDArray[np.float32]:
-        noise = None if self.config.sensor_noise is None else self._sensor.next(self.np_random)
-        return observe(self.config, self._x, k, noise)
 
 
 class MinorCircleLongitudinalEnv(MinorCircleEnv):
@@ -525,3 +355,39 @@ class MinorCircleLateralEnv(MinorCircleEnv):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(loop="lat", **kwargs)
+
+
+class MinorCircleVectorEnv(LTVVectorEnv):
+    """Native vector env of ``hypergym/MinorCircle-v0``: ``num_envs`` :class:`MinorCircleEnv`.
+
+    Every make-kwarg (``loop`` included) and convention is that of the scalar env; seeding,
+    autoreset and the action rule are those of :class:`~hypergym.envs.ltv_vector.LTVVectorEnv`.
+
+    Examples
+    --------
+    >>> import gymnasium as gym
+    >>> import hypergym
+    >>> envs = gym.make_vec("hypergym/MinorCircleLateral-v0", num_envs=4, eps=1e-2,
+    ...                     vectorization_mode="vector_entry_point")
+    >>> obs, info = envs.reset(seed=0)
+    >>> obs.shape, envs.action_space.shape, info["state"].shape
+    ((4, 8), (4, 2), (4, 4))
+    """
+
+    params_type = MinorCircleParams
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20,  # noqa: RUF012
+                "autoreset_mode": LTVVectorEnv.metadata["autoreset_mode"]}
+
+
+class MinorCircleLongitudinalVectorEnv(MinorCircleVectorEnv):
+    """Native vector env of ``hypergym/MinorCircleLongitudinal-v0`` (``loop="long"``)."""
+
+    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+        super().__init__(num_envs, loop="long", **kwargs)
+
+
+class MinorCircleLateralVectorEnv(MinorCircleVectorEnv):
+    """Native vector env of ``hypergym/MinorCircleLateral-v0`` (``loop="lat"``)."""
+
+    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+        super().__init__(num_envs, loop="lat", **kwargs)

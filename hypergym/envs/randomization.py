@@ -43,6 +43,7 @@ __all__ = [
     "C_L_ALPHA_RANGE",
     "DENSITY_RANGE",
     "IYY_RANGE",
+    "MC_SCALE_RANGES",
     "NOMINAL_SCALES",
     "SCALE_KEYS",
     "SCALE_NAMES",
@@ -67,6 +68,18 @@ C_L_ALPHA_RANGE = (0.9, 1.1)
 """Range of the lift-curve-slope scale factor (-), an assumed +-10 %."""
 IYY_RANGE = (5.0e6 / 8.2e6, 8.5e6 / 8.2e6)
 """Range of the pitch-inertia scale factor (-): the Shuttle's 5e6-8.5e6 slug ft^2 about 8.2e6."""
+
+
+MC_SCALE_RANGES: dict[str, tuple[float, float]] = {
+    "density_scale": (0.8, 1.2), "force_scale": (0.9, 1.1), "moment_scale": (0.8, 1.2),
+    "inertia_scale": (0.9, 1.1), "control_scale": (0.8, 1.2)}
+"""Documented ranges of the minor-circle scale factors
+(:data:`~hypergym.models.minor_circle_plant.MC_SCALE_KEYS`): density as for the re-entry env
+(day-to-day variability about the standard); the aerodynamic force and moment coefficients
++-10 % and +-20 % (assumed: the panel method's Newtonian coefficients carry no stated
+uncertainty, and moments, differences of forces, are the less certain); the inertia +-10 % (the
+uniform-pyramid estimate); control effectiveness +-20 % (assumed, as for the Shuttle's
+``C_m_delta_e``)."""
 
 
 def _derivative_range(vehicle: Vehicle, name: str) -> tuple[float, float]:

@@ -1,65 +1,178 @@
-"""``hypergym/ReentryPitch-v0``: elevon control of the pitch perturbations along an entry."""
+"""``hypergym/ReentryPitch-v0``: elevon control of the pitch perturbations along an entry.
+
+The env is a specification over the re-entry pitch plant
+(:class:`~hypergym.models.pitch_plant.PitchPlant`): :class:`ReentryPitchParams` holds the
+make-kwargs and their defaults, once, and builds the :class:`~hypergym.envs.spec.EnvSpec`
+that the scalar :class:`ReentryPitchEnv` and the native :class:`ReentryPitchVectorEnv` share.
+
+Cost weights. :data:`DEFAULT_Q` and :data:`DEFAULT_R` follow Bryson's rule, each weight the
+inverse square of the largest acceptable excursion: 1 deg of angle of attack (about the
+tolerance to which an entry angle-of-attack schedule is flown), 1 deg/s of pitch rate, and
+5 deg of elevon, a sixth of the +-30 deg authority, so that a quadratic-optimal design leaves
+most of the range for trim and saturation margin. With them ``x'Qx`` is the squared state in
+degrees and ``u'Ru`` the squared elevon in units of 5 deg. The time-varying LQR of the
+controllers uses the same weights, so its cost and the environment's return are comparable.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, cast
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
 
-import gymnasium as gym
 import numpy as np
-from numpy.typing import NDArray
 
-from hypergym.envs.config import (
-    DEFAULT_DT,
-    DEFAULT_INITIAL_BOUNDS,
-    DEFAULT_LIMITS,
-    DEFAULT_Q,
-    DEFAULT_R,
-    PITCH_JETS_OFF_QBAR,
-    PitchEnvConfig,
-    make_config,
-    parse_options,
+from hypergym import units
+from hypergym.envs.ltv_env import LTVEnv
+from hypergym.envs.ltv_vector import LTVVectorEnv
+from hypergym.envs.randomization import default_ranges, parse_randomize
+from hypergym.envs.spec import (
+    EnvParams,
+    EnvSpec,
+    bounds_within,
+    ceil_bound,
+    noise_vector,
+    parse_window,
+    positive_dt,
+    severity,
 )
-from hypergym.envs.core import (
-    advance,
-    coefficient_parts,
-    continuous_matrices,
-    transition_rows,
-    transition_table,
-)
-from hypergym.envs.noise import NormalStream
-from hypergym.envs.nonlinear import planar_stepper
-from hypergym.envs.randomization import NOMINAL_SCALES, SCALE_KEYS, draw_scales
+from hypergym.envs.validate import choice, real, real_vector, weight
+from hypergym.models.discretize import EpisodeGrid
+from hypergym.models.pitch_plant import pitch_plant
 from hypergym.trajectories import EntryProfile
 
-if TYPE_CHECKING:
-    from hypergym.envs.gusts import BatchedGusts
+__all__ = [
+    "DEFAULT_DT",
+    "DEFAULT_INITIAL_BOUNDS",
+    "DEFAULT_LIMITS",
+    "DEFAULT_Q",
+    "DEFAULT_R",
+    "GUST_UPDATE_INTERVAL",
+    "MACH_HIGH",
+    "OBS_NAMES",
+    "PITCH_JETS_OFF_QBAR",
+    "QBAR_HIGH_KPA",
+    "ReentryPitchEnv",
+    "ReentryPitchParams",
+    "ReentryPitchVectorEnv",
+    "default_profile",
+]
 
-__all__ = ["DEFAULT_Q", "DEFAULT_R", "ReentryPitchEnv", "check_action"]
-
+DEG = math.pi / 180.0
 _RAD2DEG = 180.0 / math.pi
-_CHUNK = 512
+DEFAULT_DT = 0.1
+"""Default control step (s)."""
+DEFAULT_Q = np.diag([1.0 / DEG**2, 1.0 / DEG**2])
+"""Default state weight for ``x = [d_alpha (rad), d_q (rad/s)]``: ``diag(1/(1 deg)^2,
+1/(1 deg/s)^2)`` (1/rad^2, s^2/rad^2)."""
+DEFAULT_R = np.array([[1.0 / (5.0 * DEG) ** 2]])
+"""Default control weight for ``u = d_delta_e`` (rad): ``1/(5 deg)^2`` (1/rad^2)."""
+DEFAULT_LIMITS = (20.0 * DEG, 20.0 * DEG)
+"""Divergence limits on ``|d_alpha|`` (rad) and ``|d_q|`` (rad/s): 20 deg, 20 deg/s."""
+DEFAULT_INITIAL_BOUNDS = (1.0 * DEG, 0.5 * DEG)
+"""Half-widths of the uniform initial ``d_alpha`` (rad) and ``d_q`` (rad/s): 1 deg, 0.5 deg/s."""
+PITCH_JETS_OFF_QBAR = 20.0 * units.LBF / units.FT**2
+"""Default episode start, dynamic pressure (Pa): 20 lbf/ft^2 (957.6 Pa), where the Shuttle's
+entry autopilot switches its pitch jets off and pitch is held by the elevons alone."""
+MACH_HIGH = 30.0
+"""Upper observation bound of the Mach number (raised to a profile's maximum if higher)."""
+QBAR_HIGH_KPA = 20.0
+"""Upper observation bound of the dynamic pressure (kPa; raised likewise)."""
+OBS_NAMES = ("d_alpha_deg", "d_q_deg_s", "progress", "mach", "dynamic_pressure_kPa")
+"""Observation components, in order."""
+GUST_UPDATE_INTERVAL = 10.0
+"""Interval between updates of the gusts' flight condition (s)."""
 
 
-def check_action(action: Any) -> float:
-    """Return the normalised elevon command of a single-env action as a float.
+@cache
+def default_profile() -> EntryProfile:
+    """The default nominal, :func:`hypergym.trajectories.shuttle_entry` (computed once)."""
+    from hypergym.trajectories import shuttle_entry
 
-    Raises
-    ------
-    ValueError
-        If the action does not hold exactly one value, or that value is NaN or infinite.
+    return shuttle_entry()
+
+
+def _start_time(profile: EntryProfile, qbar: float) -> float:
+    q = profile.dynamic_pressure
+    if qbar <= q[0]:
+        return float(profile.t[0])
+    above = np.nonzero(q >= qbar)[0]
+    if above.size == 0:
+        raise ValueError(f"start_dynamic_pressure={qbar!r} Pa is never reached on the profile "
+                         f"(peak {q.max():.6g} Pa)")
+    i = int(above[0])
+    f = (qbar - q[i - 1]) / (q[i] - q[i - 1])
+    return float(profile.t[i - 1] + f * (profile.t[i] - profile.t[i - 1]))
+
+
+@dataclass(frozen=True)
+class ReentryPitchParams(EnvParams):
+    """The make-kwargs of ``hypergym/ReentryPitch-v0`` and their defaults.
+
+    See the env's ``## Arguments``; :meth:`spec` validates them.
     """
-    try:
-        a = float(np.asarray(action, dtype=np.float64).item())
-    except (TypeError, ValueError):
-        raise ValueError(f"action must hold exactly one number, got {action!r}") from None
-    if not math.isfinite(a):
-        raise ValueError(f"action {action!r} is not finite: NaN or inf is not a valid elevon "
-                         "command")
-    return a
+
+    family = "ReentryPitch-v0"
+
+    profile: EntryProfile | None = None
+    dt: float = DEFAULT_DT
+    start_dynamic_pressure: float = PITCH_JETS_OFF_QBAR
+    turbulence: str | None = None
+    randomize: bool | Mapping[str, Any] = False
+    sensor_noise: Any = None
+    fidelity: str = "linear"
+    initial_bounds: Any = DEFAULT_INITIAL_BOUNDS
+    Q: Any = None
+    R: Any = None
+    limits: Any = DEFAULT_LIMITS
+    window: Any = None
+
+    def spec(self) -> EnvSpec:
+        """The validated :class:`~hypergym.envs.spec.EnvSpec`.
+
+        Raises
+        ------
+        ValueError
+            For any out-of-range or malformed value (the message names it).
+        """
+        p = default_profile() if self.profile is None else self.profile
+        if not isinstance(p, EntryProfile):
+            raise ValueError(f"profile must be an EntryProfile, got {type(p).__name__}")
+        dt = positive_dt(self.dt)
+        qbar0 = real("start_dynamic_pressure", self.start_dynamic_pressure, low=0.0,
+                     strict=False, unit="Pa")
+        grid = EpisodeGrid.span(_start_time(p, qbar0), float(p.t[-1]), dt)
+        turb = severity(self.turbulence)
+        fidelity = choice("fidelity", self.fidelity, ("linear", "nonlinear"))
+        ranges = default_ranges(p.vehicle)
+        draws = parse_randomize(self.randomize, ranges)
+        if draws and fidelity == "nonlinear":
+            raise ValueError("randomize is not available with fidelity='nonlinear'")
+        noise = noise_vector(self.sensor_noise, 2)
+        lim = real_vector("limits", self.limits, 2, allow_zero=False, unit="rad, rad/s")
+        init = real_vector("initial_bounds", self.initial_bounds, 2, allow_zero=True,
+                           unit="rad, rad/s")
+        bounds_within(init, lim, self.initial_bounds)
+        plant = pitch_plant(p, grid)
+        mach, qbar = plant.schedule[:, 0], plant.schedule[:, 1]
+        high = np.array([lim[0] / DEG, lim[1] / DEG, 1.0, ceil_bound(MACH_HIGH, mach),
+                         ceil_bound(QBAR_HIGH_KPA, qbar)], dtype=np.float32)
+        low = np.array([-high[0], -high[1], 0.0, 0.0, 0.0], dtype=np.float32)
+        return EnvSpec(
+            name="ReentryPitch-v0", plant=plant, obs_names=OBS_NAMES,
+            to_obs=np.array([_RAD2DEG, _RAD2DEG]), obs_low=low, obs_high=high,
+            u_max=np.array([float(p.vehicle.delta_e_max)]),
+            Q=weight("Q", DEFAULT_Q if self.Q is None else self.Q, 2),
+            R=weight("R", DEFAULT_R if self.R is None else self.R, 1),
+            limits=lim, initial_bounds=init, scale_ranges=ranges, draws=draws,
+            sensor_noise=noise, turbulence=turb, gust_update_interval=GUST_UPDATE_INTERVAL,
+            fidelity=fidelity, window=parse_window(self.window, grid.n_steps * dt),
+            signals_end=False)
 
 
-class ReentryPitchEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
+class ReentryPitchEnv(LTVEnv):
     r"""Hold the angle of attack of a re-entry vehicle on its nominal with the elevons.
 
     ## Description
@@ -80,10 +193,10 @@ class ReentryPitchEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         \dot{d\alpha} = d_q - Z\, d\alpha, \qquad
         \dot{d_q} = M_\alpha d\alpha + M_q d_q + M_\delta \delta_e + \text{gust terms},
 
-    advanced by the exact zero-order hold of :mod:`hypergym.envs.core` over each control step
-    ``dt`` (no integration error in the oscillation, whatever ``dt``), or, with
+    advanced by the exact zero-order hold of :mod:`hypergym.models.discretize` over each control
+    step ``dt`` (no integration error in the oscillation, whatever ``dt``), or, with
     ``fidelity="nonlinear"``, the nonlinear planar equations integrated by RK4
-    (:mod:`hypergym.envs.nonlinear`), a model-mismatch test for controllers.
+    (:mod:`hypergym.models.planar_stepper`), a model-mismatch test for controllers.
 
     ## Action Space
 
@@ -119,7 +232,7 @@ class ReentryPitchEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         r_k = -\left(x_{k+1}^T Q\, x_{k+1} + u_k^T R\, u_k\right) dt,
 
     with, by default, ``Q = diag(1/(1 deg)^2, 1/(1 deg/s)^2)`` and ``R = 1/(5 deg)^2``
-    (:data:`DEFAULT_Q`, :data:`DEFAULT_R`; Bryson's rule, see :mod:`hypergym.envs.config`).
+    (:data:`DEFAULT_Q`, :data:`DEFAULT_R`; Bryson's rule, see the module notes).
     ``info["cost_state"] = x'Qx`` and ``info["cost_control"] = u'Ru`` are the unscaled terms.
 
     ## Starting State
@@ -146,6 +259,9 @@ class ReentryPitchEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
        ``dt``, ``profile`` or ``start_dynamic_pressure`` are changed, pass the matching
        ``max_episode_steps`` (``env.unwrapped.n_steps``) to ``gym.make``, or the registered
        limit would let the episode run into that error (the error message says which value).
+       An episode started later (``window``, or the ``start`` option) is truncated by the
+       environment itself at its end. A step after a termination raises :class:`RuntimeError`
+       as well.
 
     ## Arguments
 
@@ -173,246 +289,45 @@ class ReentryPitchEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     * ``initial_bounds`` (pair): half-widths of the uniform initial state (rad, rad/s).
     * ``Q`` (2x2), ``R`` (1x1): cost weights (or their diagonals), default as above.
     * ``limits`` (pair): divergence limits (rad, rad/s), default 20 deg and 20 deg/s.
+    * ``window`` (None or ``(start_min, start_max, duration)``, s): a task window. Each
+      episode starts at a time drawn uniformly in ``[start_min, start_max]`` after the default
+      start, from the usual initial dispersion, and is truncated (not terminated) after
+      ``duration`` s or at the end of the profile; ``reset(options={"start": s})`` fixes the
+      start (s after the default start) with or without a window. The progress row of the
+      observation stays the progress along the whole profile. Default None: the whole profile.
     * ``render_mode`` (None, "rgb_array", "human").
 
-    Unknown keyword arguments raise :class:`TypeError` naming them.
+    Unknown keyword arguments raise :class:`TypeError` naming them; a bad value raises
+    :class:`ValueError` naming it. The make-kwargs and their defaults are the fields of
+    :class:`ReentryPitchParams`.
 
     ## Version History
 
     * v0: Initial version.
     """
 
-    # Gymnasium defines ``metadata`` as a plain class-level dict; ``render_fps`` is 1 / dt
+    params_type = ReentryPitchParams
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}  # noqa: RUF012
 
-    def __init__(
-        self,
-        *,
-        profile: EntryProfile | None = None,
-        dt: float = DEFAULT_DT,
-        start_dynamic_pressure: float = PITCH_JETS_OFF_QBAR,
-        turbulence: str | None = None,
-        randomize: bool | dict[str, Any] = False,
-        sensor_noise: float | tuple[float, float] | None = None,
-        fidelity: str = "linear",
-        initial_bounds: tuple[float, float] = DEFAULT_INITIAL_BOUNDS,
-        Q: Any = None,
-        R: Any = None,
-        limits: tuple[float, float] = DEFAULT_LIMITS,
-        render_mode: str | None = None,
-    ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or one of "
-                             f"{self.metadata['render_modes']}, got {render_mode!r}")
-        cfg = make_config(profile=profile, dt=dt, start_dynamic_pressure=start_dynamic_pressure,
-                          turbulence=turbulence, randomize=randomize, sensor_noise=sensor_noise,
-                          fidelity=fidelity, initial_bounds=initial_bounds, Q=Q, R=R,
-                          limits=limits)
-        self.config: PitchEnvConfig = cfg
-        self.render_mode = render_mode
-        self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.dt}
-        self.observation_space = cast("gym.Space[NDArray[np.float32]]", cfg.observation_space())
-        self.action_space = cast("gym.Space[NDArray[np.float32]]", cfg.action_space())
-        self.parts = coefficient_parts(cfg.profile, cfg.dt, cfg.t0)
-        grid = (cfg.t0, cfg.dt, cfg.n_steps)
-        self._gusts: BatchedGusts | None = None
-        if cfg.turbulence is not None:  # python-control is imported only when needed
-            from hypergym.envs.gusts import BatchedGusts, gust_tables
 
-            self._gusts = BatchedGusts(
-                gust_tables(cfg.profile, grid, cfg.turbulence, cfg.profile.vehicle.span), 1)
-        self._stepper = planar_stepper(cfg.profile, grid) if cfg.fidelity == "nonlinear" else None
-        obs_rows = np.zeros((cfg.n_steps + 1, 5), dtype=np.float32)
-        obs_rows[:, 2:] = cfg.schedule
-        self._obs_rows = obs_rows
-        self._lim = (float(cfg.obs_high[0]), float(cfg.obs_high[1]))
-        self._q = (float(cfg.Q[0, 0]), float(2.0 * cfg.Q[0, 1]), float(cfg.Q[1, 1]))
-        self._r = float(cfg.R[0, 0])
-        self.scales: tuple[float, ...] = NOMINAL_SCALES
-        self._rows: list[list[float]] = []
-        self._rows_start = 0
-        self._k = 0
-        self._x = (0.0, 0.0)
-        self._planar: NDArray[np.float64] | None = None
-        self._sensor = NormalStream((2,))
-        self._needs_reset = True
-        self._history: list[tuple[float, float, float, float]] = []
-        self._renderer: Any = None
+class ReentryPitchVectorEnv(LTVVectorEnv):
+    """Native vector env of ``hypergym/ReentryPitch-v0``: ``num_envs`` re-entry pitch envs.
 
-    # ------------------------------------------------------------------------- properties
-    @property
-    def n_steps(self) -> int:
-        """Control steps from the episode start to the end of the profile."""
-        return self.config.n_steps
+    Every make-kwarg and convention is that of the scalar env; seeding, autoreset and the
+    action rule are those of :class:`~hypergym.envs.ltv_vector.LTVVectorEnv`.
+    ``max_episode_steps`` defaults to the steps to the end of the profile (the registered
+    limit).
 
-    @property
-    def state(self) -> NDArray[np.float64]:
-        """True state ``[d_alpha (rad), d_q (rad/s)]``."""
-        return np.array(self._x)
+    Examples
+    --------
+    >>> import gymnasium as gym
+    >>> import hypergym
+    >>> envs = gym.make_vec("hypergym/ReentryPitch-v0", num_envs=4,
+    ...                     vectorization_mode="vector_entry_point")
+    >>> obs, info = envs.reset(seed=0)
+    >>> obs.shape
+    (4, 5)
+    """
 
-    @property
-    def time(self) -> float:
-        """Current time along the profile (s)."""
-        return self.config.t0 + self._k * self.config.dt
-
-    def transitions(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Discrete model of the current episode: ``Phi (n, 2, 2)``, ``Gamma (n, 2, 4)``.
-
-        ``x_{k+1} = Phi_k x_k + Gamma_k [delta_e, u_g / V, alpha_g, q_g]_k`` (linear
-        fidelity; the scale factors of the current episode).
-        """
-        tab = transition_table(self.parts, self.scales).T
-        return tab[:, :4].reshape(-1, 2, 2).copy(), tab[:, 4:].reshape(-1, 2, 4).copy()
-
-    # ------------------------------------------------------------------------------- API
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Start an episode (see ``## Starting State``)."""
-        super().reset(seed=seed)
-        cfg = self.config
-        fixed, x0 = parse_options(cfg, options)
-        self.scales = draw_scales(cfg.draws, self.np_random, fixed)
-        if x0 is None:
-            b = cfg.initial_bounds
-            x0 = (float(self.np_random.uniform(-b[0], b[0])),
-                  float(self.np_random.uniform(-b[1], b[1])))
-        self._x = x0
-        self._k = 0
-        self._needs_reset = False
-        if self._stepper is None:
-            self._rows, self._rows_start = [], 0
-        else:
-            self._planar = self._stepper.initial(np.array([x0[0]]), np.array([x0[1]]))
-        if self._gusts is not None:
-            self._gusts.noise.clear()
-            self._gusts.reset(slice(None), self.np_random)
-        self._sensor.clear()
-        if self.render_mode is not None:
-            self._history = [(cfg.t0, x0[0] * _RAD2DEG, x0[1] * _RAD2DEG, math.nan)]
-        obs = self._observe(0)
-        info = {"state": np.array(x0), "t": cfg.t0, "scales": dict(zip(SCALE_KEYS, self.scales,
-                                                                       strict=True))}
-        if self.render_mode == "human":
-            self.render()
-        return obs, info
-
-    def step(
-        self, action: NDArray[np.float32]
-    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """Apply one elevon command for ``dt`` (see the class docstring)."""
-        k = self._k
-        if k >= self.config.n_steps or self._needs_reset:
-            if self._needs_reset:
-                raise RuntimeError("call reset() before step()")
-            raise RuntimeError(
-                f"the episode has reached the end of the profile (t={self.time:.6g} s, {k} "
-                f"steps of dt={self.config.dt} s); call reset(). If a TimeLimit let this step "
-                f"through, pass max_episode_steps={k} to gym.make")
-        a = check_action(action)
-        a = -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
-        u = a * self.config.delta_e_max
-        w = self._gust_input(k)
-        if self._stepper is None:
-            j = k - self._rows_start
-            if j >= len(self._rows):
-                self._load_rows(k)
-                j = 0
-            x0, x1 = advance(self._rows[j], self._x[0], self._x[1], u, w)
-        else:
-            x0, x1 = self._step_nonlinear(k, u, w)
-        if self._gusts is not None:
-            self._gusts.step(k, self.np_random)
-        self._k = k + 1
-        self._x = (x0, x1)
-        qa, qb, qc = self._q
-        cost_state = qa * x0 * x0 + qb * x0 * x1 + qc * x1 * x1
-        cost_control = self._r * u * u
-        reward = -(cost_state + cost_control) * self.config.dt
-        lim = self.config.limits
-        terminated = not (abs(x0) <= lim[0] and abs(x1) <= lim[1])
-        obs = self._observe(k + 1)
-        t = self.config.t0 + (k + 1) * self.config.dt
-        if self.render_mode is not None:
-            self._history.append((t, x0 * _RAD2DEG, x1 * _RAD2DEG, u * _RAD2DEG))
-            if self.render_mode == "human":
-                self.render()
-        info = {"cost_state": cost_state, "cost_control": cost_control,
-                "state": np.array((x0, x1)), "t": t, "delta_e": u}
-        return obs, reward, terminated, False, info
-
-    def render(self) -> NDArray[np.uint8] | None:
-        """Render the episode so far (``rgb_array``: an ``(H, W, 3)`` uint8 frame)."""
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode="
-                            "'rgb_array' or 'human' to gym.make")
-            return None
-        from hypergym.envs.render import PitchRenderer
-
-        cfg = self.config
-        if self._renderer is None:
-            self._renderer = PitchRenderer(
-                (cfg.t0, cfg.t0 + cfg.n_steps * cfg.dt), (self._lim[0], self._lim[1]),
-                cfg.delta_e_max * _RAD2DEG)
-        if self.render_mode == "human" and not self._renderer.can_show():
-            return None
-        hist = np.array(self._history if self._history else [(cfg.t0, 0.0, 0.0, math.nan)])
-        k = min(self._k, cfg.n_steps)
-        mach, qbar = cfg.schedule[k, 1], cfg.schedule[k, 2]
-        title = f"t = {hist[-1, 0]:.1f} s   Mach {mach:.1f}   q = {qbar:.2f} kPa"
-        image: NDArray[np.uint8] = self._renderer.frame(hist[:, 0], hist[:, 1:3], hist[1:, 3],
-                                                        title)
-        if self.render_mode == "human":
-            self._renderer.show(image, self.metadata["render_fps"])
-            return None
-        return image
-
-    def close(self) -> None:
-        """Release the renderer."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-    # -------------------------------------------------------------------------- internals
-    def _gust_input(self, k: int) -> tuple[float, float, float] | None:
-        if self._gusts is None:
-            return None
-        g = self._gusts.value(k)[0]
-        v = float(self.parts.velocity[k])
-        return float(g[0]) / v, float(g[1]) / v, float(g[2])
-
-    def _load_rows(self, k: int) -> None:
-        # transitions in chunks of _CHUNK steps: sliced from the cached table when the scale
-        # factors are fixed, computed for the chunk when they are drawn afresh every reset
-        stop = min(k + _CHUNK, self.config.n_steps)
-        self._rows = transition_rows(self.parts, self.scales, k, stop,
-                                     cached=not self.config.draws)
-        self._rows_start = k
-
-    def _step_nonlinear(self, k: int, u: float,
-                        w: tuple[float, float, float] | None) -> tuple[float, float]:
-        assert self._stepper is not None and self._planar is not None
-        rates = None
-        if w is not None:
-            Z, _, _, _, m_aero, m_qg, lift_turn = continuous_matrices(
-                self.parts.parts[:, k], NOMINAL_SCALES)
-            rates = (lift_turn * w[0] - Z * w[1], m_aero * w[1] + m_qg * w[2])
-        self._planar = self._stepper.step(self._planar, k, u, rates)
-        da, dq = self._stepper.perturbation(self._planar, k + 1)
-        return float(da[0]), float(dq[0])
-
-    def _observe(self, k: int) -> NDArray[np.float32]:
-        x0, x1 = self._x
-        noise = self.config.sensor_noise
-        if noise is not None:
-            n = self._sensor.next(self.np_random)
-            x0, x1 = x0 + noise[0] * float(n[0]), x1 + noise[1] * float(n[1])
-        la, lq = self._lim
-        a, q = x0 * _RAD2DEG, x1 * _RAD2DEG
-        obs = self._obs_rows[k].copy()
-        # clip to the bounds (a NaN, only possible in a diverged nonlinear run, maps to +la)
-        a = a if a <= la else la
-        q = q if q <= lq else lq
-        obs[0] = a if a >= -la else -la
-        obs[1] = q if q >= -lq else -lq
-        return obs
+    params_type = ReentryPitchParams
+    default_max_episode_steps = True

@@ -36,10 +36,9 @@ _MINOR_CIRCLE = {
     MINOR_CIRCLE_ID: "hypergym.envs.minor_circle:MinorCircleEnv",
 }
 _MINOR_CIRCLE_VECTOR = {
-    MINOR_CIRCLE_LONGITUDINAL_ID:
-        "hypergym.envs.minor_circle_vector:MinorCircleLongitudinalVectorEnv",
-    MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle_vector:MinorCircleLateralVectorEnv",
-    MINOR_CIRCLE_ID: "hypergym.envs.minor_circle_vector:MinorCircleVectorEnv",
+    MINOR_CIRCLE_LONGITUDINAL_ID: "hypergym.envs.minor_circle:MinorCircleLongitudinalVectorEnv",
+    MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle:MinorCircleLateralVectorEnv",
+    MINOR_CIRCLE_ID: "hypergym.envs.minor_circle:MinorCircleVectorEnv",
 }
 ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE)
 """Every registered id."""
@@ -51,7 +50,7 @@ def register_envs() -> None:
         register(
             id=REENTRY_PITCH_ID,
             entry_point="hypergym.envs.reentry_pitch:ReentryPitchEnv",
-            vector_entry_point="hypergym.envs.vector:ReentryPitchVectorEnv",
+            vector_entry_point="hypergym.envs.reentry_pitch:ReentryPitchVectorEnv",
             max_episode_steps=REENTRY_PITCH_MAX_EPISODE_STEPS,
         )
     # the minor-circle envs end their episodes themselves at the end of the speed program,

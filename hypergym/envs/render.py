@@ -44,11 +44,16 @@ class PitchRenderer:
     limits : tuple of float
         Divergence limits (deg, deg/s), the vertical range of the state panel.
     delta_e_max : float
-        Elevon limit (deg).
+        Limit of the plotted input (deg).
+    labels : tuple of str
+        Legends of the two plotted states.
+    input_label : str
+        Axis label of the plotted input.
     """
 
     def __init__(self, t_span: tuple[float, float], limits: tuple[float, float],
-                 delta_e_max: float) -> None:
+                 delta_e_max: float, labels: tuple[str, str] = ("d_alpha (deg)", "d_q (deg/s)"),
+                 input_label: str = "delta_e (deg)") -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
@@ -56,14 +61,14 @@ class PitchRenderer:
         self.fig = Figure(figsize=(w / _DPI, h / _DPI), dpi=_DPI)
         self.canvas = FigureCanvasAgg(self.fig)
         ax1, ax2 = self.fig.subplots(2, 1, sharex=True)
-        (self._la,) = ax1.plot([], [], lw=1.2, label="d_alpha (deg)")
-        (self._lq,) = ax1.plot([], [], lw=1.0, label="d_q (deg/s)")
+        (self._la,) = ax1.plot([], [], lw=1.2, label=labels[0])
+        (self._lq,) = ax1.plot([], [], lw=1.0, label=labels[1])
         (self._lu,) = ax2.plot([], [], lw=1.0, color="C2")
         self._axes = (ax1, ax2)
         self._caps = (max(limits), delta_e_max)
         ax1.legend(loc="upper right", fontsize=8)
         ax1.grid(alpha=0.3)
-        ax2.set_ylabel("delta_e (deg)")
+        ax2.set_ylabel(input_label)
         ax2.set_xlabel("t (s)")
         ax2.grid(alpha=0.3)
         ax1.set_xlim(*t_span)
@@ -118,3 +123,37 @@ class PitchRenderer:
 
             plt.close(self._window[0])
             self._window = None
+
+
+def _plotted(spec: Any) -> tuple[list[int], int]:
+    """The two leading angle-or-rate states of a spec and its first surface input."""
+    angles = [i for i, f in enumerate(spec.to_obs) if f != 1.0][:2]
+    surface = next(i for i, s in enumerate(spec.plant.inputs) if s.unit == "rad")
+    return angles, surface
+
+
+def renderer_for(spec: Any) -> PitchRenderer:
+    """A renderer of an env spec: its two leading angle-or-rate states and first surface."""
+    j, i = _plotted(spec)
+    names = [spec.obs_names[jj] for jj in j]
+    return PitchRenderer((spec.t0, spec.t0 + spec.n_steps * spec.dt),
+                         (float(spec.obs_high[j[0]]), float(spec.obs_high[j[1]])),
+                         float(spec.u_max[i]) * 180.0 / np.pi, (names[0], names[1]),
+                         f"{spec.plant.inputs[i].name} (deg)")
+
+
+def episode_frame(renderer: PitchRenderer, spec: Any, history: list[tuple[float, Any, Any]],
+                  k: int, prefix: str = "") -> NDArray[np.uint8]:
+    """A frame of an episode's ``history`` of ``(t (s), x (SI), u (SI))`` at step ``k``."""
+    j, i = _plotted(spec)
+    if history:
+        t = np.array([h[0] for h in history])
+        xs = np.array([np.asarray(h[1])[j] for h in history]) * spec.to_obs[j]
+        us = np.array([np.asarray(h[2])[i] for h in history[1:]]) * 180.0 / np.pi
+    else:
+        t, xs, us = np.array([spec.t0]), np.zeros((1, 2)), np.zeros(0)
+    row = spec.schedule_rows[min(k, spec.n_steps)]
+    n = spec.n_states
+    sched = "   ".join(f"{name} {row[n + 1 + c]:.3g}" for c, name in
+                       enumerate(s.name for s in spec.plant.schedule_names))
+    return renderer.frame(t, xs, us, f"{prefix}t = {t[-1]:.1f} s   {sched}")

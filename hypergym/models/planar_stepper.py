@@ -15,9 +15,9 @@ error per step is ``(omega h)^6 / 144 < 1e-10`` and the phase error ``(omega h)^
 3e-9`` rad; the other modes (phugoid, lift damping ``Z < 0.1 /s``) are slower.
 
 Gusts enter as the same additive rates as in the LTV model (``E(t) w`` of
-:mod:`hypergym.envs.core` at the nominal parameters, frozen at the step midpoint), a
-first-order model of the gust that is adequate for gust angles of attack of about 0.1 deg.
-Domain randomisation is not available in this mode.
+:class:`~hypergym.models.pitch_plant.PitchPlant` at the nominal parameters, frozen at the step
+midpoint), a first-order model of the gust that is adequate for gust angles of attack of about
+0.1 deg. Domain randomisation is not available in this mode.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hypergym.models import PlanarTrim, planar_pitch_rates
+from hypergym.models.planar import PlanarTrim, planar_pitch_rates
 from hypergym.trajectories import EntryProfile
 
 __all__ = ["MAX_SUBSTEP", "PlanarStepper", "planar_stepper"]
@@ -62,9 +62,16 @@ class PlanarStepper:
     nominal: FloatArray
     substeps: int
 
-    def initial(self, d_alpha: FloatArray, d_q: FloatArray) -> FloatArray:
-        """Planar states ``(5, n)`` at the episode start with the given perturbations."""
-        x = np.repeat(self.trim.states0(float(self.t[0]))[:, None], np.size(d_alpha), axis=1)
+    def initial(self, d_alpha: FloatArray, d_q: FloatArray, k: Any = 0) -> FloatArray:
+        """Planar states ``(5, n)`` with the given perturbations at step boundaries ``k``.
+
+        ``k`` is an int (default the grid's start) or one index per state.
+        """
+        if np.ndim(k) == 0:
+            x = np.repeat(self.trim.states0(float(self.t[int(k)]))[:, None], np.size(d_alpha),
+                          axis=1)
+        else:
+            x = np.stack([self.trim.states0(float(self.t[int(ki)])) for ki in k], axis=1)
         x[3] += d_alpha
         x[4] += d_q
         return x

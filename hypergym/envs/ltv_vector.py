@@ -1,0 +1,294 @@
+"""The one native vector environment of hypergym: ``N`` copies of an env in batched numpy.
+
+:class:`LTVVectorEnv` steps the batched core (:class:`~hypergym.envs.core.LTVCore`) of ``N``
+sub-environments of one spec; no Python loop over the sub-environments in a step, except over
+the few that reset or enter a new chunk of their transitions.
+
+Seeding. ``reset(seed=s)`` gives sub-environment ``i`` its own generator seeded ``s + i`` (a
+list of seeds gives each its own), as :class:`gymnasium.vector.SyncVectorEnv` seeds its copies;
+``reset(seed=None)`` derives the seeds from the vector env's ``np_random``. Every random
+quantity of sub-environment ``i`` comes from its own generator in the scalar env's order
+(:mod:`hypergym.envs.core`), so sub-environment ``i`` reproduces bit for bit a scalar env reset
+with seed ``s + i`` and driven by the same actions, over any number of episodes, with
+turbulence, sensor noise, randomisation and task windows on; and the vector env equals
+``SyncVectorEnv`` of the scalar env (tested).
+
+Autoreset. ``metadata["autoreset_mode"]`` is ``NEXT_STEP`` (Gymnasium 1.x default): the step
+after a sub-environment terminates or truncates resets it, ignores its action and returns its
+first observation with zero reward, costs and controls and both flags false. Truncation is at
+the episode's end where the env signals it (the minor-circle programs, task windows), and after
+``max_episode_steps`` steps since the reset if it is set (as ``gym.make(id,
+max_episode_steps=...)`` does with a ``TimeLimit``; the re-entry env's registered limit is its
+default). Options given to :meth:`~LTVVectorEnv.reset` apply to that reset only; autoresets use
+the make-kwargs.
+
+Actions. One rule for every env: an array of shape ``(num_envs, m)``, or ``(num_envs,)`` when
+``m = 1``, of real, finite numbers; anything else raises :class:`ValueError` naming the shape.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numpy.typing import NDArray
+
+from hypergym.envs.core import LTVCore
+from hypergym.envs.ltv_env import check_render_mode
+from hypergym.envs.spec import EnvParams, EnvSpec
+from hypergym.envs.validate import as_actions, options_dict
+from hypergym.models.discretize import CHUNK
+
+__all__ = ["LTVVectorEnv", "parse_seeds"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+def parse_seeds(seed: Any, n: int) -> list[int] | None:
+    """The sub-environment seeds of ``reset(seed=...)``: None, an int, or ``n`` ints.
+
+    Raises
+    ------
+    ValueError
+        For a seed that is not None, a non-negative integer or a sequence of ``n`` of them
+        (a string, a float, a bool, a wrong count), naming it.
+    """
+    if seed is None:
+        return None
+    if _is_int(seed):
+        if seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        return [int(seed) + i for i in range(n)]
+    if isinstance(seed, str | bytes) or not isinstance(seed, Sequence | np.ndarray):
+        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
+                         f"of them, got {seed!r} of type {type(seed).__name__}")
+    seeds = list(seed)
+    if len(seeds) != n or not all(_is_int(s) and s >= 0 for s in seeds):
+        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
+                         f"non-negative integers, got {seed!r}")
+    return [int(s) for s in seeds]
+
+
+class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
+    """``num_envs`` copies of a scalar :class:`~hypergym.envs.ltv_env.LTVEnv` (module notes).
+
+    Parameters
+    ----------
+    num_envs : int
+        Number of sub-environments.
+    max_episode_steps : int, optional
+        Truncation after this many steps since a reset, at most the steps of the grid.
+    render_mode : {None, "rgb_array"}
+        ``"rgb_array"`` renders one frame per sub-environment (its current episode).
+    **kwargs
+        The make-kwargs of the scalar env (fields of ``params_type``).
+    """
+
+    params_type: ClassVar[type[EnvParams]] = EnvParams
+    default_max_episode_steps: ClassVar[bool] = False
+    """Whether ``max_episode_steps`` defaults to the grid's steps (the registered limit)."""
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10,  # noqa: RUF012
+                "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int = 1, *, max_episode_steps: int | None = None,
+                 render_mode: str | None = None, **kwargs: Any) -> None:
+        if not _is_int(num_envs) or num_envs < 1:
+            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
+        self.params = self.params_type.from_kwargs(**kwargs)
+        spec: EnvSpec = self.params.spec()
+        if max_episode_steps is None and self.default_max_episode_steps:
+            max_episode_steps = spec.n_steps
+        if max_episode_steps is not None and (
+                not _is_int(max_episode_steps) or not 1 <= max_episode_steps <= spec.n_steps):
+            raise ValueError(
+                f"max_episode_steps={max_episode_steps!r} must be None or an integer in [1, "
+                f"{spec.n_steps}] (the steps of dt={spec.dt} s to the end of the profile)")
+        self.config = spec
+        self.num_envs = N = int(num_envs)
+        self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        self.metadata = {**self.metadata, "render_fps": 1.0 / spec.dt}
+        self.single_observation_space = spec.observation_space()
+        self.single_action_space = spec.action_space()
+        self.observation_space = batch_space(self.single_observation_space, N)
+        self.action_space = batch_space(self.single_action_space, N)
+        self.core = LTVCore(spec, N, per_env_chunks=True)
+        self._prev_done = np.zeros(N, dtype=bool)
+        self._mask = np.ones(N, dtype=bool)
+        self._elevon = spec.n_actions == 1 and spec.plant.inputs[0].name == "d_delta_e"
+        self._history: list[tuple[FloatArray, FloatArray, FloatArray]] = []
+        self._starts = np.zeros(N, dtype=np.intp)
+        self._renderer: Any = None
+
+    # ------------------------------------------------------------------------- properties
+    @property
+    def n_steps(self) -> int:
+        """Control steps of the episode grid."""
+        return self.config.n_steps
+
+    @property
+    def scales(self) -> FloatArray:
+        """Scale factors of each sub-environment's current episode, ``(num_envs, n_scales)``."""
+        return self.core.scales
+
+    # ------------------------------------------------------------------------------- API
+    def reset(self, *, seed: int | Sequence[int] | None = None,
+              options: dict[str, Any] | None = None
+              ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Reset every sub-environment (see the module docstring for the seeding scheme).
+
+        ``options`` are those of the scalar env; a value is shared by every sub-environment,
+        or given one per sub-environment along the first axis (``initial_state`` of shape
+        ``(num_envs, n)``, a scale factor or ``start`` of shape ``(num_envs,)``).
+        """
+        N = self.num_envs
+        seeds = parse_seeds(seed, N)
+        per_env = [self.config.parse_options(o) for o in self._split_options(options)]
+        super().reset(seed=None if seeds is None else seeds[0])
+        if seeds is None:
+            seeds = [int(s) for s in self.np_random.integers(0, 2**63 - 1, size=N)]
+        core = self.core
+        core.rngs = [seeding.np_random(s)[0] for s in seeds]
+        self._prev_done[:] = False
+        core.reset(core.all, per_env)
+        if self.render_mode is not None:
+            self._history = []
+            self._starts[:] = 0
+            self._record(np.full((N, self.config.n_actions), math.nan))
+        obs = core.observe()
+        mask = self._mask
+        scales: dict[str, Any] = {}
+        for j, key in enumerate(self.config.plant.scale_keys):
+            scales[key] = core.scales[:, j].copy()
+            scales[f"_{key}"] = mask
+        info = {"state": core.x.copy(), "t": self._time(), "scales": scales,
+                "_state": mask, "_t": mask, "_scales": mask}
+        return obs, info
+
+    def step(self, actions: NDArray[np.float32]
+             ) -> tuple[NDArray[np.float32], FloatArray, NDArray[np.bool_], NDArray[np.bool_],
+                        dict[str, Any]]:
+        """Step every sub-environment (NEXT_STEP autoreset; see the scalar env's docstring).
+
+        Raises
+        ------
+        ValueError
+            If ``actions`` is not of shape ``(num_envs, m)`` (or ``(num_envs,)`` for ``m =
+            1``) of real numbers, or holds NaN or inf (the message names the sub-environments).
+        RuntimeError
+            Before the first :meth:`reset`.
+        """
+        core = self.core
+        if not core.rngs:
+            raise RuntimeError("call reset() before step()")
+        spec = self.config
+        N, m = self.num_envs, spec.n_actions
+        shape = np.shape(actions)
+        if shape != (N, m) and not (m == 1 and shape == (N,)):
+            raise ValueError(f"actions must have shape ({N}, {m})"
+                             f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
+        a = as_actions(actions, (N, m), "actions")
+        finite = np.isfinite(a).all(axis=1)
+        if not finite.all():
+            bad = np.flatnonzero(~finite)
+            raise ValueError(f"actions of sub-environments {bad.tolist()} are not finite: "
+                             f"{a[bad].tolist()}; NaN or inf is not a valid command")
+        # ufuncs rather than np.clip: the same values as the scalar env
+        u = np.minimum(np.maximum(a, -1.0), 1.0) * spec.u_max
+        done = self._prev_done
+        any_done = bool(done.any())
+        idx = np.flatnonzero(done)
+        k = core.k
+        if any_done:  # their step is discarded: run it on a row they already hold
+            if core.stepper is None:
+                held = np.where(core.slot_j >= 0, core.slot_j * CHUNK, core.k0)
+                k = np.where(done, held, k)
+            else:
+                k = np.where(done, 0, k)
+                assert core.planar is not None
+                core.planar[:, idx] = core.stepper.initial(np.zeros(idx.size),
+                                                           np.zeros(idx.size))
+        w = core.gust_input(k)
+        x = core.advance(k, u, w, idx if any_done else None)
+        core.advance_gusts(k, done if any_done else None)
+        k = k + 1
+        cost_state, cost_control = core.costs(x, u)
+        reward = -(cost_state + cost_control) * spec.dt
+        terminated = core.outside(x)
+        truncated = core.truncations(k, terminated, self.max_episode_steps)
+        core.x, core.k = x, k
+        if any_done:
+            core.reset(idx, [spec.parse_options(None)] * idx.size)
+            for arr in (reward, cost_state, cost_control, u):
+                arr[idx] = 0.0
+            terminated[idx] = False
+            truncated[idx] = False
+        self._prev_done = terminated | truncated
+        if self.render_mode is not None:
+            if any_done:
+                self._starts[idx] = len(self._history)
+            self._record(np.where(done[:, None], math.nan, u) if any_done else u)
+        obs = core.observe()
+        mask = self._mask
+        info = {"cost_state": cost_state, "cost_control": cost_control,
+                "state": core.x.copy(), "t": self._time(), "controls": u,
+                "_cost_state": mask, "_cost_control": mask, "_state": mask, "_t": mask,
+                "_controls": mask}
+        if self._elevon:
+            info["delta_e"], info["_delta_e"] = u[:, 0], mask
+        return obs, reward, terminated, truncated, info
+
+    def render(self) -> tuple[NDArray[np.uint8], ...] | None:
+        """One ``(H, W, 3)`` uint8 frame per sub-environment (``rgb_array``)."""
+        if self.render_mode is None:
+            from gymnasium import logger
+
+            logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            return None
+        from hypergym.envs.render import episode_frame, renderer_for
+
+        if self._renderer is None:
+            self._renderer = renderer_for(self.config)
+        frames = []
+        for i in range(self.num_envs):
+            hist = [(float(t[i]), x[i], u[i]) for t, x, u in self._history[self._starts[i]:]]
+            frames.append(episode_frame(self._renderer, self.config, hist, int(self.core.k[i]),
+                                        f"env {i}   "))
+        return tuple(frames)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Release the renderer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -------------------------------------------------------------------------- internals
+    def _time(self) -> FloatArray:
+        return np.asarray(self.config.t0 + self.core.k * self.config.dt, dtype=np.float64)
+
+    def _split_options(self, options: dict[str, Any] | None) -> list[dict[str, Any] | None]:
+        """Per-env option dicts: a value is shared, or one per env along the first axis."""
+        N = self.num_envs
+        opts = options_dict(options)
+        if not opts:
+            return [None] * N
+        per_env: list[dict[str, Any] | None] = [{} for _ in range(N)]
+        for key, value in opts.items():
+            arr = np.asarray(value, dtype=object)
+            per = arr.shape[:1] == (N,) and arr.ndim == (2 if key == "initial_state" else 1)
+            for i in range(N):
+                per_env[i][key] = arr[i] if per else value  # type: ignore[index]
+        return per_env
+
+    def _record(self, u: FloatArray) -> None:
+        self._history.append((self._time(), self.core.x.copy(), u.copy()))
