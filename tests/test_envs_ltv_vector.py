@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.vector import SyncVectorEnv
+from rollouts import scalar_run, vector_run
 
 import hypergym  # noqa: F401
 from hypergym.envs import ENV_IDS
@@ -32,37 +33,6 @@ def actions(n_actions, seed=0):
     return a.astype(np.float32)
 
 
-def vector_run(env_id, seed, **kw):
-    envs = gym.make_vec(env_id, num_envs=N, vectorization_mode="vector_entry_point", **kw)
-    obs, info = envs.reset(seed=seed)
-    out = [obs, info["state"]]
-    for a in actions(envs.single_action_space.shape[0]):
-        obs, r, te, tr, info = envs.step(a)
-        out += [obs, r, te, tr, info["state"]]
-    return out
-
-
-def scalar_run(env_id, seed, **kw):
-    """N scalar envs seeded ``seed + i``, driven with NEXT_STEP autoreset by hand."""
-    envs = [gym.make(env_id, **kw) for _ in range(N)]
-    resets = [e.reset(seed=seed + i) for i, e in enumerate(envs)]
-    out = [np.array([o for o, _ in resets]), np.array([i["state"] for _, i in resets])]
-    done = [False] * N
-    for a in actions(envs[0].action_space.shape[0]):
-        rows = []
-        for i, e in enumerate(envs):
-            if done[i]:
-                o, info = e.reset()
-                rows.append((o, 0.0, False, False, info["state"]))
-                done[i] = False
-            else:
-                o, r, te, tr, info = e.step(a[i])
-                rows.append((o, r, te, tr, info["state"]))
-                done[i] = te or tr
-        out += [np.array([row[j] for row in rows]) for j in range(5)]
-    return out
-
-
 def assert_same(a, b):
     assert len(a) == len(b)
     for x, y in zip(a, b, strict=True):
@@ -75,8 +45,9 @@ def assert_same(a, b):
 @pytest.mark.parametrize("window", [None, (0.0, 2.0, 3.0)])
 def test_vector_env_equals_n_scalar_envs_bit_for_bit(env_id, window):
     kw = kwargs(env_id, window=window)
-    ref = scalar_run(env_id, 11, **kw)
-    got = vector_run(env_id, 11, **kw)
+    acts = actions(gym.make(env_id, **kw).action_space.shape[0])
+    ref = scalar_run(env_id, N, 11, acts, **kw)
+    got = vector_run(env_id, N, 11, acts, **kw)
     assert_same(got, ref)
     ended = np.array(got[4::5]) | np.array(got[5::5])  # terminated | truncated
     assert ended.sum() >= N, "too few episode ends: the test would not cover autoresets"

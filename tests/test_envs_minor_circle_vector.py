@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
 from gymnasium.wrappers.vector import RecordEpisodeStatistics
+from rollouts import scalar_run, vector_run
 
 import hypergym  # noqa: F401
 from hypergym.envs import (
@@ -35,40 +36,6 @@ def _actions(n, m, steps, seed=0):
     rng = np.random.default_rng(seed)
     amplitude = np.where(np.arange(n) < n // 2, 0.02, 1.0)[None, :, None]
     return (amplitude * rng.uniform(-1, 1, size=(steps, n, m))).astype(np.float32)
-
-
-def _vector_run(env_id, n, seed, actions, **kwargs):
-    envs = make_vec(env_id, n, **kwargs)
-    obs, info = envs.reset(seed=seed)
-    out = [obs, info["state"], info["t"]]
-    for a in actions:
-        obs, r, te, tr, info = envs.step(a)
-        out += [obs, r, te, tr, *(info[key] for key in INFO_KEYS)]
-    return out
-
-
-def _scalar_reference(env_id, n, seed, actions, **kwargs):
-    """N scalar envs seeded seed + i, driven with NEXT_STEP autoreset by hand."""
-    envs = [gym.make(env_id, **kwargs) for _ in range(n)]
-    resets = [e.reset(seed=seed + i) for i, e in enumerate(envs)]
-    out = [np.array([o for o, _ in resets]), np.array([i["state"] for _, i in resets]),
-           np.array([i["t"] for _, i in resets])]
-    done = [False] * n
-    m = actions.shape[-1]
-    for a in actions:
-        step = []
-        for i, e in enumerate(envs):
-            if done[i]:
-                o, info = e.reset()
-                step.append((o, 0.0, False, False, info["state"], info["t"], 0.0, 0.0,
-                             np.zeros(m)))
-                done[i] = False
-            else:
-                o, r, te, tr, info = e.step(a[i])
-                step.append((o, r, te, tr, *(info[key] for key in INFO_KEYS)))
-                done[i] = te or tr
-        out += [np.array([s[j] for s in step]) for j in range(9)]
-    return out
 
 
 def test_make_vec_gives_the_native_vector_env():
@@ -108,8 +75,8 @@ def test_vector_env_equals_scalar_envs_bit_for_bit(env_id, kwargs):
     m = gym.make(env_id, **{k: v for k, v in kwargs.items() if k != "max_episode_steps"}
                  ).action_space.shape[0]
     actions = _actions(n, m, 260)
-    vec = _vector_run(env_id, n, seed, actions, **kwargs)
-    ref = _scalar_reference(env_id, n, seed, actions, **kwargs)
+    vec = vector_run(env_id, n, seed, actions, INFO_KEYS, **kwargs)
+    ref = scalar_run(env_id, n, seed, actions, INFO_KEYS, **kwargs)
     assert len(vec) == len(ref)
     for x, y in zip(vec, ref, strict=True):
         np.testing.assert_array_equal(x, y)
@@ -133,11 +100,11 @@ def test_vector_env_equals_gymnasium_sync_vector_env():
 
 def test_same_seed_gives_the_same_run_and_another_seed_another():
     actions = _actions(4, 2, 130)
-    a = _vector_run(LAT, 4, 3, actions, **NOISY)
-    b = _vector_run(LAT, 4, 3, actions, **NOISY)
+    a = vector_run(LAT, 4, 3, actions, INFO_KEYS, **NOISY)
+    b = vector_run(LAT, 4, 3, actions, INFO_KEYS, **NOISY)
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
-    c = _vector_run(LAT, 4, 4, actions, **NOISY)
+    c = vector_run(LAT, 4, 4, actions, INFO_KEYS, **NOISY)
     assert not np.array_equal(a[0], c[0]) and not np.array_equal(a[-9], c[-9])
     # a list of seeds is a seed per sub-environment; seed=None draws fresh ones
     envs = make_vec(LAT, 2, **FAST)

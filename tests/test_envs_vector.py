@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
+from rollouts import scalar_run, vector_run
 
 import hypergym  # noqa: F401
 from hypergym.envs import REENTRY_PITCH_ID, ReentryPitchVectorEnv
@@ -36,36 +37,6 @@ def test_make_vec_gives_the_native_vector_env():
     assert envs.unwrapped.max_episode_steps == gym.spec(REENTRY_PITCH_ID).max_episode_steps
 
 
-def _scalar_reference(n, seed, actions, **kwargs):
-    """N scalar envs seeded seed + i, driven with NEXT_STEP autoreset by hand."""
-    envs = [gym.make(REENTRY_PITCH_ID, **kwargs) for _ in range(n)]
-    obs = [e.reset(seed=seed + i)[0] for i, e in enumerate(envs)]
-    out = [np.array(obs)]
-    done = [False] * n
-    for a in actions:
-        step = []
-        for i, e in enumerate(envs):
-            if done[i]:
-                o, info = e.reset()
-                step.append((o, 0.0, False, False, info["state"]))
-                done[i] = False
-            else:
-                o, r, te, tr, info = e.step(a[i])
-                step.append((o, r, te, tr, info["state"]))
-                done[i] = te or tr
-        out += [np.array([s[j] for s in step]) for j in range(5)]
-    return out
-
-
-def _vector_run(n, seed, actions, **kwargs):
-    envs = make_vec(n, **kwargs)
-    out = [envs.reset(seed=seed)[0]]
-    for a in actions:
-        o, r, te, tr, info = envs.step(a)
-        out += [o, r, te, tr, info["state"]]
-    return out
-
-
 @pytest.mark.parametrize("kwargs", [
     {},
     {"randomize": True},
@@ -80,11 +51,11 @@ def test_vector_env_equals_scalar_envs_bit_for_bit(kwargs):
     # gentle commands for two envs (they truncate), violent ones for two (they terminate)
     amplitude = np.array([0.01, 0.01, 1.5, 1.5])[:, None]
     actions = (amplitude * rng.uniform(-1, 1, size=(120, n, 1))).astype(np.float32)
-    vec = _vector_run(n, seed, actions, **SHORT, **kwargs)
-    ref = _scalar_reference(n, seed, actions, **SHORT, **kwargs)
+    vec = vector_run(REENTRY_PITCH_ID, n, seed, actions, **SHORT, **kwargs)
+    ref = scalar_run(REENTRY_PITCH_ID, n, seed, actions, **SHORT, **kwargs)
     for x, y in zip(vec, ref, strict=True):
         np.testing.assert_array_equal(x, y)
-    terminated, truncated = np.array(vec[3::5]), np.array(vec[4::5])
+    terminated, truncated = np.array(vec[4::5]), np.array(vec[5::5])
     assert terminated.any() and truncated.any()  # both kinds of autoreset were exercised
 
 
@@ -93,8 +64,8 @@ def test_nonlinear_vector_env_equals_scalar_envs(noise):
     n, seed = 2, 3
     actions = np.random.default_rng(1).uniform(-0.2, 0.2, size=(15, n, 1)).astype(np.float32)
     kw = {"fidelity": "nonlinear", "dt": 1.0, "max_episode_steps": 10, **noise}
-    vec = _vector_run(n, seed, actions, **kw)
-    ref = _scalar_reference(n, seed, actions, **kw)
+    vec = vector_run(REENTRY_PITCH_ID, n, seed, actions, **kw)
+    ref = scalar_run(REENTRY_PITCH_ID, n, seed, actions, **kw)
     for x, y in zip(vec, ref, strict=True):
         np.testing.assert_array_equal(x, y)
 

@@ -19,7 +19,6 @@ spiral modes they measure are slow and need not be held as tightly.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,17 +27,8 @@ import numpy as np
 from hypergym.envs.ltv_env import LTVEnv
 from hypergym.envs.ltv_vector import LTVVectorEnv
 from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
-from hypergym.envs.spec import (
-    EnvParams,
-    EnvSpec,
-    bounds_within,
-    ceil_bound,
-    noise_vector,
-    parse_window,
-    positive_dt,
-    severity,
-)
-from hypergym.envs.validate import choice, flag, real, real_vector, weight
+from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
+from hypergym.envs.validate import choice, flag, real
 from hypergym.models.discretize import EpisodeGrid
 from hypergym.models.minor_circle_plant import LOOPS, minor_circle_plant
 from hypergym.trajectories.minor_circle import MinorCircleProfile, cached_profile
@@ -94,21 +84,13 @@ class MinorCircleParams(EnvParams):
 
     family = "MinorCircle-v0"
 
+    dt: float = DEFAULT_DT
     loop: str = "coupled"
     r_bar: float = DEFAULT_R_BAR
     eps: float = DEFAULT_EPS
     altitude: float | None = None
     profile: MinorCircleProfile | None = None
-    dt: float = DEFAULT_DT
     thrust: bool = False
-    turbulence: str | None = None
-    randomize: bool | Mapping[str, Any] = False
-    sensor_noise: Any = None
-    initial_bounds: Any = None
-    Q: Any = None
-    R: Any = None
-    limits: Any = None
-    window: Any = None
 
     def spec(self) -> EnvSpec:
         """The validated :class:`~hypergym.envs.spec.EnvSpec`.
@@ -141,15 +123,8 @@ class MinorCircleParams(EnvParams):
         if thrust and loop == "lat":
             raise ValueError("thrust=True needs the 'long' or 'coupled' loop: thrust does not "
                              "act on the lateral states")
-        turb = severity(self.turbulence)
         draws = parse_randomize(self.randomize, MC_SCALE_RANGES)
         n = len(lw["angle"])
-        noise = noise_vector(self.sensor_noise, n)
-        lim = real_vector("limits", lw["limits"] if self.limits is None else self.limits, n,
-                          allow_zero=False)
-        init = real_vector("initial_bounds", lw["init"] if self.initial_bounds is None
-                           else self.initial_bounds, n, allow_zero=True)
-        bounds_within(init, lim, init.tolist())
         plant = minor_circle_plant(p, loop, thrust, grid)
         veh = p.vehicle
         lims = veh.limits
@@ -159,7 +134,11 @@ class MinorCircleParams(EnvParams):
         u_max = np.array([THRUST_PER_ACTION * veh.weight if i == 0 else surf_max[i]
                           for i in inputs])
         r_scale = np.array([0.05 * veh.weight if i == 0 else 5 * DEG for i in inputs])
-        Qd = np.diag(1.0 / np.asarray(lw["q_scale"]) ** 2)
+        common = self.common(n=n, m=len(inputs), horizon=grid.n_steps * dt,
+                             limits=lw["limits"], initial_bounds=lw["init"],
+                             Q=np.diag(1.0 / np.asarray(lw["q_scale"]) ** 2),
+                             R=np.diag(1.0 / r_scale**2))
+        lim = common["limits"]
         to_obs = np.array([1.0 / DEG if a else 1.0 for a in lw["angle"]])
         qbar = plant.schedule[:, 2]
         # the bank passes 90 deg on banked circles at high speed (106 deg at the end on
@@ -171,13 +150,9 @@ class MinorCircleParams(EnvParams):
         return EnvSpec(
             name=f"MinorCircle-v0 ({loop})", plant=plant, obs_names=names, to_obs=to_obs,
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
-            Q=weight("Q", Qd if self.Q is None else self.Q, n),
-            R=weight("R", np.diag(1.0 / r_scale**2) if self.R is None else self.R,
-                     len(inputs)),
-            limits=lim, initial_bounds=init, scale_ranges=dict(MC_SCALE_RANGES), draws=draws,
-            sensor_noise=noise, turbulence=turb, gust_update_interval=GUST_UPDATE_INTERVAL,
-            fidelity="linear", window=parse_window(self.window, grid.n_steps * dt),
-            signals_end=True)
+            scale_ranges=dict(MC_SCALE_RANGES), draws=draws,
+            gust_update_interval=GUST_UPDATE_INTERVAL, fidelity="linear", signals_end=True,
+            **common)
 
 
 class MinorCircleEnv(LTVEnv):

@@ -17,7 +17,6 @@ controllers uses the same weights, so its cost and the environment's return are 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -28,17 +27,8 @@ from hypergym import units
 from hypergym.envs.ltv_env import LTVEnv
 from hypergym.envs.ltv_vector import LTVVectorEnv
 from hypergym.envs.randomization import default_ranges, parse_randomize
-from hypergym.envs.spec import (
-    EnvParams,
-    EnvSpec,
-    bounds_within,
-    ceil_bound,
-    noise_vector,
-    parse_window,
-    positive_dt,
-    severity,
-)
-from hypergym.envs.validate import choice, real, real_vector, weight
+from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
+from hypergym.envs.validate import choice, real
 from hypergym.models.discretize import EpisodeGrid
 from hypergym.models.pitch_plant import pitch_plant
 from hypergym.trajectories import EntryProfile
@@ -116,18 +106,12 @@ class ReentryPitchParams(EnvParams):
 
     family = "ReentryPitch-v0"
 
-    profile: EntryProfile | None = None
     dt: float = DEFAULT_DT
-    start_dynamic_pressure: float = PITCH_JETS_OFF_QBAR
-    turbulence: str | None = None
-    randomize: bool | Mapping[str, Any] = False
-    sensor_noise: Any = None
-    fidelity: str = "linear"
     initial_bounds: Any = DEFAULT_INITIAL_BOUNDS
-    Q: Any = None
-    R: Any = None
     limits: Any = DEFAULT_LIMITS
-    window: Any = None
+    profile: EntryProfile | None = None
+    start_dynamic_pressure: float = PITCH_JETS_OFF_QBAR
+    fidelity: str = "linear"
 
     def spec(self) -> EnvSpec:
         """The validated :class:`~hypergym.envs.spec.EnvSpec`.
@@ -144,17 +128,15 @@ class ReentryPitchParams(EnvParams):
         qbar0 = real("start_dynamic_pressure", self.start_dynamic_pressure, low=0.0,
                      strict=False, unit="Pa")
         grid = EpisodeGrid.span(_start_time(p, qbar0), float(p.t[-1]), dt)
-        turb = severity(self.turbulence)
         fidelity = choice("fidelity", self.fidelity, ("linear", "nonlinear"))
         ranges = default_ranges(p.vehicle)
         draws = parse_randomize(self.randomize, ranges)
         if draws and fidelity == "nonlinear":
             raise ValueError("randomize is not available with fidelity='nonlinear'")
-        noise = noise_vector(self.sensor_noise, 2)
-        lim = real_vector("limits", self.limits, 2, allow_zero=False, unit="rad, rad/s")
-        init = real_vector("initial_bounds", self.initial_bounds, 2, allow_zero=True,
-                           unit="rad, rad/s")
-        bounds_within(init, lim, self.initial_bounds)
+        common = self.common(n=2, m=1, horizon=grid.n_steps * dt, limits=DEFAULT_LIMITS,
+                             initial_bounds=DEFAULT_INITIAL_BOUNDS, Q=DEFAULT_Q, R=DEFAULT_R,
+                             unit="rad, rad/s")
+        lim = common["limits"]
         plant = pitch_plant(p, grid)
         mach, qbar = plant.schedule[:, 0], plant.schedule[:, 1]
         high = np.array([lim[0] / DEG, lim[1] / DEG, 1.0, ceil_bound(MACH_HIGH, mach),
@@ -163,13 +145,9 @@ class ReentryPitchParams(EnvParams):
         return EnvSpec(
             name="ReentryPitch-v0", plant=plant, obs_names=OBS_NAMES,
             to_obs=np.array([_RAD2DEG, _RAD2DEG]), obs_low=low, obs_high=high,
-            u_max=np.array([float(p.vehicle.delta_e_max)]),
-            Q=weight("Q", DEFAULT_Q if self.Q is None else self.Q, 2),
-            R=weight("R", DEFAULT_R if self.R is None else self.R, 1),
-            limits=lim, initial_bounds=init, scale_ranges=ranges, draws=draws,
-            sensor_noise=noise, turbulence=turb, gust_update_interval=GUST_UPDATE_INTERVAL,
-            fidelity=fidelity, window=parse_window(self.window, grid.n_steps * dt),
-            signals_end=False)
+            u_max=np.array([float(p.vehicle.delta_e_max)]), scale_ranges=ranges, draws=draws,
+            gust_update_interval=GUST_UPDATE_INTERVAL, fidelity=fidelity, signals_end=False,
+            **common)
 
 
 class ReentryPitchEnv(LTVEnv):

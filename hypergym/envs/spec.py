@@ -34,11 +34,11 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from hypergym.envs.randomization import check_scale
-from hypergym.envs.validate import options_dict, real, real_vector
+from hypergym.envs.validate import options_dict, real, real_vector, weight
 from hypergym.models.plant import LTVPlant
 
-__all__ = ["SEVERITIES", "EnvParams", "EnvSpec", "ResetOptions", "Window", "bounds_within",
-           "ceil_bound", "noise_vector", "parse_window", "positive_dt", "severity"]
+__all__ = ["SEVERITIES", "EnvParams", "EnvSpec", "ResetOptions", "Window", "ceil_bound",
+           "noise_vector", "parse_window", "positive_dt", "severity"]
 
 FloatArray = NDArray[np.float64]
 SEVERITIES = ("light", "moderate", "severe")
@@ -87,9 +87,74 @@ def parse_window(value: Any, horizon: float) -> Window | None:
 
 @dataclass(frozen=True)
 class EnvParams:
-    """Base of the make-kwargs dataclasses: construction from keywords with clear errors."""
+    """Base of the make-kwargs dataclasses: the make-kwargs every env has.
+
+    Built from keywords by :meth:`from_kwargs`, which names an unknown one.
+
+    Attributes
+    ----------
+    dt : float
+        Control step (s).
+    turbulence : {None, "light", "moderate", "severe"}
+        Dryden severity.
+    randomize : bool or mapping
+        Scale factors drawn at every reset (``True``: all, over their documented ranges).
+    sensor_noise : None, float or sequence
+        Standard deviations of the measurement noise (SI).
+    initial_bounds, limits : None or sequence
+        Half-widths of the uniform initial state and divergence limits (SI); None: the
+        family's defaults.
+    Q, R : None or array_like
+        Cost weights (or their diagonals); None: the family's Bryson weights.
+    window : None or (start_min, start_max, duration)
+        Task window (s).
+    """
 
     family: ClassVar[str] = ""
+
+    dt: float = 0.1
+    turbulence: str | None = None
+    randomize: bool | Mapping[str, Any] = False
+    sensor_noise: Any = None
+    initial_bounds: Any = None
+    Q: Any = None
+    R: Any = None
+    limits: Any = None
+    window: Any = None
+
+    def common(self, *, n: int, m: int, horizon: float, limits: Any, initial_bounds: Any,
+               Q: Any, R: Any, unit: str = "SI") -> dict[str, Any]:
+        """Validate the make-kwargs every env has, with the family's defaults.
+
+        Parameters
+        ----------
+        n, m : int
+            States and inputs of the plant.
+        horizon : float
+            Duration of the episode grid (s), for the window.
+        limits, initial_bounds, Q, R
+            The family's defaults for the make-kwargs left at None.
+        unit : str
+            Units of the states, for messages.
+
+        Returns
+        -------
+        dict
+            ``turbulence``, ``sensor_noise``, ``limits``, ``initial_bounds``, ``Q``, ``R`` and
+            ``window`` of :class:`EnvSpec`, validated.
+        """
+        lim = real_vector("limits", limits if self.limits is None else self.limits, n,
+                          allow_zero=False, unit=unit)
+        init = real_vector("initial_bounds", initial_bounds if self.initial_bounds is None
+                           else self.initial_bounds, n, allow_zero=True, unit=unit)
+        if np.any(init > lim):
+            raise ValueError(f"initial_bounds={init.tolist()} exceed the limits {lim.tolist()}")
+        return {"turbulence": severity(self.turbulence),
+                "sensor_noise": noise_vector(self.sensor_noise, n),
+                "limits": lim, "initial_bounds": init,
+                "Q": weight("Q", Q if self.Q is None else self.Q, n),
+                "R": weight("R", R if self.R is None else self.R, m),
+                "window": parse_window(self.window, horizon)}
 
     @classmethod
     def from_kwargs(cls, **kwargs: Any) -> Any:
@@ -299,12 +364,6 @@ def severity(value: Any) -> str | None:
 def positive_dt(value: Any) -> float:
     """The ``dt`` make-kwarg: a positive finite real (s)."""
     return real("dt", value, low=0.0, unit="s")
-
-
-def bounds_within(init: FloatArray, lim: FloatArray, given: Any) -> None:
-    """Refuse initial bounds beyond the divergence limits."""
-    if np.any(init > lim):
-        raise ValueError(f"initial_bounds={given!r} exceed the limits {lim.tolist()}")
 
 
 def ceil_bound(default: float, values: FloatArray) -> float:

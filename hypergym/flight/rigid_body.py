@@ -55,6 +55,7 @@ __all__ = [
     "LOCAL_STATE_NAMES",
     "STATE_NAMES",
     "RigidBodyParams",
+    "axis_quaternion",
     "dcm_from_quaternion",
     "euler_from_quaternion",
     "flight_condition",
@@ -119,7 +120,7 @@ def quaternion_multiply(a: ArrayLike, b: ArrayLike) -> FloatArray:
                      a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=-1)
 
 
-def _axis_quaternion(axis: int, angle: ArrayLike) -> FloatArray:
+def axis_quaternion(axis: int, angle: ArrayLike) -> FloatArray:
     """Quaternion of a frame rotation by ``angle`` about coordinate axis ``axis`` (0, 1, 2)."""
     a = np.asarray(angle, dtype=float)
     out = np.zeros((*a.shape, 4))
@@ -130,8 +131,8 @@ def _axis_quaternion(axis: int, angle: ArrayLike) -> FloatArray:
 
 def quaternion_from_euler(phi: ArrayLike, theta: ArrayLike, psi: ArrayLike) -> FloatArray:
     """Quaternion of yaw ``psi``, pitch ``theta``, roll ``phi`` (rad), thesis eq. 9."""
-    q = quaternion_multiply(_axis_quaternion(2, psi), _axis_quaternion(1, theta))
-    return quaternion_multiply(q, _axis_quaternion(0, phi))
+    q = quaternion_multiply(axis_quaternion(2, psi), axis_quaternion(1, theta))
+    return quaternion_multiply(q, axis_quaternion(0, phi))
 
 
 def dcm_from_quaternion(q: ArrayLike) -> FloatArray:
@@ -166,8 +167,8 @@ def euler_from_quaternion(q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatAr
 
 def _ned_quaternion(lat: ArrayLike, lon: ArrayLike) -> FloatArray:
     """Quaternion of the local north-east-down frame relative to inertial axes."""
-    return quaternion_multiply(_axis_quaternion(2, lon),
-                               _axis_quaternion(1, -np.asarray(lat) - np.pi / 2))
+    return quaternion_multiply(axis_quaternion(2, lon),
+                               axis_quaternion(1, -np.asarray(lat) - np.pi / 2))
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:

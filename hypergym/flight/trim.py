@@ -87,6 +87,7 @@ from hypergym.atmosphere import Atmosphere, ussa1976
 from hypergym.flight.planet import Planet, betts_earth
 from hypergym.flight.rigid_body import (
     RigidBodyParams,
+    axis_quaternion,
     dcm_from_quaternion,
     flight_condition,
     quaternion_multiply,
@@ -172,14 +173,6 @@ class MinorCircleTrim:
         return float(np.arcsin(self.r_bar))
 
 
-def _axis_q(axis: int, angle: ArrayLike) -> FloatArray:
-    a = np.asarray(angle, dtype=float)
-    q = np.zeros((*a.shape, 4))
-    q[..., 0] = np.cos(a / 2)
-    q[..., 1 + axis] = np.sin(a / 2)
-    return q
-
-
 def circle_state(r_bar: float, s: ArrayLike, altitude: float, alpha: ArrayLike,
                  bank: ArrayLike, planet: Planet, *, beta: ArrayLike = 0.0,
                  lon: ArrayLike = 0.0, alpha_rate: ArrayLike = 0.0,
@@ -218,10 +211,11 @@ def circle_state(r_bar: float, s: ArrayLike, altitude: float, alpha: ArrayLike,
     lat = float(np.arccos(np.clip(r_bar, -1.0, 1.0)))
     pos = r * np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon),
                         np.sin(lat) + 0 * lon], axis=-1)
-    q_ni = quaternion_multiply(_axis_q(2, lon), _axis_q(1, -lat - np.pi / 2 + 0 * lon))
+    q_ni = quaternion_multiply(axis_quaternion(2, lon),
+                               axis_quaternion(1, -lat - np.pi / 2 + 0 * lon))
     q_bn = quaternion_multiply(
-        quaternion_multiply(_axis_q(2, -np.pi / 2 + 0 * bank), _axis_q(0, bank)),
-        quaternion_multiply(_axis_q(2, -beta), _axis_q(1, alpha)))
+        quaternion_multiply(axis_quaternion(2, -np.pi / 2 + 0 * bank), axis_quaternion(0, bank)),
+        quaternion_multiply(axis_quaternion(2, -beta), axis_quaternion(1, alpha)))
     q = quaternion_multiply(q_ni, q_bn)
     vb = V[..., None] * np.stack([np.cos(alpha) * np.cos(beta), np.sin(beta),
                                   np.sin(alpha) * np.cos(beta)], axis=-1)

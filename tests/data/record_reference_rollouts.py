@@ -71,21 +71,26 @@ def actions(env_id: str, m: int, n_envs: int) -> np.ndarray:
     return a.astype(np.float32)
 
 
+def _record(obs: Any, info: dict[str, Any]) -> dict[str, list[Any]]:
+    return {"obs": [obs], "reward": [], "terminated": [], "truncated": [],
+            "state": [info["state"]]}
+
+
+def _append(rec: dict[str, list[Any]], step: tuple[Any, ...]) -> None:
+    obs, r, te, tr, info = step
+    for key, value in (("obs", obs), ("reward", r), ("terminated", te), ("truncated", tr),
+                       ("state", info["state"])):
+        rec[key].append(value)
+
+
 def scalar_run(env_id: str, kw: dict[str, Any]) -> dict[str, np.ndarray]:
     """One scalar env, reset with SEED and re-reset without a seed after every episode end."""
     env = gym.make(env_id, max_episode_steps=None, **kw)
-    obs, info = env.reset(seed=SEED)
-    acts = actions(env_id, env.action_space.shape[0], 1)[:, 0]
-    rec: dict[str, list[Any]] = {"obs": [obs], "reward": [], "terminated": [], "truncated": [],
-                                 "state": [info["state"]]}
-    for a in acts:
-        obs, r, te, tr, info = env.step(a)
-        rec["obs"].append(obs)
-        rec["reward"].append(r)
-        rec["terminated"].append(te)
-        rec["truncated"].append(tr)
-        rec["state"].append(info["state"])
-        if te or tr:
+    rec = _record(*env.reset(seed=SEED))
+    for a in actions(env_id, env.action_space.shape[0], 1)[:, 0]:
+        step = env.step(a)
+        _append(rec, step)
+        if step[2] or step[3]:
             obs, info = env.reset()
             rec["obs"].append(obs)
             rec["state"].append(info["state"])
@@ -96,17 +101,9 @@ def vector_run(env_id: str, kw: dict[str, Any]) -> dict[str, np.ndarray]:
     """A native vector env of NUM_ENVS sub-environments, reset with SEED."""
     envs = gym.make_vec(env_id, num_envs=NUM_ENVS, vectorization_mode="vector_entry_point",
                         **VECTOR_KW.get(env_id, {}), **kw)
-    obs, info = envs.reset(seed=SEED)
-    acts = actions(env_id, envs.single_action_space.shape[0], NUM_ENVS)
-    rec: dict[str, list[Any]] = {"obs": [obs], "reward": [], "terminated": [], "truncated": [],
-                                 "state": [info["state"]]}
-    for a in acts:
-        obs, r, te, tr, info = envs.step(a)
-        rec["obs"].append(obs)
-        rec["reward"].append(r)
-        rec["terminated"].append(te)
-        rec["truncated"].append(tr)
-        rec["state"].append(info["state"])
+    rec = _record(*envs.reset(seed=SEED))
+    for a in actions(env_id, envs.single_action_space.shape[0], NUM_ENVS):
+        _append(rec, envs.step(a))
     return {k: np.asarray(v) for k, v in rec.items()}
 
 
