@@ -18,8 +18,8 @@ RULES = [
     ("hypergym/flight", ("hypergym.trajectories", "hypergym.models", "hypergym.envs")),
     ("hypergym/trajectories", ("hypergym.models", "hypergym.envs")),
     ("hypergym", ("controllers",)),
-    ("controllers", ("hypergym.envs.minor_circle_config", "hypergym.envs.config",
-                     "hypergym.envs.core", "hypergym.envs.spec")),
+    ("controllers", ("hypergym.envs.core", "hypergym.envs.spec", "hypergym.envs.ltv_env",
+                     "hypergym.envs.ltv_vector")),
 ]
 """(folder, module prefixes that no module below it may import)."""
 

@@ -12,7 +12,14 @@ import pytest
 from scipy.integrate import quad_vec
 from scipy.linalg import expm
 
-from hypergym.models.discretize import CHUNK, EpisodeGrid, LazyTransitions, zoh, zoh_entries
+from hypergym.models.discretize import (
+    CHUNK,
+    EpisodeGrid,
+    LazyTransitions,
+    expm_stack,
+    zoh,
+    zoh_entries,
+)
 from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.trajectories import cached_profile
 
@@ -105,3 +112,16 @@ def test_lazy_chunks_are_the_table_whatever_the_order(ltv):
     np.testing.assert_array_equal(Phi, full_Phi)
     np.testing.assert_array_equal(Gamma, full_Gamma)
     assert Gamma.shape[-1] == 2 and Phi.shape[0] == n and lazy.n_steps == n
+
+
+@pytest.mark.parametrize("scale", [1e-3, 0.1, 1.0, 10.0, 30.0])
+def test_expm_stack_is_scipy_expm_bit_for_bit(scale):
+    """The fast loop over a stack runs scipy's own steps: identical bits, or it must fail."""
+    rng = np.random.default_rng(int(scale * 1000))
+    M = rng.standard_normal((40, 9, 9)) * scale
+    M[:20, 5:, :] = 0.0  # the augmented [A G; 0 0] structure of a ZOH
+    M[30] = np.triu(M[30])  # triangular and diagonal matrices take scipy's own branches
+    M[31] = np.tril(M[31])
+    M[32] = np.diag(np.diag(M[32]))
+    M[33] = 0.0
+    assert expm_stack(M).tobytes() == expm(M).tobytes()

@@ -211,6 +211,7 @@ class LTVCore:
             self.slots = np.zeros((N, CHUNK, n, n + m + n_w))
             self.slot_j = np.full(N, -1, dtype=np.intp)
         self.z = np.zeros((N, n + m + n_w))
+        self._obs_buf = np.zeros((N, n))
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
@@ -331,7 +332,14 @@ class LTVCore:
         """
         if self.stepper is not None:
             return self._advance_nonlinear(k, u, w)
-        M = self.load_chunks(k)
+        return self.apply(self.load_chunks(k), u, w, blank)
+
+    def apply(self, M: FloatArray, u: FloatArray, w: FloatArray | None,
+              blank: NDArray[np.intp] | None = None) -> FloatArray:
+        """``[Phi_k, Gamma_k] [x; u; w]`` of every environment with its own ``M (N, n, n+m)``.
+
+        The plant's kernel (module notes); ``blank`` rows step from zero state and inputs.
+        """
         if self.pair:
             v = [u[:, j] for j in range(self.m)]
             if w is not None:
@@ -378,7 +386,11 @@ class LTVCore:
 
     def outside(self, x: FloatArray) -> NDArray[np.bool_]:
         """Whether each state is beyond its divergence limits (a NaN state is)."""
-        return np.asarray(~(np.abs(x) <= self.spec.limits).all(axis=1))
+        inside = np.abs(x) <= self.spec.limits
+        ok = inside[:, 0]
+        for j in range(1, self.n):  # column by column: faster than .all(axis=1) for small n
+            ok = ok & inside[:, j]
+        return np.asarray(~ok)
 
     def observe(self) -> NDArray[np.float32]:
         """Observations of every environment: measured states, progress, scheduling."""
@@ -388,9 +400,10 @@ class LTVCore:
             x = x + spec.sensor_noise * self.sensor.next(self.rngs)
         obs = spec.schedule_rows[self.k]
         high = spec.obs_high_states
-        v = x * spec.to_obs
+        v = np.multiply(x, spec.to_obs, out=self._obs_buf)
         # clipped to the bounds; a NaN (a diverged nonlinear flight) is observed at the top
-        obs[:, :self.n] = np.maximum(np.fmin(v, high), -high)
+        np.fmin(v, high, out=v)
+        obs[:, :self.n] = np.maximum(v, -high, out=v)
         return obs
 
     def truncations(self, k: NDArray[np.intp], terminated: NDArray[np.bool_],

@@ -247,6 +247,8 @@ class BatchedGusts:
 
     def _intervals(self, k: NDArray[np.intp]) -> tuple[int | None, NDArray[np.intp]]:
         last = self.tables.Ad_T.shape[0] - 1
+        if k.shape[0] == 1:  # one environment: plain integers
+            return min(int(k[0]) // self.tables.steps_per_interval, last), _NO_INDEX
         j = np.minimum(k // self.tables.steps_per_interval, last)
         j0 = int(j[0])
         return (j0 if bool(np.all(j == j0)) else None), j

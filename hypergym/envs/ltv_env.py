@@ -15,7 +15,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from hypergym.envs.core import LTVCore, step_rows
+from hypergym.envs.core import LTVCore
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
 from hypergym.models.discretize import CHUNK
@@ -235,13 +235,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 self._chunk = core.trans[0].chunk(j)
                 self._rows_j = j
             i = k % CHUNK
-            z = core.z
-            n, m = core.n, core.m
-            z[0, :n] = core.x[0]
-            z[0, n:n + m] = u
-            if w is not None:
-                z[0, n + m:] = w[0]
-            x = step_rows(self._chunk[i:i + 1], z)
+            x = core.apply(self._chunk[i:i + 1], ua, w)
         else:
             x = core.advance(kk, ua, w)
         core.advance_gusts(kk)

@@ -198,9 +198,8 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
             raise ValueError(f"actions must have shape ({N}, {m})"
                              f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
         a = as_actions(actions, (N, m), "actions")
-        finite = np.isfinite(a).all(axis=1)
-        if not finite.all():
-            bad = np.flatnonzero(~finite)
+        if not np.isfinite(a).all():
+            bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
             raise ValueError(f"actions of sub-environments {bad.tolist()} are not finite: "
                              f"{a[bad].tolist()}; NaN or inf is not a valid command")
         # ufuncs rather than np.clip: the same values as the scalar env

@@ -87,6 +87,13 @@ class NormalStreams:
 
         An environment whose block is used up refills it from its generator ``rngs[i]``.
         """
+        if self.n_envs == 1 and index is None:  # a scalar env: plain integers
+            p = int(self._i[0])
+            if p >= self.steps:
+                self._blocks[0] = rngs[0].standard_normal((self.steps, *self.shape))
+                p = 0
+            self._i[0] = p + 1
+            return self._blocks[:, p]
         idx = self._all if index is None else index
         pos = self._i[idx]
         for i in idx[pos >= self.steps]:

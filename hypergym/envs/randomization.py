@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hypergym.models.pitch_plant import PITCH_SCALE_KEYS
 from hypergym.vehicles import Vehicle
 
 __all__ = [
@@ -55,10 +56,11 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-SCALE_NAMES = ("density", "C_L_alpha", "C_m_alpha", "C_m_q", "C_m_delta_e", "Iyy")
+SCALE_KEYS = PITCH_SCALE_KEYS
+"""Keys of the re-entry scale factors in ``reset(options=...)`` and in the ``randomize`` dict
+(the pitch plant's, :data:`~hypergym.models.pitch_plant.PITCH_SCALE_KEYS`)."""
+SCALE_NAMES = tuple(key.removesuffix("_scale") for key in SCALE_KEYS)
 """The randomised quantities, in the order of a scale vector."""
-SCALE_KEYS = tuple(f"{n}_scale" for n in SCALE_NAMES)
-"""Keys of the scale factors in ``reset(options=...)`` and in the ``randomize`` dict."""
 NOMINAL_SCALES = (1.0,) * len(SCALE_NAMES)
 """All factors at their nominal value."""
 

@@ -60,7 +60,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
 __all__ = ["CHUNK", "MAX_STEPS", "TAYLOR_TERMS", "THETA", "EpisodeGrid", "LazyTransitions",
-           "zoh", "zoh_entries"]
+           "expm_stack", "zoh", "zoh_entries"]
 
 FloatArray = NDArray[np.float64]
 
@@ -184,8 +184,51 @@ def zoh(A: ArrayLike, G: ArrayLike, dt: float) -> tuple[FloatArray, FloatArray]:
     M = np.zeros((*A.shape[:-2], n + m, n + m))
     M[..., :n, :n] = A * dt
     M[..., :n, n:] = G * dt
-    E = linalg.expm(M)
+    E = expm_stack(M.reshape(-1, n + m, n + m)).reshape(M.shape)
     return np.ascontiguousarray(E[..., :n, :n]), np.ascontiguousarray(E[..., :n, n:])
+
+
+def expm_stack(M: FloatArray) -> FloatArray:
+    """:func:`scipy.linalg.expm` of each matrix of a stack ``(k, n, n)``, bit for bit.
+
+    scipy's ``expm`` treats a stack matrix by matrix in Python: the bandwidth check, the
+    choice of Pade order and scaling (``pick_pade_structure``), the Pade approximant
+    (``pade_UV_calc``) and the squarings. This runs the same steps with the same compiled
+    kernels for the generic (not triangular, not diagonal) matrices, without the per-call
+    overhead of the public function (about half its time on the 6x6 to 17x17 augmented
+    matrices of the envs), and hands any other matrix to ``scipy.linalg.expm`` itself.
+    ``tests/test_models_discretize.py`` checks the identity on random stacks, so a scipy that
+    changes these internals fails there rather than changing the environments; without them
+    this is ``scipy.linalg.expm``.
+    """
+    if _pade is None:
+        return np.asarray(linalg.expm(M))
+    pick_pade_structure, pade_UV_calc = _pade
+    out = np.empty_like(M)
+    n = M.shape[-1]
+    work = np.empty((5, n, n))
+    generic = np.tril(M, -1).any(axis=(-2, -1)) & np.triu(M, 1).any(axis=(-2, -1))
+    for i in range(M.shape[0]):
+        if generic[i]:
+            work[0] = M[i]
+            order, s = pick_pade_structure(work)
+            if order >= 0 and pade_UV_calc(work, order) == 0:
+                e = work[0]
+                for _ in range(s):
+                    e = e @ e
+                out[i] = e
+                continue
+        out[i] = linalg.expm(M[i])  # triangular, diagonal, or an error to report
+    return out
+
+
+try:  # the compiled steps of scipy.linalg.expm (see expm_stack)
+    from scipy.linalg._matfuncs_expm import pade_UV_calc as _uv
+    from scipy.linalg._matfuncs_expm import pick_pade_structure as _pick
+
+    _pade: tuple[Any, Any] | None = (_pick, _uv)
+except ImportError:  # pragma: no cover - another scipy layout
+    _pade = None
 
 
 MAX_STEPS = 10_000_000
