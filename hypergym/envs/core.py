@@ -60,7 +60,7 @@ from hypergym.envs.gusts import BatchedGusts, dryden_tables
 from hypergym.envs.noise import NormalStreams
 from hypergym.envs.randomization import draw_scales
 from hypergym.envs.spec import EnvSpec, ResetOptions
-from hypergym.models.discretize import CHUNK, LazyTransitions
+from hypergym.models.discretize import CHUNK, LazyTransitions, transition_rows
 from hypergym.models.plant import LTVPlant
 
 __all__ = ["LTVCore", "nominal_transitions", "pair_advance", "pair_cost", "quadratic_rows",
@@ -211,7 +211,7 @@ class LTVCore:
             self.slots = np.zeros((N, CHUNK, n, n + m + n_w))
             self.slot_j = np.full(N, -1, dtype=np.intp)
         self.z = np.zeros((N, n + m + n_w))
-        self._obs_buf = np.zeros((N, n))
+        self._entries: FloatArray | None = None
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
@@ -288,29 +288,64 @@ class LTVCore:
         return (self.k0 != 0) | (self.k_end != self.spec.n_steps)
 
     # -------------------------------------------------------------------------- stepping
+    def _own_chunks(self, k: NDArray[np.intp]) -> NDArray[np.intp]:
+        """The environments with their own scale factors, their current chunks loaded.
+
+        The chunks of every such environment that has just entered a new one are discretised
+        in one batch (one call of the plant and of :func:`~hypergym.models.discretize.zoh`,
+        each row with its environment's scale factors; both are row by row, so the values are
+        those of the environment's own :class:`~hypergym.models.discretize.LazyTransitions`).
+        """
+        own = np.flatnonzero(~self.is_nominal)
+        if own.size == 0:
+            return own
+        j = k[own] // CHUNK
+        new = j != self.slot_j[own]
+        if new.any():
+            envs, js = own[new], j[new]
+            starts = js * CHUNK
+            lens = np.minimum(starts + CHUNK, self.spec.n_steps) - starts
+            steps = np.concatenate([np.arange(s, s + n) for s, n in zip(starts, lens,
+                                                                          strict=True)])
+            scales = np.repeat(self.scales[envs], lens, axis=0)
+            rows = transition_rows(*self.spec.plant.system(steps, tuple(scales.T),
+                                                            self.with_gusts), self.spec.dt)
+            ends = np.cumsum(lens)
+            for e, n, end in zip(envs, lens, ends, strict=True):
+                self.slots[e, :n] = rows[end - n:end]
+            self.slot_j[envs] = js
+        return own
+
     def load_chunks(self, k: NDArray[np.intp]) -> FloatArray:
         """``[Phi_k, Gamma_k]`` of every environment at its step ``k``, ``(N, n, n + m)``.
 
         Environments at the nominal scale factors read the shared table; the others read the
         chunk of their own transitions held in their buffer (loaded when they enter it).
         """
-        M = nominal_transitions(self.spec.plant, self.with_gusts).array()[k]
-        if self.is_nominal.all():
-            return M
-        own = np.flatnonzero(~self.is_nominal)
-        j = k[own] // CHUNK
-        for i, ji in zip(own[j != self.slot_j[own]], j[j != self.slot_j[own]], strict=True):
-            c = self.trans[i].chunk(int(ji))
-            self.slots[i, :c.shape[0]] = c
-            self.slot_j[i] = ji
-        M[own] = self.slots[own, k[own] % CHUNK]
+        # np.take: the same rows as fancy indexing, several times faster
+        M = np.take(nominal_transitions(self.spec.plant, self.with_gusts).array(), k, axis=0)
+        own = self._own_chunks(k)
+        if own.size:
+            M[own] = self.slots[own, k[own] % CHUNK]
         return M
+
+    def load_entries(self, k: NDArray[np.intp]) -> FloatArray:
+        """The same transitions entry-major, ``(n (n + m), N)``: contiguous rows per entry."""
+        T = self._entries
+        if T is None:
+            M = nominal_transitions(self.spec.plant, self.with_gusts).array()
+            T = self._entries = np.ascontiguousarray(M.reshape(M.shape[0], -1).T)
+        R = np.take(T, k, axis=1)
+        own = self._own_chunks(k)
+        if own.size:
+            R[:, own] = self.slots[own, k[own] % CHUNK].reshape(own.size, -1).T
+        return R
 
     def gust_input(self, k: NDArray[np.intp]) -> FloatArray | None:
         """The plant's gust inputs ``(N, n_w)`` at steps ``k`` (None without turbulence)."""
         if self.gusts is None:
             return None
-        return self.gusts.value(k)[:, self.gust_cols] / self.divisors[k]
+        return self.gusts.value(k)[:, self.gust_cols] / np.take(self.divisors, k, axis=0)
 
     def advance_gusts(self, k: NDArray[np.intp], done: NDArray[np.bool_] | None = None) -> None:
         """Step the gust filters; environments ``done`` (discarded steps) draw no noise."""
@@ -332,6 +367,10 @@ class LTVCore:
         """
         if self.stepper is not None:
             return self._advance_nonlinear(k, u, w)
+        if self.pair:
+            R = self.load_entries(k)
+            c = R.shape[0] // 2
+            return self._pair(list(R[:c]), list(R[c:]), u, w, blank)
         return self.apply(self.load_chunks(k), u, w, blank)
 
     def apply(self, M: FloatArray, u: FloatArray, w: FloatArray | None,
@@ -341,20 +380,9 @@ class LTVCore:
         The plant's kernel (module notes); ``blank`` rows step from zero state and inputs.
         """
         if self.pair:
-            v = [u[:, j] for j in range(self.m)]
-            if w is not None:
-                v += [w[:, j] for j in range(w.shape[1])]
-            x0, x1 = self.x[:, 0], self.x[:, 1]
-            if blank is not None and blank.size:
-                x0, x1 = x0.copy(), x1.copy()
-                x0[blank] = 0.0
-                x1[blank] = 0.0
-                v = [c.copy() for c in v]
-                for c in v:
-                    c[blank] = 0.0
-            y0, y1 = pair_advance([M[:, 0, c] for c in range(M.shape[2])],
-                                  [M[:, 1, c] for c in range(M.shape[2])], x0, x1, v)
-            return np.stack([y0, y1], axis=1)
+            c = M.shape[2]
+            return self._pair([M[:, 0, j] for j in range(c)], [M[:, 1, j] for j in range(c)],
+                              u, w, blank)
         z = self.z
         n, m = self.n, self.m
         z[:, :n] = self.x
@@ -364,6 +392,23 @@ class LTVCore:
         if blank is not None and blank.size:
             z[blank] = 0.0
         return step_rows(M, z)
+
+    def _pair(self, r0: list[Any], r1: list[Any], u: FloatArray, w: FloatArray | None,
+              blank: NDArray[np.intp] | None) -> FloatArray:
+        """:func:`pair_advance` of every environment (``r0, r1``: rows of entries)."""
+        v = [u[:, j] for j in range(self.m)]
+        if w is not None:
+            v += [w[:, j] for j in range(w.shape[1])]
+        x0, x1 = self.x[:, 0], self.x[:, 1]
+        if blank is not None and blank.size:
+            x0, x1 = x0.copy(), x1.copy()
+            x0[blank] = 0.0
+            x1[blank] = 0.0
+            v = [c.copy() for c in v]
+            for c in v:
+                c[blank] = 0.0
+        y0, y1 = pair_advance(r0, r1, x0, x1, v)
+        return np.stack([y0, y1], axis=1)
 
     def _advance_nonlinear(self, k: NDArray[np.intp], u: FloatArray,
                            w: FloatArray | None) -> FloatArray:
@@ -398,12 +443,15 @@ class LTVCore:
         x = self.x
         if self.sensor is not None and spec.sensor_noise is not None:
             x = x + spec.sensor_noise * self.sensor.next(self.rngs)
-        obs = spec.schedule_rows[self.k]
-        high = spec.obs_high_states
-        v = np.multiply(x, spec.to_obs, out=self._obs_buf)
-        # clipped to the bounds; a NaN (a diverged nonlinear flight) is observed at the top
+        obs = np.take(spec.schedule_rows, self.k, axis=0)
+        high = spec.obs_high[:self.n]
+        v = obs[:, :self.n]
+        # in float64, rounded once to float32 on storing; the bounds are float32 numbers, so
+        # clipping after the rounding gives what clipping before it would. A NaN (a diverged
+        # nonlinear flight) is observed at the upper bound.
+        np.multiply(x, spec.to_obs, out=v, casting="same_kind")
         np.fmin(v, high, out=v)
-        obs[:, :self.n] = np.maximum(v, -high, out=v)
+        np.maximum(v, -high, out=v)
         return obs
 
     def truncations(self, k: NDArray[np.intp], terminated: NDArray[np.bool_],

@@ -236,6 +236,8 @@ class BatchedGusts:
         """``x_i M`` (or ``x_i M_i`` for a stack ``M``), row by row (class notes)."""
         if self.rowwise:
             return np.einsum("ni,nij->nj" if M.ndim == 3 else "ni,ij->nj", x, M)
+        if x.shape[0] == 1 and M.ndim == 2:  # one row: the same BLAS product, less overhead
+            return x @ M
         return np.matmul(x[:, None, :], M)[:, 0]
 
     def reset(self, index: NDArray[np.intp] | slice, noise: FloatArray) -> None:

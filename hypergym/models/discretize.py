@@ -60,7 +60,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
 __all__ = ["CHUNK", "MAX_STEPS", "TAYLOR_TERMS", "THETA", "EpisodeGrid", "LazyTransitions",
-           "expm_stack", "zoh", "zoh_entries"]
+           "expm_stack", "transition_rows", "zoh", "zoh_entries"]
 
 FloatArray = NDArray[np.float64]
 
@@ -207,7 +207,8 @@ def expm_stack(M: FloatArray) -> FloatArray:
     out = np.empty_like(M)
     n = M.shape[-1]
     work = np.empty((5, n, n))
-    generic = np.tril(M, -1).any(axis=(-2, -1)) & np.triu(M, 1).any(axis=(-2, -1))
+    mask = np.tril(M, -1).any(axis=(-2, -1)) & np.triu(M, 1).any(axis=(-2, -1))
+    generic = [bool(g) for g in np.atleast_1d(mask)]
     for i in range(M.shape[0]):
         if generic[i]:
             work[0] = M[i]
@@ -229,6 +230,30 @@ try:  # the compiled steps of scipy.linalg.expm (see expm_stack)
     _pade: tuple[Any, Any] | None = (_pick, _uv)
 except ImportError:  # pragma: no cover - another scipy layout
     _pade = None
+
+
+def transition_rows(A: FloatArray, B: FloatArray, E: FloatArray | None, dt: float
+                    ) -> FloatArray:
+    """``[Phi, Gamma]`` of the :func:`zoh` of ``x' = A x + [B E] [u; w]``, one row per step.
+
+    Parameters
+    ----------
+    A : ndarray, shape (k, n, n)
+        State matrices (1/s).
+    B : ndarray, shape (k, n, m_u)
+        Input matrices (SI).
+    E : ndarray, shape (k, n, m_w), or None
+        Gust matrices (SI), None for no gust columns.
+    dt : float
+        Step (s).
+
+    Returns
+    -------
+    ndarray, shape (k, n, n + m_u + m_w)
+        Contiguous.
+    """
+    Phi, Gamma = zoh(A, B if E is None else np.concatenate([B, E], axis=-1), dt)
+    return np.ascontiguousarray(np.concatenate([Phi, Gamma], axis=-1))
 
 
 MAX_STEPS = 10_000_000
@@ -323,7 +348,6 @@ class LazyTransitions:
         self.grid = grid
         self.cache = bool(cache)
         self._chunks: dict[int, FloatArray] = {}
-        self._n_inputs: int | None = None
 
     @property
     def n_steps(self) -> int:
@@ -345,11 +369,7 @@ class LazyTransitions:
             if not 0 <= j < self.n_chunks:
                 raise IndexError(f"chunk {j} is outside the {self.n_chunks} chunks of the grid")
             k = np.arange(j * CHUNK, min((j + 1) * CHUNK, self.grid.n_steps))
-            A, B, E = self.model(k)
-            self._n_inputs = int(B.shape[-1])
-            Phi, Gamma = zoh(A, B if E is None else np.concatenate([B, E], axis=-1),
-                             self.grid.dt)
-            M = np.ascontiguousarray(np.concatenate([Phi, Gamma], axis=-1))
+            M = transition_rows(*self.model(k), self.grid.dt)
             if self.cache:
                 self._chunks[j] = M
         return M
