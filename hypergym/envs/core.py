@@ -150,6 +150,11 @@ def nominal_transitions(plant: LTVPlant, with_gusts: bool) -> LazyTransitions:
     return transitions(plant, plant.nominal_scales, with_gusts)
 
 
+PAIR_CHUNK = 512
+"""Steps per chunk of a two-state plant's own transitions in a scalar env: its closed-form ZOH
+costs little per step and much per call."""
+
+
 def transitions(plant: LTVPlant, scales: tuple[float, ...], with_gusts: bool,
                 cache: bool = True) -> LazyTransitions:
     """The plant's transitions for scale factors ``scales`` (the gust columns if asked)."""
@@ -157,7 +162,8 @@ def transitions(plant: LTVPlant, scales: tuple[float, ...], with_gusts: bool,
     def model(k: NDArray[np.intp]) -> tuple[Any, Any, Any]:
         return plant.system(k, scales, with_gusts)
 
-    return LazyTransitions(model, plant.grid, cache=cache)
+    return LazyTransitions(model, plant.grid, cache=cache,
+                           steps_per_chunk=PAIR_CHUNK if len(plant.states) == 2 else CHUNK)
 
 
 class LTVCore:

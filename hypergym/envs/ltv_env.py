@@ -18,7 +18,6 @@ from numpy.typing import NDArray
 from hypergym.envs.core import LTVCore
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
-from hypergym.models.discretize import CHUNK
 
 __all__ = ["LTVEnv", "check_render_mode"]
 
@@ -72,6 +71,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._noise = None if spec.sensor_noise is None else spec.sensor_noise.tolist()
         self._rows: list[Any] = []
         self._rows_j = -1
+        self._rows_of: Any = None
         self._k = 0
         self._k_end = spec.n_steps
         self._own_end = spec.signals_end
@@ -123,7 +123,9 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._k_end = int(core.k_end[0])
         self._own_end = spec.signals_end or bool(core.started_late[0])
         self._x = (float(core.x[0, 0]), float(core.x[0, 1])) if self._fast else (0.0, 0.0)
-        self._rows_j = -1
+        if core.trans[0] is not self._rows_of:  # the chunk in hand is of other transitions
+            self._rows_of = core.trans[0]
+            self._rows_j = -1
         self._done = None
         t = self.time
         if self.render_mode is not None:
@@ -230,11 +232,12 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         kk[0] = k
         w = core.gust_input(kk)
         if core.stepper is None:
-            j = k // CHUNK
+            c = core.trans[0].steps_per_chunk
+            j = k // c
             if j != self._rows_j:
                 self._chunk = core.trans[0].chunk(j)
                 self._rows_j = j
-            i = k % CHUNK
+            i = k % c
             x = core.apply(self._chunk[i:i + 1], ua, w)
         else:
             x = core.advance(kk, ua, w)
@@ -260,11 +263,12 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                              "command")
         u = (-1.0 if v < -1.0 else (1.0 if v > 1.0 else v)) * self._u_max[0]
         core = self.core
-        j = k // CHUNK
+        c = core.trans[0].steps_per_chunk
+        j = k // c
         if j != self._rows_j:
             self._rows = core.trans[0].chunk(j).tolist()
             self._rows_j = j
-        r0, r1 = self._rows[k % CHUNK]
+        r0, r1 = self._rows[k % c]
         x0, x1 = self._x
         y0 = r0[0] * x0 + r0[1] * x1 + r0[2] * u
         y1 = r1[0] * x0 + r1[1] * x1 + r1[2] * u

@@ -322,8 +322,8 @@ CHUNK = 64
 class LazyTransitions:
     """The transitions of an episode grid, discretised chunk by chunk on demand.
 
-    Chunk ``j`` holds steps ``j CHUNK`` to ``(j + 1) CHUNK - 1`` as one array
-    ``[Phi_k, Gamma_k]`` of shape ``(<= CHUNK, n, n + m)``, the :func:`zoh` of the plant's
+    Chunk ``j`` holds steps ``j c`` to ``(j + 1) c - 1`` (``c = steps_per_chunk``) as one array
+    ``[Phi_k, Gamma_k]`` of shape ``(<= c, n, n + m)``, the :func:`zoh` of the plant's
     matrices at those steps. A chunk's values do not depend on which chunks were computed
     before it, so the same parameters give bit-identical transitions however an episode got
     there (and whatever its start).
@@ -343,10 +343,11 @@ class LazyTransitions:
     """
 
     def __init__(self, model: Callable[[NDArray[np.intp]], tuple[Any, Any, Any]],
-                 grid: EpisodeGrid, *, cache: bool = True) -> None:
+                 grid: EpisodeGrid, *, cache: bool = True, steps_per_chunk: int = 0) -> None:
         self.model = model
         self.grid = grid
         self.cache = bool(cache)
+        self.steps_per_chunk = int(steps_per_chunk) or CHUNK
         self._chunks: dict[int, FloatArray] = {}
 
     @property
@@ -356,11 +357,11 @@ class LazyTransitions:
 
     @property
     def n_chunks(self) -> int:
-        """Chunks of the grid (the last one may hold fewer than :data:`CHUNK` steps)."""
-        return -(-self.grid.n_steps // CHUNK)
+        """Chunks of the grid (the last one may hold fewer steps)."""
+        return -(-self.grid.n_steps // self.steps_per_chunk)
 
     def chunk(self, j: int) -> FloatArray:
-        """``[Phi_k, Gamma_k]`` of the steps of chunk ``j``, ``(<= CHUNK, n, n + m)``.
+        """``[Phi_k, Gamma_k]`` of the steps of chunk ``j``, ``(<= steps_per_chunk, n, n + m)``.
 
         Do not write into it: with ``cache`` it is the stored chunk.
         """
@@ -368,7 +369,8 @@ class LazyTransitions:
         if M is None:
             if not 0 <= j < self.n_chunks:
                 raise IndexError(f"chunk {j} is outside the {self.n_chunks} chunks of the grid")
-            k = np.arange(j * CHUNK, min((j + 1) * CHUNK, self.grid.n_steps))
+            c = self.steps_per_chunk
+            k = np.arange(j * c, min((j + 1) * c, self.grid.n_steps))
             M = transition_rows(*self.model(k), self.grid.dt)
             if self.cache:
                 self._chunks[j] = M
@@ -376,7 +378,8 @@ class LazyTransitions:
 
     def row(self, k: int) -> FloatArray:
         """``[Phi_k, Gamma_k]`` of step ``k`` as one ``(n, n + m)`` matrix."""
-        return self.chunk(k // CHUNK)[k % CHUNK]
+        c = self.steps_per_chunk
+        return self.chunk(k // c)[k % c]
 
     def array(self) -> FloatArray:
         """``[Phi_k, Gamma_k]`` of every step, ``(n_steps, n, n + m)`` (computed once, kept)."""
