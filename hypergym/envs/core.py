@@ -251,8 +251,8 @@ class LTVCore:
             scales = draw_scales(draws, rng, opt.scales, keys=keys) if (
                 draws or opt.scales) else nominal
             if scales != self._scale_tuples[i]:
-                # without cache in a vector env: each chunk is computed once, when the env
-                # enters it, and kept in its buffer only
+                # a scalar env reads these; a vector env discretises the chunks of its
+                # sub-environments in batches (_own_chunks), the same values
                 self.trans[i] = (nominal_transitions(plant, self.with_gusts)
                                  if scales == nominal else
                                  transitions(plant, scales, self.with_gusts,

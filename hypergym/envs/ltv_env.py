@@ -72,6 +72,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._rows: list[Any] = []
         self._rows_j = -1
         self._rows_of: Any = None
+        self._chunk_steps = 1
         self._k = 0
         self._k_end = spec.n_steps
         self._own_end = spec.signals_end
@@ -126,6 +127,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if core.trans[0] is not self._rows_of:  # the chunk in hand is of other transitions
             self._rows_of = core.trans[0]
             self._rows_j = -1
+            self._chunk_steps = core.trans[0].steps_per_chunk
         self._done = None
         t = self.time
         if self.render_mode is not None:
@@ -232,7 +234,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         kk[0] = k
         w = core.gust_input(kk)
         if core.stepper is None:
-            c = core.trans[0].steps_per_chunk
+            c = self._chunk_steps
             j = k // c
             if j != self._rows_j:
                 self._chunk = core.trans[0].chunk(j)
@@ -263,7 +265,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                              "command")
         u = (-1.0 if v < -1.0 else (1.0 if v > 1.0 else v)) * self._u_max[0]
         core = self.core
-        c = core.trans[0].steps_per_chunk
+        c = self._chunk_steps
         j = k // c
         if j != self._rows_j:
             self._rows = core.trans[0].chunk(j).tolist()
