@@ -5,14 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from hypergym.envs.core import (
-    LTVCore,
-    nominal_transitions,
-    pair_advance,
-    quadratic_rows,
-    step_rows,
-    transitions,
-)
+from hypergym.envs.core import LTVCore, nominal_transitions, transitions
+from hypergym.envs.kernels import pair_advance, quadratic_rows, step_rows
 from hypergym.envs.reentry_pitch import ReentryPitchParams
 from hypergym.envs.spec import ResetOptions
 

@@ -14,7 +14,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from hypergym.envs.core import pair_advance, transitions
+from hypergym.envs.core import transitions
+from hypergym.envs.kernels import pair_advance
 from hypergym.envs.reentry_pitch import default_profile
 from hypergym.models import PlanarTrim, reentry_pitch
 from hypergym.models.discretize import EpisodeGrid, zoh, zoh_entries

@@ -22,11 +22,11 @@ sequence of floating-point operations whatever ``N``, so ``N`` environments repr
 environments of one bit for bit. Two kernels do this:
 
 * two-state plants (the re-entry pitch plant): the products are written out entry by entry
-  (:func:`pair_advance`, :func:`pair_cost`), as plain operators that work alike on Python
-  floats and on numpy columns; the scalar env runs them on floats, which is several times
-  faster than numpy on one-element arrays. Gust filters use one BLAS product per row.
-* larger plants: ``np.einsum``'s loops (:func:`step_rows`, :func:`quadratic_rows`; never one
-  BLAS call over the batch, whose ``gemm`` rounds differently from ``gemv``).
+  (:mod:`hypergym.envs.kernels`), as plain operators that work alike on Python floats and on
+  numpy columns; the scalar env runs them on floats, which is several times faster than numpy
+  on one-element arrays. Gust filters use one BLAS product per row.
+* larger plants: ``np.einsum``'s loops (never one BLAS call over the batch, whose ``gemm``
+  rounds differently from ``gemv``).
 
 The two kernels round differently from each other; each plant keeps its own, so that every
 environment reproduces its reference rollouts (``tests/data``).
@@ -57,91 +57,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym.envs.gusts import BatchedGusts, dryden_tables
+from hypergym.envs.kernels import pair_advance, pair_cost, quadratic_rows, step_rows
 from hypergym.envs.noise import NormalStreams
 from hypergym.envs.randomization import draw_scales
 from hypergym.envs.spec import EnvSpec, ResetOptions
 from hypergym.models.discretize import CHUNK, LazyTransitions, transition_rows
 from hypergym.models.plant import LTVPlant
 
-__all__ = ["LTVCore", "nominal_transitions", "pair_advance", "pair_cost", "quadratic_rows",
-           "step_rows", "transitions"]
+__all__ = ["PAIR_CHUNK", "LTVCore", "nominal_transitions", "transitions"]
 
 FloatArray = NDArray[np.float64]
-
-try:  # np.einsum without its dispatch (optimize=False calls exactly this), a few us a call
-    from numpy._core._multiarray_umath import c_einsum as _einsum
-except ImportError:  # pragma: no cover - another numpy layout
-    _einsum = np.einsum
-
-
-def pair_advance(r0: Sequence[Any], r1: Sequence[Any], x0: Any, x1: Any,
-                 v: Sequence[Any]) -> tuple[Any, Any]:
-    """One step of a two-state plant, entry by entry (floats or arrays alike).
-
-    Parameters
-    ----------
-    r0, r1 : sequence
-        Rows of ``[Phi_k, Gamma_k]``: ``2 + len(v)`` entries each.
-    x0, x1 : float or ndarray
-        The state (SI).
-    v : sequence
-        The held inputs, then the gusts (SI).
-
-    Returns
-    -------
-    tuple
-        The state after the step, each row summed left to right.
-    """
-    y0 = r0[0] * x0 + r0[1] * x1
-    y1 = r1[0] * x0 + r1[1] * x1
-    for j, vj in enumerate(v, 2):
-        y0 = y0 + r0[j] * vj
-        y1 = y1 + r1[j] * vj
-    return y0, y1
-
-
-def pair_cost(x0: Any, x1: Any, q: tuple[float, float, float]) -> Any:
-    """``x' Q x`` of a two-state vector, ``q = (Q00, 2 Q01, Q11)`` (floats or arrays)."""
-    return q[0] * x0 * x0 + q[1] * x0 * x1 + q[2] * x1 * x1
-
-
-def step_rows(M: FloatArray, z: FloatArray) -> FloatArray:
-    r"""Advance a batch of discrete systems one step each: ``x'_i = M_i z_i``.
-
-    Parameters
-    ----------
-    M : ndarray, shape (N, n, n + m)
-        ``[Phi_k, Gamma_k]`` of each system at its own step.
-    z : ndarray, shape (N, n + m)
-        ``[x; u; w]`` of each system: state (SI), held inputs (N, rad) and gusts (m/s, rad/s).
-
-    Returns
-    -------
-    ndarray, shape (N, n)
-        The states after the step (SI). Row ``i`` is summed in an order fixed by ``n + m``
-        alone, whatever ``N``: ``step_rows(M, z)[i]`` equals
-        ``step_rows(M[i:i + 1], z[i:i + 1])[0]`` exactly.
-    """
-    return _einsum("nij,nj->ni", M, z)
-
-
-def quadratic_rows(x: FloatArray, W: FloatArray) -> FloatArray:
-    r"""Quadratic forms ``x_i^T W x_i`` of a batch of vectors, row by row.
-
-    Parameters
-    ----------
-    x : ndarray, shape (N, n)
-        Vectors (SI: states or inputs).
-    W : ndarray, shape (n, n)
-        Weight matrix (inverse squared units of ``x``).
-
-    Returns
-    -------
-    ndarray, shape (N,)
-        The forms (dimensionless for Bryson weights). As for :func:`step_rows`, row ``i``
-        does not depend on ``N`` or on the other rows, bit for bit.
-    """
-    return _einsum("ni,ni->n", _einsum("ij,nj->ni", W, x), x)
 
 
 @lru_cache(maxsize=64)
@@ -414,7 +339,8 @@ class LTVCore:
             for c in v:
                 c[blank] = 0.0
         y0, y1 = pair_advance(r0, r1, x0, x1, v)
-        return np.stack([y0, y1], axis=1)
+        # (N, 2) with each state contiguous: the columns are what the next step reads
+        return np.stack([y0, y1]).T
 
     def _advance_nonlinear(self, k: NDArray[np.intp], u: FloatArray,
                            w: FloatArray | None) -> FloatArray:
@@ -467,8 +393,12 @@ class LTVCore:
         An episode is truncated at its own end (if the env signals it) or after ``max_steps``
         steps since its reset (a time limit).
         """
-        own = self.spec.signals_end | self.started_late
-        truncated = own & (k >= self.k_end) & ~terminated
+        spec = self.spec
+        if spec.signals_end or spec.window is not None or (self.k0 != 0).any():
+            own = spec.signals_end | self.started_late
+            truncated = own & (k >= self.k_end) & ~terminated
+        else:  # every episode runs over the whole grid and the env does not signal its end
+            truncated = np.zeros(k.shape, dtype=bool)
         if max_steps is not None:
             truncated |= (k - self.k0) >= max_steps
         return np.asarray(truncated)
