@@ -167,9 +167,9 @@ class LTVCore:
         z0 = np.empty((idx.size, self.gusts.n_states)) if self.gusts is not None else None
         k0 = np.zeros(idx.size, dtype=np.intp)
         k_end = np.full(idx.size, n_steps, dtype=np.intp)
-        x0 = np.empty((idx.size, self.n))
-        n, low = self.n, -b
-        span = b - low
+        draws01 = np.empty((idx.size, self.n))
+        given: list[tuple[int, FloatArray]] = []
+        n = self.n
         for j, i in enumerate(idx):
             opt = options[j]
             rng = self.rngs[i]
@@ -192,10 +192,16 @@ class LTVCore:
                 k0[j] = min(round(start / dt), n_steps - 1)
             if window is not None:
                 k_end[j] = min(int(k0[j]) + max(1, round(window.duration / dt)), n_steps)
-            # = rng.uniform(-b, b), bit for bit (low + range * next_double), without its checks
-            x0[j] = low + span * rng.random(n) if opt.initial_state is None else opt.initial_state
+            if opt.initial_state is None:
+                draws01[j] = rng.random(n)
+            else:
+                given.append((j, opt.initial_state))
             if z0 is not None:
-                z0[j] = rng.standard_normal((1, z0.shape[1]))[0]
+                z0[j] = rng.standard_normal(z0.shape[1])
+        # = rng.uniform(-b, b) row by row, bit for bit (low + range * next_double)
+        x0 = -b + (b - (-b)) * draws01
+        for j, state in given:
+            x0[j] = state
         self.k0[idx] = k0
         self.k[idx] = k0
         self.k_end[idx] = k_end
