@@ -22,7 +22,6 @@ from hypergym.envs.validate import as_actions
 __all__ = ["LTVEnv", "check_render_mode"]
 
 FloatArray = NDArray[np.float64]
-_ZERO = np.zeros(1, dtype=np.intp)
 
 
 def check_render_mode(render_mode: Any, modes: list[str]) -> str | None:
