@@ -25,9 +25,7 @@ def test_batched_on_the_fly_equals_tables_bit_for_bit():
     # +-20 % on every factor, beyond some documented ranges: set directly, not as options
     core.reset(core.all, [ResetOptions(dict(zip(keys, scales[:, i].tolist(), strict=True)),
                                        None, None) for i in range(n)])
-    nominal = nominal_transitions(plant, True)
-    assert all(t is not nominal for t in core.trans)
-    assert len({id(t) for t in core.trans}) == n
+    assert not core.is_nominal.any()
     k = rng.integers(0, plant.grid.n_steps, size=n)
     c = core.load_chunks(k)
     for i in range(n):
@@ -38,7 +36,8 @@ def test_batched_on_the_fly_equals_tables_bit_for_bit():
         Phi, Gamma = transitions(plant, s, True).table()
         np.testing.assert_array_equal(row, np.concatenate([Phi[k[i]], Gamma[k[i]]], axis=-1))
     core.reset(core.all, [spec.parse_options(None)] * n)
-    assert all(t is nominal for t in core.trans)
+    assert core.is_nominal.all()
+    np.testing.assert_array_equal(core.load_chunks(k), nominal_transitions(plant, True).array()[k])
 
 
 def test_the_batched_core_does_not_depend_on_the_batch():

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import time
+import tracemalloc
 
 import gymnasium as gym
 import numpy as np
@@ -33,14 +33,14 @@ def test_step_after_termination_raises(env_id):
     env.step(np.zeros(m, dtype=np.float32))
 
 
-@pytest.mark.parametrize(("kwargs", "value"), [
-    ({"eps": np.float32(1e-3)}, None),
-    ({"r_bar": np.float32(0.5)}, None),
-    ({"r_bar": np.int64(1)}, None),
-    ({"dt": np.float64(0.05)}, None),
-    ({"altitude": np.int64(33000)}, None),
+@pytest.mark.parametrize("kwargs", [
+    {"eps": np.float32(1e-3)},
+    {"r_bar": np.float32(0.5)},
+    {"r_bar": np.int64(1)},
+    {"dt": np.float64(0.05)},
+    {"altitude": np.int64(33000)},
 ])
-def test_numpy_scalars_are_accepted(kwargs, value):
+def test_numpy_scalars_are_accepted(kwargs):
     env = gym.make(LAT, **kwargs)
     env.reset(seed=0)
     env.step(np.zeros(2, dtype=np.float32))
@@ -88,10 +88,14 @@ def test_unknown_make_kwarg_is_a_type_error_naming_it(env_id):
 @pytest.mark.parametrize("dt", [1e-6, 1e-300, 5e-324])
 @pytest.mark.parametrize("env_id", [PITCH, LAT])
 def test_grids_past_the_step_limit_are_refused_up_front(env_id, dt):
-    t = time.perf_counter()
+    gym.make(env_id)  # the nominal profiles are built (and cached) outside the measurement
+    tracemalloc.start()
     with pytest.raises(ValueError, match=r"dt=.*steps.*limit"):
         gym.make(env_id, dt=dt)
-    assert time.perf_counter() - t < 30  # refused before anything is allocated
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    # refused before the grid is built: 10 million steps of float64 would be 80 MB
+    assert peak < 8e6
 
 
 def test_episode_grid_limit():
@@ -135,6 +139,14 @@ def test_bad_initial_states_are_refused(state):
     env = gym.make(PITCH)
     with pytest.raises(ValueError, match="initial_state"):
         env.reset(seed=0, options={"initial_state": state})
+
+
+@pytest.mark.parametrize("value", [True, "1.0", float("nan"), 1 + 0j])
+def test_bad_scale_factors_are_refused_naming_them(value):
+    env = gym.make(LAT)
+    with pytest.raises(ValueError, match="moment_scale"):
+        env.reset(seed=0, options={"moment_scale": value})
+    env.reset(seed=0, options={"moment_scale": np.float32(1.1)})  # numpy scalars pass
 
 
 def test_unknown_reset_option_is_refused_naming_it():

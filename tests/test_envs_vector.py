@@ -12,7 +12,6 @@ from rollouts import scalar_run, vector_run
 
 import hypergym  # noqa: F401
 from hypergym.envs import REENTRY_PITCH_ID, ReentryPitchVectorEnv
-from hypergym.envs.core import nominal_transitions
 
 DEG = math.pi / 180.0
 SHORT = {"dt": 5.0, "max_episode_steps": 20}  # 100 s episodes: many autoresets in a test
@@ -79,8 +78,7 @@ def test_per_env_options():
                                             "density_scale": 1.1})
     np.testing.assert_array_equal(info["state"], x0)
     core = envs.unwrapped.core
-    nominal = nominal_transitions(envs.unwrapped.config.plant, False)
-    assert all(t is not nominal for t in core.trans) and len({id(t) for t in core.trans}) == n
+    assert not core.is_nominal.any()
     np.testing.assert_array_equal(core.scales[:, 3], scales)
     np.testing.assert_array_equal(core.scales[:, 0], [1.1] * 3)
     acts = np.zeros((n, 1), dtype=np.float32)

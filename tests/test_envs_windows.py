@@ -80,11 +80,13 @@ def test_bad_windows_are_refused_naming_the_window(window):
         make("hypergym/MinorCircleLateral-v0", window=window)
 
 
-@pytest.mark.parametrize("start", [-1.0, 1e9, "1", None, float("nan")])
+@pytest.mark.parametrize("start", [-1.0, 1e9, "1", float("nan")])
 def test_bad_start_options_are_refused(start):
     env = make("hypergym/MinorCircleLateral-v0")
-    if start is None:
-        env.reset(seed=0, options={"start": None})  # None: the default start
-        return
     with pytest.raises(ValueError, match="start"):
         env.reset(seed=0, options={"start": start})
+
+
+def test_start_none_is_the_default_start():
+    env = make("hypergym/MinorCircleLateral-v0")
+    assert env.reset(seed=0, options={"start": None})[0].tobytes() == env.reset(seed=0)[0].tobytes()

@@ -124,15 +124,17 @@ class LTVCore:
         self.divisors = plant.gust_divisors
         self.stepper = plant.nonlinear_stepper() if spec.fidelity == "nonlinear" else None
         self.planar: FloatArray | None = None
-        nominal = nominal_transitions(plant, self.with_gusts)
-        self.trans: list[LazyTransitions] = [nominal] * N
+        self.nominal = nominal_transitions(plant, self.with_gusts)
+        # the transitions of each environment's episode: a scalar env reads them; a vector env
+        # discretises the chunks of its sub-environments in batches (_own_chunks) instead
+        self.trans: list[LazyTransitions] = [] if per_env_chunks else [self.nominal]
         self.scales = np.ones((N, len(plant.scale_keys)))
-        self._scale_tuples: list[tuple[float, ...]] = [plant.nominal_scales] * N
         self.is_nominal = np.ones(N, dtype=bool)
         self.x = np.zeros((N, n))
         self.k = np.zeros(N, dtype=np.intp)
         self.k0 = np.zeros(N, dtype=np.intp)
         self.k_end = np.full(N, spec.n_steps, dtype=np.intp)
+        self.own_end = np.full(N, spec.signals_end)
         self.rngs: list[np.random.Generator] = []
         self.sensor = NormalStreams(N, (n,)) if spec.sensor_noise is not None else None
         self.gust_noise = (NormalStreams(N, (self.gusts.n_states,))
@@ -175,16 +177,12 @@ class LTVCore:
             rng = self.rngs[i]
             scales = draw_scales(draws, rng, opt.scales, keys=keys) if (
                 draws or opt.scales) else nominal
-            if scales != self._scale_tuples[i]:
-                # a scalar env reads these; a vector env discretises the chunks of its
-                # sub-environments in batches (_own_chunks), the same values
-                self.trans[i] = (nominal_transitions(plant, self.with_gusts)
-                                 if scales == nominal else
-                                 transitions(plant, scales, self.with_gusts,
-                                             cache=not self.per_env_chunks))
-                self._scale_tuples[i] = scales
+            if scales != tuple(self.scales[i].tolist()):
                 self.scales[i] = scales
                 self.is_nominal[i] = scales == nominal
+                if not self.per_env_chunks:
+                    self.trans[i] = (self.nominal if scales == nominal else
+                                     transitions(plant, scales, self.with_gusts))
             start = opt.start
             if start is None and window is not None:
                 start = float(rng.uniform(window.start_min, window.start_max))
@@ -205,6 +203,8 @@ class LTVCore:
         self.k0[idx] = k0
         self.k[idx] = k0
         self.k_end[idx] = k_end
+        # an episode that is not the whole grid (a start or a window) ends itself
+        self.own_end[idx] = spec.signals_end | (k0 != 0) | (k_end != n_steps)
         self.x[idx] = x0
         if self.per_env_chunks:
             self.slot_j[idx] = -1
@@ -218,11 +218,6 @@ class LTVCore:
             self.gust_noise.clear(idx)
         if self.sensor is not None:
             self.sensor.clear(idx)
-
-    @property
-    def started_late(self) -> NDArray[np.bool_]:
-        """Whether each environment's episode is not the whole grid (a start or window)."""
-        return (self.k0 != 0) | (self.k_end != self.spec.n_steps)
 
     # -------------------------------------------------------------------------- stepping
     def _own_chunks(self, k: NDArray[np.intp]) -> NDArray[np.intp]:
@@ -260,7 +255,7 @@ class LTVCore:
         chunk of their own transitions held in their buffer (loaded when they enter it).
         """
         # np.take: the same rows as fancy indexing, several times faster
-        M = np.take(nominal_transitions(self.spec.plant, self.with_gusts).array(), k, axis=0)
+        M = np.take(self.nominal.array(), k, axis=0)
         own = self._own_chunks(k)
         if own.size:
             M[own] = self.slots[own, k[own] % CHUNK]
@@ -270,7 +265,7 @@ class LTVCore:
         """The same transitions entry-major, ``(n (n + m), N)``: contiguous rows per entry."""
         T = self._entries
         if T is None:
-            M = nominal_transitions(self.spec.plant, self.with_gusts).array()
+            M = self.nominal.array()
             T = self._entries = np.ascontiguousarray(M.reshape(M.shape[0], -1).T)
         R = np.take(T, k, axis=1)
         own = self._own_chunks(k)
@@ -399,9 +394,8 @@ class LTVCore:
         An episode is truncated at its own end (if the env signals it) or after ``max_steps``
         steps since its reset (a time limit).
         """
-        spec = self.spec
-        if spec.signals_end or spec.window is not None or (self.k0 != 0).any():
-            own = spec.signals_end | self.started_late
+        own = self.own_end
+        if own.any():
             truncated = own & (k >= self.k_end) & ~terminated
         else:  # every episode runs over the whole grid and the env does not signal its end
             truncated = np.zeros(k.shape, dtype=bool)

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym.envs.core import LTVCore
+from hypergym.envs.kernels import pair_advance, pair_cost
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
 
@@ -121,7 +122,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         core.reset(core.all, [opts])
         self._k = int(core.k[0])
         self._k_end = int(core.k_end[0])
-        self._own_end = spec.signals_end or bool(core.started_late[0])
+        self._own_end = bool(core.own_end[0])
         self._x = (float(core.x[0, 0]), float(core.x[0, 1])) if self._fast else (0.0, 0.0)
         if core.trans[0] is not self._rows_of:  # the chunk in hand is of other transitions
             self._rows_of = core.trans[0]
@@ -252,17 +253,17 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """:meth:`step` of a two-state plant with one input, on Python floats.
 
-        The same operations as the batched core, written out for speed (module notes of
-        :mod:`hypergym.envs.core`).
+        The kernels of the batched core (:mod:`hypergym.envs.kernels`) called on floats rather
+        than one-element arrays, several times faster.
         """
         a = action if type(action) is np.ndarray else np.asarray(action)
         if a.dtype.kind not in "fiu" or a.size != 1:
             a = as_actions(action, (1,))  # raises, naming what is wrong
-        v = float(a.item())
-        if not math.isfinite(v):
+        cmd = float(a.item())
+        if not math.isfinite(cmd):
             raise ValueError(f"action {action!r} is not finite: NaN or inf is not a valid "
                              "command")
-        u = (-1.0 if v < -1.0 else (1.0 if v > 1.0 else v)) * self._u_max[0]
+        u = (-1.0 if cmd < -1.0 else (1.0 if cmd > 1.0 else cmd)) * self._u_max[0]
         core = self.core
         c = self._chunk_steps
         j = k // c
@@ -270,22 +271,17 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._rows = core.trans[0].chunk(j).tolist()
             self._rows_j = j
         r0, r1 = self._rows[k % c]
-        x0, x1 = self._x
-        y0 = r0[0] * x0 + r0[1] * x1 + r0[2] * u
-        y1 = r1[0] * x0 + r1[1] * x1 + r1[2] * u
+        v = [u]
         if core.gusts is not None:
             kk = core.k
             kk[0] = k
-            w = (core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()
+            v += (core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()
             core.advance_gusts(kk)
-            for c, wc in enumerate(w, 3):
-                y0 = y0 + r0[c] * wc
-                y1 = y1 + r1[c] * wc
+        # the vector env's kernel, on Python floats
+        y0, y1 = self._x = pair_advance(r0, r1, self._x[0], self._x[1], v)
         k += 1
         self._k = k  # (the core's step index is only read through the gusts, set above)
-        self._x = (y0, y1)
-        q = self._q_pair
-        cost_state = q[0] * y0 * y0 + q[1] * y0 * y1 + q[2] * y1 * y1
+        cost_state = pair_cost(y0, y1, self._q_pair)
         cost_control = self._r_pair * u * u
         lim = self._lim
         terminated = not (abs(y0) <= lim[0] and abs(y1) <= lim[1])
@@ -301,7 +297,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._history.append((t, state.copy(), controls))
             if self.render_mode == "human":
                 self.render()
-        return (self._observe_pair(), -(cost_state + cost_control) * self._dt, terminated,
+        return (self._observe(), -(cost_state + cost_control) * self._dt, terminated,
                 truncated, info)
 
     def _mark_done(self, terminated: bool) -> None:
@@ -312,28 +308,10 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._done = (f"the episode has been truncated at its end (t={self.time:.6g} s); "
                           f"call reset()")
 
-    def _observe_pair(self) -> NDArray[np.float32]:
-        x0, x1 = self._x
-        noise = self._noise
-        if noise is not None:
-            core = self.core
-            z = core.sensor.next(core.rngs)[0]  # type: ignore[union-attr]
-            x0, x1 = x0 + noise[0] * float(z[0]), x1 + noise[1] * float(z[1])
-        la, lq = self._obs_high
-        a, q = x0 * self._to_obs[0], x1 * self._to_obs[1]
-        obs = self._rows_obs[self._k].copy()
-        # clip to the bounds (a NaN, only possible in a diverged nonlinear run, maps to +la)
-        a = a if a <= la else la
-        q = q if q <= lq else lq
-        obs[0] = a if a >= -la else -la
-        obs[1] = q if q >= -lq else -lq
-        return obs
-
     def _observe(self) -> NDArray[np.float32]:
-        if self._fast:
-            return self._observe_pair()
+        """The observation on Python floats: the same operations as the core's ``observe``."""
         core = self.core
-        x = core.x[0].tolist()
+        x = self._x if self._fast else core.x[0].tolist()
         if self._noise is not None and core.sensor is not None:
             z = core.sensor.next(core.rngs)[0].tolist()
             x = [xi + si * zi for xi, si, zi in zip(x, self._noise, z, strict=True)]

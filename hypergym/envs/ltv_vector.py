@@ -123,6 +123,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         self.observation_space = batch_space(self.single_observation_space, N)
         self.action_space = batch_space(self.single_action_space, N)
         self.core = LTVCore(spec, N, per_env_chunks=True)
+        self._no_options = spec.parse_options(None)  # autoresets use the make-kwargs
         self._prev_done = np.zeros(N, dtype=bool)
         self._mask = np.ones(N, dtype=bool)
         self._elevon = spec.n_actions == 1 and spec.plant.inputs[0].name == "d_delta_e"
@@ -227,7 +228,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         truncated = core.truncations(k, terminated, self.max_episode_steps)
         core.x, core.k = x, k
         if any_done:
-            core.reset(idx, [spec.parse_options(None)] * idx.size)
+            core.reset(idx, [self._no_options] * idx.size)
             for arr in (reward, cost_state, cost_control, u):
                 arr[idx] = 0.0
             terminated[idx] = False

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hypergym.envs.validate import real
 from hypergym.models.pitch_plant import PITCH_SCALE_KEYS
 from hypergym.vehicles import Vehicle
 
@@ -114,10 +115,7 @@ def check_scale(key: str, value: Any, ranges: Mapping[str, tuple[float, float]])
     """
     if key not in ranges:
         raise ValueError(f"unknown scale factor {key!r}; known: {list(ranges)}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{key} must be a number, got {value!r}") from None
+    x = real(key, value)  # a real number: not a bool, a string or NaN
     lo, hi = ranges[key]
     tol = 1e-12 * max(1.0, abs(hi))
     if not np.isfinite(x) or x < lo - tol or x > hi + tol:

@@ -111,6 +111,7 @@ class MinorCirclePlant:
     schedule_names: tuple[Signal, ...] = (Signal("speed_ratio", "-"), Signal("bank", "deg"),
                                           Signal("dynamic_pressure", "kPa"))
     scale_keys: tuple[str, ...] = MC_SCALE_KEYS
+    nominal_scales: tuple[float, ...] = (1.0,) * len(MC_SCALE_KEYS)
     dryden_channels: tuple[str, ...] = _CHANNELS
 
     def __init__(self, profile: MinorCircleProfile, loop: str, thrust: bool,
@@ -131,11 +132,6 @@ class MinorCirclePlant:
                                                for j in self.loop.gusts)
         self.gust_channels: tuple[str, ...] = tuple(_CHANNELS[j] for j in self.loop.gusts)
         self.span = float(profile.vehicle.reference_span)
-
-    @property
-    def nominal_scales(self) -> tuple[float, ...]:
-        """All scale factors at 1."""
-        return (1.0,) * len(self.scale_keys)
 
     @cached_property
     def parts(self) -> LTVParts:

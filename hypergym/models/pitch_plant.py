@@ -122,6 +122,7 @@ class PitchPlant:
     schedule_names: tuple[Signal, ...] = (Signal("mach", "-"),
                                           Signal("dynamic_pressure", "kPa"))
     scale_keys: tuple[str, ...] = PITCH_SCALE_KEYS
+    nominal_scales: tuple[float, ...] = (1.0,) * len(PITCH_SCALE_KEYS)
     gust_channels: tuple[str, ...] = ("u", "w", "q")
     dryden_channels: tuple[str, ...] = ("u", "w", "q")
 
@@ -129,11 +130,6 @@ class PitchPlant:
         self.profile = profile
         self.grid = grid
         self.span = float(profile.vehicle.span)
-
-    @property
-    def nominal_scales(self) -> tuple[float, ...]:
-        """All scale factors at 1."""
-        return (1.0,) * len(self.scale_keys)
 
     @cached_property
     def parts(self) -> FloatArray:

@@ -70,14 +70,10 @@ class LTVPlant(Protocol):
     gust_channels: tuple[str, ...]
     dryden_channels: tuple[str, ...]
     span: float
+    nominal_scales: tuple[float, ...]
 
     def __hash__(self) -> int:
         """Identity hash (the environments cache transitions per plant)."""
-        ...
-
-    @property
-    def nominal_scales(self) -> tuple[float, ...]:
-        """All scale factors at 1."""
         ...
 
     @property
