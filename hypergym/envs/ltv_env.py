@@ -297,7 +297,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._history.append((t, state.copy(), controls))
             if self.render_mode == "human":
                 self.render()
-        return (self._observe(), -(cost_state + cost_control) * self._dt, terminated,
+        return (self._observe_pair(), -(cost_state + cost_control) * self._dt, terminated,
                 truncated, info)
 
     def _mark_done(self, terminated: bool) -> None:
@@ -308,10 +308,30 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._done = (f"the episode has been truncated at its end (t={self.time:.6g} s); "
                           f"call reset()")
 
+    def _observe_pair(self) -> NDArray[np.float32]:
+        """:meth:`_observe` unrolled for two states (half its time, on the hot path)."""
+        x0, x1 = self._x
+        noise = self._noise
+        if noise is not None:
+            core = self.core
+            z = core.sensor.next(core.rngs)[0]  # type: ignore[union-attr]
+            x0, x1 = x0 + noise[0] * float(z[0]), x1 + noise[1] * float(z[1])
+        la, lq = self._obs_high
+        a, q = x0 * self._to_obs[0], x1 * self._to_obs[1]
+        obs = self._rows_obs[self._k].copy()
+        # clip to the bounds (a NaN, only possible in a diverged nonlinear run, maps to +la)
+        a = a if a <= la else la
+        q = q if q <= lq else lq
+        obs[0] = a if a >= -la else -la
+        obs[1] = q if q >= -lq else -lq
+        return obs
+
     def _observe(self) -> NDArray[np.float32]:
         """The observation on Python floats: the same operations as the core's ``observe``."""
+        if self._fast:
+            return self._observe_pair()
         core = self.core
-        x = self._x if self._fast else core.x[0].tolist()
+        x = core.x[0].tolist()
         if self._noise is not None and core.sensor is not None:
             z = core.sensor.next(core.rngs)[0].tolist()
             x = [xi + si * zi for xi, si, zi in zip(x, self._noise, z, strict=True)]
