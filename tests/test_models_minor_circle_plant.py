@@ -62,3 +62,22 @@ def test_nominal_plant_is_the_linearisation_of_minor_circle_ltv(ltv):
     A1, B1 = ltv.matrices(grid.midpoints(k), "lat")
     np.testing.assert_allclose(A0, A1, rtol=1e-9, atol=1e-12 * np.abs(A1).max())
     np.testing.assert_allclose(B0, B1, rtol=1e-9, atol=1e-12 * np.abs(B1).max())
+
+
+@pytest.mark.parametrize(("loop", "thrust"), [("long", True), ("lat", False),
+                                              ("coupled", False)])
+def test_plant_system_is_the_parts_model_at_the_step_midpoints(ltv, loop, thrust):
+    """The cached midpoint parts and their combination give, bit for bit, the full model's
+    matrices at the midpoints with the loop's rows and columns picked out."""
+    profile = cached_profile(0.5, 1e-3, None)
+    plant = minor_circle_plant(profile, loop, thrust, EpisodeGrid.span(0.0, 50.0, 0.1))
+    k = np.array([0, 7, 123, plant.grid.n_steps - 1])
+    scales = (np.array([1.0, 1.1, 0.9, 1.2]), 0.95, 1.05, np.array([1.0, 1.0, 0.8, 1.3]), 0.9)
+    A, B, E = plant.system(k, scales, True)
+    keys = ("density", "force", "moment", "inertia", "control")
+    A_ref, B_ref, E_ref = plant.parts.system(plant.grid.midpoints(k), "full",
+                                             **dict(zip(keys, scales, strict=True)))
+    rows = list(plant.loop.rows)
+    assert np.array_equal(A, A_ref[:, rows][:, :, rows])
+    assert np.array_equal(B, B_ref[:, rows][:, :, list(plant.input_columns)])
+    assert np.array_equal(E, E_ref[:, rows][:, :, list(plant.loop.gusts)])

@@ -51,6 +51,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym import turbulence
+from hypergym.envs.kernels import einsum
 
 __all__ = ["BatchedGusts", "GustTables", "discretise_groups", "dryden_tables", "noise_groups",
            "reached_states"]
@@ -235,7 +236,7 @@ class BatchedGusts:
     def _times(self, x: FloatArray, M: FloatArray) -> FloatArray:
         """``x_i M`` (or ``x_i M_i`` for a stack ``M``), row by row (class notes)."""
         if self.rowwise:
-            return np.einsum("ni,nij->nj" if M.ndim == 3 else "ni,ij->nj", x, M)
+            return einsum("ni,nij->nj" if M.ndim == 3 else "ni,ij->nj", x, M)
         if x.shape[0] == 1 and M.ndim == 2:  # one row: the same BLAS product, less overhead
             return x @ M
         return np.matmul(x[:, None, :], M)[:, 0]

@@ -8,24 +8,35 @@ environments of one bit for bit (:mod:`hypergym.envs.core`):
   plain operators, which work alike on Python floats (the scalar env) and numpy columns;
 * larger plants: :func:`step_rows` and :func:`quadratic_rows`, numpy's einsum loops (never one
   BLAS call over the batch, whose ``gemm`` rounds differently from ``gemv``).
+
+The scalar env runs the larger plants on Python floats too, through :func:`float_matvec` and
+:func:`float_quadratic`: generated functions that add the products in the order of numpy's
+einsum loop (:func:`lane_order`), so that they round exactly as :func:`step_rows` and
+:func:`quadratic_rows` do. That order belongs to the numpy build (its SIMD width), so
+:func:`einsum_order_holds` checks it once per process on seeded random data; where it does not
+hold, the scalar env steps through the einsum kernels instead.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["pair_advance", "pair_cost", "quadratic_rows", "step_rows"]
+__all__ = ["einsum", "einsum_order_holds", "float_inside", "float_matvec", "float_observer",
+           "float_quadratic", "lane_order", "pair_advance", "pair_cost", "quadratic_rows",
+           "step_rows"]
 
 FloatArray = NDArray[np.float64]
 
 try:  # np.einsum without its dispatch (optimize=False calls exactly this), a few us a call
-    from numpy._core._multiarray_umath import c_einsum as _einsum
+    from numpy._core._multiarray_umath import c_einsum as einsum
 except ImportError:  # pragma: no cover - another numpy layout
-    _einsum = np.einsum
+    einsum = np.einsum
 
 
 def pair_advance(r0: Sequence[Any], r1: Sequence[Any], x0: Any, x1: Any,
@@ -76,7 +87,7 @@ def step_rows(M: FloatArray, z: FloatArray) -> FloatArray:
         alone, whatever ``N``: ``step_rows(M, z)[i]`` equals
         ``step_rows(M[i:i + 1], z[i:i + 1])[0]`` exactly.
     """
-    return _einsum("nij,nj->ni", M, z)
+    return einsum("nij,nj->ni", M, z)
 
 
 def quadratic_rows(x: FloatArray, W: FloatArray) -> FloatArray:
@@ -95,4 +106,201 @@ def quadratic_rows(x: FloatArray, W: FloatArray) -> FloatArray:
         The forms (dimensionless for Bryson weights). As for :func:`step_rows`, row ``i``
         does not depend on ``N`` or on the other rows, bit for bit.
     """
-    return _einsum("ni,ni->n", _einsum("ij,nj->ni", W, x), x)
+    return einsum("ni,ni->n", einsum("ij,nj->ni", W, x), x)
+
+
+# ----------------------------------------------------------------- einsum's order, on floats
+_LANES = 2
+"""Doubles per SIMD register of numpy's baseline einsum loop (128 bits on x86-64-v2)."""
+_UNROLL = 4
+"""Registers per iteration of its unrolled main loop."""
+
+
+def lane_order(length: int) -> tuple[tuple[int, ...], ...]:
+    """The order in which numpy's einsum loop adds the ``length`` products of a dot product.
+
+    Each of ``_LANES`` accumulators starts at ``+0.0`` and adds its products in the order
+    returned (``acc = a_j * b_j + acc``); the result is the accumulators summed left to right.
+    The main loop takes ``_LANES * _UNROLL`` products per iteration, last register first; the
+    tail takes one register at a time.
+
+    Parameters
+    ----------
+    length : int
+        Number of products.
+
+    Returns
+    -------
+    tuple of tuple of int
+        The product indices of each accumulator, in order of addition.
+    """
+    lanes: list[list[int]] = [[] for _ in range(_LANES)]
+    block = _LANES * _UNROLL
+    i = 0
+    while length - i >= block:
+        for reg in reversed(range(_UNROLL)):
+            for lane in range(_LANES):
+                lanes[lane].append(i + reg * _LANES + lane)
+        i += block
+    while i < length:
+        for lane in range(_LANES):
+            if i + lane < length:
+                lanes[lane].append(i + lane)
+        i += _LANES
+    return tuple(tuple(lane) for lane in lanes)
+
+
+def _dot_source(terms: Sequence[tuple[str, str] | None], length: int) -> str:
+    """A Python expression of a dot product of ``length`` terms, in einsum's order.
+
+    ``terms[j]`` is the pair of operand expressions of product ``j``, or None to skip a
+    product known to be an exact zero (an accumulator starts at ``+0.0`` and so never holds
+    ``-0.0``: adding a zero product leaves it unchanged).
+    """
+    lanes = []
+    for order in lane_order(length):
+        acc = "0.0"
+        for j in order:
+            term = terms[j]
+            if term is not None:
+                acc = f"({term[0]} * {term[1]} + {acc})"
+        lanes.append(acc)
+    return " + ".join(lanes)
+
+
+@lru_cache(maxsize=32)
+def float_matvec(n_rows: int, length: int) -> Callable[[Sequence[Sequence[float]],
+                                                        Sequence[float]], tuple[float, ...]]:
+    """``M z`` on Python floats, rounded as :func:`step_rows` rounds one row.
+
+    Parameters
+    ----------
+    n_rows, length : int
+        Shape of ``M``.
+
+    Returns
+    -------
+    callable
+        ``f(M, z) -> tuple`` of ``n_rows`` floats, ``M`` a sequence of ``n_rows`` rows of
+        ``length`` floats and ``z`` a sequence of ``length`` floats (SI).
+    """
+    zs = [f"z{j}" for j in range(length)]
+    lines = ["def matvec(M, z):", f"    {', '.join(zs)}, = z"]
+    for i in range(n_rows):
+        lines.append(f"    r = M[{i}]")
+        terms = [(f"r[{j}]", zs[j]) for j in range(length)]
+        lines.append(f"    y{i} = {_dot_source(terms, length)}")
+    lines.append(f"    return ({', '.join(f'y{i}' for i in range(n_rows))},)")
+    scope: dict[str, Any] = {}
+    exec("\n".join(lines), scope)
+    fn: Callable[[Sequence[Sequence[float]], Sequence[float]], tuple[float, ...]] = (
+        scope["matvec"])
+    return fn
+
+
+def float_quadratic(W: FloatArray) -> Callable[[Sequence[float]], float]:
+    """``x' W x`` on Python floats, rounded as :func:`quadratic_rows` rounds one row.
+
+    The exact zeros of ``W`` are skipped, which changes nothing for a finite ``x``
+    (:func:`_dot_source`).
+
+    Parameters
+    ----------
+    W : ndarray, shape (n, n)
+        Weight matrix (inverse squared units of ``x``).
+
+    Returns
+    -------
+    callable
+        ``f(x) -> float`` for a sequence ``x`` of ``n`` floats.
+    """
+    W = np.asarray(W, dtype=np.float64)
+    n = W.shape[0]
+    xs = [f"x{j}" for j in range(n)]
+    lines = ["def quadratic(x):", f"    {', '.join(xs)}, = x"]
+    for i in range(n):
+        terms: list[tuple[str, str] | None] = [
+            None if W[i, j] == 0.0 else (repr(float(W[i, j])), xs[j]) for j in range(n)]
+        lines.append(f"    y{i} = {_dot_source(terms, n)}")
+    lines.append(f"    return {_dot_source([(f'y{i}', xs[i]) for i in range(n)], n)}")
+    scope: dict[str, Any] = {"inf": math.inf, "nan": math.nan}
+    exec("\n".join(lines), scope)
+    fn: Callable[[Sequence[float]], float] = scope["quadratic"]
+    return fn
+
+
+@lru_cache(maxsize=1)
+def einsum_order_holds(max_length: int = 40, trials: int = 16) -> bool:
+    """Whether this numpy's einsum adds products in :func:`lane_order`'s order.
+
+    Compares :func:`float_matvec` and :func:`float_quadratic` with :func:`step_rows` and
+    :func:`quadratic_rows` bit for bit on seeded random operands of every length up to
+    ``max_length``, spread over many binades so that any other order would round differently.
+    """
+    rng = np.random.default_rng(20261216)
+    for length in range(1, max_length + 1):
+        f = float_matvec(1, length)
+        for _ in range(trials):
+            M = rng.standard_normal((1, 1, length)) * np.exp2(rng.integers(-30, 30, (1, 1, length)))
+            z = rng.standard_normal((1, length)) * np.exp2(rng.integers(-30, 30, (1, length)))
+            if f(M[0].tolist(), z[0].tolist())[0] != step_rows(M, z)[0, 0]:
+                return False
+        if length <= 12:
+            W = rng.standard_normal((length, length))
+            x = rng.standard_normal((1, length))
+            if float_quadratic(W)(x[0].tolist()) != quadratic_rows(x, W)[0]:
+                return False
+    return True
+
+
+def float_observer(scale: FloatArray, high: FloatArray) -> Callable[[Sequence[float]],
+                                                                     list[float]]:
+    """The measured part of an observation on Python floats, as the batched core computes it.
+
+    ``v_i = x_i * scale_i`` clipped to ``[-high_i, high_i]``: ``min`` first, then ``max``,
+    so that a NaN is observed at ``+high_i`` as with ``np.fmin`` then ``np.maximum``.
+
+    Parameters
+    ----------
+    scale : ndarray, shape (n,)
+        Factors from the state (SI) to the observation's units.
+    high : ndarray, shape (n,)
+        Bounds of the observed values (observation units).
+
+    Returns
+    -------
+    callable
+        ``f(x) -> list`` of ``n`` floats for a sequence ``x`` of ``n`` floats.
+    """
+    n = len(scale)
+    lines = ["def observe(x):", f"    {', '.join(f'x{i}' for i in range(n))}, = x"]
+    for i, (f, h) in enumerate(zip(np.asarray(scale, float).tolist(),
+                                   np.asarray(high, float).tolist(), strict=True)):
+        lines += [f"    v{i} = x{i} * {f!r}", f"    v{i} = v{i} if v{i} <= {h!r} else {h!r}",
+                  f"    v{i} = v{i} if v{i} >= {-h!r} else {-h!r}"]
+    lines.append(f"    return [{', '.join(f'v{i}' for i in range(n))}]")
+    scope: dict[str, Any] = {"inf": math.inf}
+    exec("\n".join(lines), scope)
+    fn: Callable[[Sequence[float]], list[float]] = scope["observe"]
+    return fn
+
+
+def float_inside(limits: FloatArray) -> Callable[[Sequence[float]], bool]:
+    """Whether a state is within its divergence limits, on Python floats (a NaN is not).
+
+    Parameters
+    ----------
+    limits : ndarray, shape (n,)
+        Divergence limits of the states (SI).
+
+    Returns
+    -------
+    callable
+        ``f(x) -> bool`` for a sequence ``x`` of ``n`` floats.
+    """
+    lim = np.asarray(limits, float).tolist()
+    test = " and ".join(f"abs(x[{i}]) <= {li!r}" for i, li in enumerate(lim))
+    scope: dict[str, Any] = {"inf": math.inf}
+    exec(f"def inside(x):\n    return {test}", scope)
+    fn: Callable[[Sequence[float]], bool] = scope["inside"]
+    return fn

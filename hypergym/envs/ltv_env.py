@@ -16,7 +16,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym.envs.core import LTVCore
-from hypergym.envs.kernels import pair_advance, pair_cost
+from hypergym.envs.kernels import (
+    einsum_order_holds,
+    float_inside,
+    float_matvec,
+    float_observer,
+    float_quadratic,
+    pair_advance,
+    pair_cost,
+)
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
 
@@ -57,7 +65,18 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.action_space = cast("gym.Space[NDArray[np.float32]]", spec.action_space())
         self.core = LTVCore(spec, 1, per_env_chunks=False)
         self._fast = self.core.pair and self.core.stepper is None and spec.n_actions == 1
+        # other linear plants step on Python floats too, where the floats can round as the
+        # batched kernels do (hypergym.envs.kernels)
+        self._floats = (not self._fast and self.core.stepper is None
+                        and einsum_order_holds())
         self._m = spec.n_actions
+        if self._floats:
+            n = spec.n_states
+            self._matvec = float_matvec(n, n + self._m + len(self.core.gust_cols))
+            self._cost_x = float_quadratic(spec.Q)
+            self._cost_u = float_quadratic(spec.R)
+            self._inside = float_inside(spec.limits)
+        self._measure = float_observer(spec.to_obs, spec.obs_high_states)
         self._t0, self._dt = spec.t0, spec.dt
         self._rows_obs = spec.schedule_rows
         self._elevon = spec.n_actions == 1 and spec.plant.inputs[0].name == "d_delta_e"
@@ -90,7 +109,9 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     @property
     def state(self) -> FloatArray:
         """True state perturbations (SI, the plant's order)."""
-        return np.array(self._x, dtype=np.float64) if self._fast else self.core.x[0].copy()
+        if self._fast or self._floats:
+            return np.array(self._x, dtype=np.float64)
+        return self.core.x[0].copy()
 
     @property
     def time(self) -> float:
@@ -123,7 +144,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._k = int(core.k[0])
         self._k_end = int(core.k_end[0])
         self._own_end = bool(core.own_end[0])
-        self._x = (float(core.x[0, 0]), float(core.x[0, 1])) if self._fast else (0.0, 0.0)
+        self._x = tuple(core.x[0].tolist())
         if core.trans[0] is not self._rows_of:  # the chunk in hand is of other transitions
             self._rows_of = core.trans[0]
             self._rows_j = -1
@@ -152,8 +173,11 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             of the profile.
         """
         k = self._k
-        if self._done is None and k < self._k_end and self._fast:
-            return self._step_fast(k, action)
+        if self._done is None and k < self._k_end:
+            if self._fast:
+                return self._step_fast(k, action)
+            if self._floats:
+                return self._step_floats(k, action)
         if self._done is not None:
             raise RuntimeError(self._done)
         if k >= self._k_end:
@@ -300,6 +324,48 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return (self._observe_pair(), -(cost_state + cost_control) * self._dt, terminated,
                 truncated, info)
 
+    def _step_floats(self, k: int, action: Any
+                     ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """:meth:`step` of a linear plant of any size, on Python floats.
+
+        The rows of the transitions as lists and :func:`~hypergym.envs.kernels.float_matvec`,
+        which rounds as the vector env's einsum kernel does, several times faster than numpy
+        on one-row arrays.
+        """
+        u = self._inputs(action)
+        core = self.core
+        c = self._chunk_steps
+        j = k // c
+        if j != self._rows_j:
+            self._rows = core.trans[0].chunk(j).tolist()
+            self._rows_j = j
+        z = [*self._x, *u]
+        if core.gusts is not None:
+            kk = core.k
+            kk[0] = k
+            z += (core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()
+            core.advance_gusts(kk)
+        y = self._x = self._matvec(self._rows[k % c], z)
+        k += 1
+        self._k = k
+        cost_state, cost_control = self._cost_x(y), self._cost_u(u)
+        terminated = not self._inside(y)
+        truncated = self._own_end and k >= self._k_end and not terminated
+        if terminated or truncated:
+            self._mark_done(terminated)
+        t = self._t0 + k * self._dt
+        state = np.array(y)
+        controls = np.array(u)
+        info = {"cost_state": cost_state, "cost_control": cost_control, "state": state,
+                "t": t, "controls": controls}
+        if self._elevon:
+            info["delta_e"] = u[0]
+        if self.render_mode is not None:
+            self._history.append((t, state.copy(), controls))
+            if self.render_mode == "human":
+                self.render()
+        return self._observe(), -(cost_state + cost_control) * self._dt, terminated, truncated, info
+
     def _mark_done(self, terminated: bool) -> None:
         if terminated:
             self._done = (f"the episode has terminated (a state left its divergence limits at "
@@ -331,16 +397,10 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if self._fast:
             return self._observe_pair()
         core = self.core
-        x = core.x[0].tolist()
+        x = self._x if self._floats else core.x[0].tolist()
         if self._noise is not None and core.sensor is not None:
             z = core.sensor.next(core.rngs)[0].tolist()
             x = [xi + si * zi for xi, si, zi in zip(x, self._noise, z, strict=True)]
         obs = self._rows_obs[self._k].copy()
-        vals = []
-        # clipped to the bounds (a NaN, only possible in a diverged nonlinear run, maps to +high)
-        for xi, f, h in zip(x, self._to_obs, self._obs_high, strict=True):
-            v = xi * f
-            v = v if v <= h else h
-            vals.append(v if v >= -h else -h)
-        obs[:len(vals)] = vals
+        obs[:len(x)] = self._measure(x)
         return obs

@@ -107,6 +107,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -128,6 +129,7 @@ __all__ = [
     "SCALE_NAMES",
     "LTVParts",
     "check_scales",
+    "combine_parts",
     "minor_circle_parts",
 ]
 
@@ -258,23 +260,33 @@ class LTVParts:
         """
         if block not in BLOCKS:
             raise ValueError(f"unknown block {block!r}; known: {sorted(BLOCKS)}")
-        s = check_scales(density=density, force=force, moment=moment, inertia=inertia,
-                         control=control)
-        cf = s["density"] * s["force"]
-        cm = s["density"] * s["moment"] / s["inertia"]
         rows, cols, gust = BLOCKS[block]
+        return combine_parts(self.parts_at(t, rows, cols, gust), np.arange(4)[cols],
+                             density=density, force=force, moment=moment, inertia=inertia,
+                             control=control)
+
+    def parts_at(self, t: ArrayLike | None, rows: Any = slice(None), inputs: Any = slice(None),
+                 gusts: Any = slice(None)) -> tuple[FloatArray, ...]:
+        """The eight parts at times ``t`` (or on the grid), restricted to a block.
+
+        Parameters
+        ----------
+        t : array_like, optional
+            Times (s), as for :meth:`system`.
+        rows : index
+            States kept (of the 12), rows and columns of the ``A`` parts.
+        inputs, gusts : index
+            Columns kept of ``[T, delta_e, delta_a, delta_r]`` and of the six gust channels.
+
+        Returns
+        -------
+        tuple of ndarray
+            ``A_kin, A_force, A_moment, B_kin, B_force, B_moment, E_force, E_moment`` (units
+            of the attributes), each value that of the whole part at the same time.
+        """
         Ak, Af, Am, Bk, Bf, Bm, Ef, Em = (p[..., rows, :] for p in self._parts_at(t))
-        Ak, Af, Am = Ak[..., rows], Af[..., rows], Am[..., rows]
-        Bk, Bf, Bm = Bk[..., cols], Bf[..., cols], Bm[..., cols]
-        Ef, Em = Ef[..., gust], Em[..., gust]
-        cf_, cm_ = cf[..., None, None], cm[..., None, None]
-        col = np.ones((*s["control"].shape, 4))
-        col[..., 1:] = s["control"][..., None]
-        col = col[..., None, cols]
-        A = Ak + cf_ * Af + cm_ * Am
-        B = Bk + (cf_ * Bf + cm_ * Bm) * col
-        E = cf_ * Ef + cm_ * Em
-        return np.asarray(A), np.asarray(B), np.asarray(E)
+        return (Ak[..., rows], Af[..., rows], Am[..., rows], Bk[..., inputs], Bf[..., inputs],
+                Bm[..., inputs], Ef[..., gusts], Em[..., gusts])
 
     def matrices(self, t: ArrayLike, block: str = "coupled", **scales: ArrayLike
                  ) -> tuple[FloatArray, FloatArray]:
@@ -290,6 +302,45 @@ class LTVParts:
                     ) -> FloatArray:
         """``E(t)`` (per second per m/s or rad/s of gust), scale factors as in :meth:`system`."""
         return self.system(t, block, **scales)[2]
+
+
+def combine_parts(parts: tuple[FloatArray, ...], input_columns: ArrayLike, *,
+                  density: ArrayLike = 1.0, force: ArrayLike = 1.0, moment: ArrayLike = 1.0,
+                  inertia: ArrayLike = 1.0, control: ArrayLike = 1.0
+                  ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``A``, ``B`` and ``E`` from the parts (:meth:`LTVParts.parts_at`) and scale factors.
+
+    The exact affine dependence on the scale factors of :data:`SCALE_NAMES`: the force parts
+    scale with ``density * force``, the moment parts with ``density * moment / inertia``, and
+    the control-surface columns of ``B`` with ``control`` besides (the thrust column not).
+
+    Parameters
+    ----------
+    parts : tuple of ndarray
+        The eight parts, with leading shape ``shape``.
+    input_columns : array_like of int
+        Which of ``[T, delta_e, delta_a, delta_r]`` the columns of the ``B`` parts are.
+    density, force, moment, inertia, control : array_like
+        Scale factors (-), broadcast against ``shape``; validated.
+
+    Returns
+    -------
+    A, B, E : ndarray
+        As :meth:`LTVParts.system` returns them.
+    """
+    s = check_scales(density=density, force=force, moment=moment, inertia=inertia,
+                     control=control)
+    cf = s["density"] * s["force"]
+    cm = s["density"] * s["moment"] / s["inertia"]
+    Ak, Af, Am, Bk, Bf, Bm, Ef, Em = parts
+    cf_, cm_ = cf[..., None, None], cm[..., None, None]
+    col = np.ones((*s["control"].shape, 4))
+    col[..., 1:] = s["control"][..., None]
+    col = col[..., None, np.asarray(input_columns)]
+    A = Ak + cf_ * Af + cm_ * Am
+    B = Bk + (cf_ * Bf + cm_ * Bm) * col
+    E = cf_ * Ef + cm_ * Em
+    return np.asarray(A), np.asarray(B), np.asarray(E)
 
 
 def _gust_parts(y: FloatArray, u: FloatArray, params: RigidBodyParams

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym.models.discretize import EpisodeGrid
-from hypergym.models.minor_circle_parts import LTVParts, minor_circle_parts
+from hypergym.models.minor_circle_parts import LTVParts, combine_parts, minor_circle_parts
 from hypergym.models.plant import Signal
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
@@ -153,16 +153,26 @@ class MinorCirclePlant:
         """Ones: the loop's Dryden channels are its gust inputs as they are."""
         return np.ones((self.grid.n_steps + 1, len(self.gusts)))
 
+    @cached_property
+    def midpoint_parts(self) -> tuple[FloatArray, ...]:
+        """The loop's parts at every step midpoint of the grid (:meth:`LTVParts.parts_at`).
+
+        Evaluated once (the splines of the parts, point by point), so that :meth:`system` is
+        a gather and the affine combination.
+        """
+        parts = self.parts.parts_at(self.grid.midpoints(np.arange(self.grid.n_steps)),
+                                    np.asarray(self.loop.rows), list(self.input_columns),
+                                    list(self.loop.gusts))
+        return tuple(np.ascontiguousarray(p) for p in parts)
+
     def system(self, k: NDArray[np.intp], scales: Any, with_gusts: bool
                ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
         """``A``, ``B`` (inputs in order) and ``E`` (the loop's gusts, or None) at steps ``k``."""
-        t = self.grid.midpoints(k)
         factors = {key.removesuffix("_scale"): v for key, v in zip(MC_SCALE_KEYS, scales,
                                                                     strict=True)}
-        A, B, E = self.parts.system(t, "full", **factors)
-        rows = np.asarray(self.loop.rows)
-        return (A[:, rows][:, :, rows], B[:, rows][:, :, list(self.input_columns)],
-                E[:, rows][:, :, list(self.loop.gusts)] if with_gusts else None)
+        parts = tuple(np.take(p, k, axis=0) for p in self.midpoint_parts)
+        A, B, E = combine_parts(parts, self.input_columns, **factors)
+        return A, B, (E if with_gusts else None)
 
     def flight_condition(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Airspeed ``v_c s(t)`` (m/s) and the constant altitude (m) at times ``t`` (s)."""
