@@ -148,6 +148,8 @@ class LTVCore:
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
+        self._high = spec.obs_high[:n].astype(np.float64)
+        self._low = -self._high
 
     # ---------------------------------------------------------------------------- resets
     def reset(self, idx: NDArray[np.intp], options: Sequence[ResetOptions]) -> None:
@@ -377,14 +379,13 @@ class LTVCore:
         if self.sensor is not None and spec.sensor_noise is not None:
             x = x + spec.sensor_noise * self.sensor.next(self.rngs)
         obs = np.take(spec.schedule_rows, self.k, axis=0)
-        high = spec.obs_high[:self.n]
-        v = obs[:, :self.n]
-        # in float64, rounded once to float32 on storing; the bounds are float32 numbers, so
-        # clipping after the rounding gives what clipping before it would. A NaN (a diverged
-        # nonlinear flight) is observed at the upper bound.
-        np.multiply(x, spec.to_obs, out=v, casting="same_kind")
-        np.fmin(v, high, out=v)
-        np.maximum(v, -high, out=v)
+        # in float64, then rounded once to float32 on storing; the bounds are float32 numbers,
+        # so clipping before the rounding gives what clipping after it would. A NaN (a
+        # diverged nonlinear flight) is observed at the upper bound.
+        v = x * spec.to_obs
+        np.fmin(v, self._high, out=v)
+        np.maximum(v, self._low, out=v)
+        obs[:, :self.n] = v
         return obs
 
     def truncations(self, k: NDArray[np.intp], terminated: NDArray[np.bool_],

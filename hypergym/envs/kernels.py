@@ -57,6 +57,9 @@ def pair_advance(r0: Sequence[Any], r1: Sequence[Any], x0: Any, x1: Any,
     tuple
         The state after the step, each row summed left to right.
     """
+    if len(v) == 1:  # the same sums, unrolled for the commonest case (one input, no gusts)
+        v0 = v[0]
+        return (r0[0] * x0 + r0[1] * x1 + r0[2] * v0, r1[0] * x0 + r1[1] * x1 + r1[2] * v0)
     y0 = r0[0] * x0 + r0[1] * x1
     y1 = r1[0] * x0 + r1[1] * x1
     for j, vj in enumerate(v, 2):

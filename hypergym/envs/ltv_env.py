@@ -178,7 +178,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 return self._step_fast(k, action)
             if self._floats:
                 return self._step_floats(k, action)
-        if self._done is not None:
+        elif self._done is not None:
             raise RuntimeError(self._done)
         if k >= self._k_end:
             raise RuntimeError(
@@ -289,12 +289,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                              "command")
         u = (-1.0 if cmd < -1.0 else (1.0 if cmd > 1.0 else cmd)) * self._u_max[0]
         core = self.core
-        c = self._chunk_steps
-        j = k // c
-        if j != self._rows_j:
-            self._rows = core.trans[0].chunk(j).tolist()
-            self._rows_j = j
-        r0, r1 = self._rows[k % c]
+        r0, r1 = self._row(k)
         v = [u]
         if core.gusts is not None:
             kk = core.k
@@ -334,18 +329,14 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         """
         u = self._inputs(action)
         core = self.core
-        c = self._chunk_steps
-        j = k // c
-        if j != self._rows_j:
-            self._rows = core.trans[0].chunk(j).tolist()
-            self._rows_j = j
+        row = self._row(k)
         z = [*self._x, *u]
         if core.gusts is not None:
             kk = core.k
             kk[0] = k
             z += (core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()
             core.advance_gusts(kk)
-        y = self._x = self._matvec(self._rows[k % c], z)
+        y = self._x = self._matvec(row, z)
         k += 1
         self._k = k
         cost_state, cost_control = self._cost_x(y), self._cost_u(u)
@@ -365,6 +356,15 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             if self.render_mode == "human":
                 self.render()
         return self._observe(), -(cost_state + cost_control) * self._dt, terminated, truncated, info
+
+    def _row(self, k: int) -> list[list[float]]:
+        """``[Phi_k, Gamma_k]`` as lists of floats, from the chunk in hand (loaded if need be)."""
+        c = self._chunk_steps
+        j = k // c
+        if j != self._rows_j:
+            self._rows = self.core.trans[0].chunk(j).tolist()
+            self._rows_j = j
+        return self._rows[k - j * c]
 
     def _mark_done(self, terminated: bool) -> None:
         if terminated:
