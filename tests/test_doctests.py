@@ -12,6 +12,7 @@ MODULES = [
     "hypergym.models.discretize",
     "controllers.gms",
     "controllers.gms.transfer",
+    "controllers.rl.vec_env",
 ]
 
 

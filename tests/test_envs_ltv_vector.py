@@ -119,3 +119,82 @@ def test_vector_env_renders_a_frame_per_sub_environment():
     assert len(frames) == 2
     assert all(f.ndim == 3 and f.shape[2] == 3 and f.dtype == np.uint8 for f in frames)
     assert frames[0].std() > 0
+
+
+def test_reset_subenvs_resets_those_as_scalar_envs_and_leaves_the_others_alone():
+    env_id = "hypergym/MinorCircleLateral-v0"
+    kw = kwargs(env_id, window=(0.0, 2.0, 3.0))
+    m = gym.make(env_id, **kw).action_space.shape[0]
+    acts = actions(m, seed=2)[:30]
+
+    def run(reset_at):
+        envs = gym.make_vec(env_id, num_envs=N, vectorization_mode="vector_entry_point", **kw)
+        out = [envs.reset(seed=4)[0]]
+        for t, a in enumerate(acts):
+            if t == reset_at:
+                obs, info = envs.unwrapped.reset_subenvs([2, 0], seeds=[40, None])
+                out.append((obs, info))
+            out.append(envs.step(a))
+        return out
+
+    plain, mixed = run(None), run(10)
+    # the others' steps (sub-environment 1) go on as if nothing happened
+    for t in range(30):
+        a, b = plain[1 + t], mixed[1 + t + (t >= 10)]
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert np.asarray(x)[1].tobytes() == np.asarray(y)[1].tobytes()
+    # sub-environment 2 is a scalar env reset with seed 40, sub-environment 0 goes on with its
+    # own generator (a scalar env's reset() without a seed) after 10 steps
+    obs, info = mixed[11]
+    ref2 = gym.make(env_id, **kw)
+    ref0 = gym.make(env_id, **kw)
+    ref0.reset(seed=4)
+    for a in acts[:10]:
+        _, _, te, tr, _ = ref0.step(a[0])
+        assert not (te or tr)  # (the gentle commands of the first steps)
+    for j, (i, ref, seed) in enumerate([(2, ref2, 40), (0, ref0, None)]):
+        o, inf = ref.reset(seed=seed)
+        assert obs[j].tobytes() == o.tobytes()
+        assert info["state"][j].tobytes() == inf["state"].tobytes() and info["t"][j] == inf["t"]
+        assert tuple(v[j] for v in info["scales"].values()) == tuple(inf["scales"].values())
+        for t in range(10, 30):  # the next steps are ordinary ones, not a NEXT_STEP reset
+            step = mixed[1 + t + 1]
+            o, r, te, tr, _ = ref.step(acts[t][i])
+            assert step[0][i].tobytes() == o.tobytes() and step[1][i] == r
+            assert (step[2][i], step[3][i]) == (te, tr)
+            if te or tr:
+                break
+
+
+def test_reset_subenvs_refuses_bad_indices_seeds_and_options():
+    envs = gym.make_vec("hypergym/MinorCircleLateral-v0", num_envs=N, eps=1e-2,
+                        vectorization_mode="vector_entry_point").unwrapped
+    with pytest.raises(RuntimeError, match="reset"):
+        envs.reset_subenvs([0])
+    envs.reset_subenvs(range(N))  # every sub-environment: a first reset from OS entropy
+    for bad in ([0, 0], [N], [-1], [0.5], [True], 1, [[0]], ["0"]):
+        with pytest.raises(ValueError, match="indices"):
+            envs.reset_subenvs(bad)
+    for seeds in ([-1], [1.5], ["1"], [1, 2]):
+        with pytest.raises(ValueError, match="seed"):
+            envs.reset_subenvs([1], seeds=seeds)
+    with pytest.raises(ValueError, match="unknown reset option"):
+        envs.reset_subenvs([1], options=[{"bad": 1}])
+    obs, info = envs.reset_subenvs([], seeds=[])
+    assert obs.shape == (0, envs.single_observation_space.shape[0])
+    assert info["state"].shape[0] == info["t"].shape[0] == 0
+
+
+def test_reset_subenvs_restarts_the_frames_of_those_it_resets():
+    envs = gym.make_vec("hypergym/MinorCircleLateral-v0", num_envs=2, eps=1e-2,
+                        vectorization_mode="vector_entry_point", render_mode="rgb_array")
+    envs.reset(seed=0)
+    for _ in range(3):
+        envs.step(np.zeros((2, 2), dtype=np.float32))
+    envs.unwrapped.reset_subenvs([1])
+    assert envs.unwrapped._starts.tolist() == [0, 3]
+    u = envs.unwrapped._history[-1][2]
+    assert np.isnan(u[1]).all() and not np.isnan(u[0]).any()
+    envs.step(np.zeros((2, 2), dtype=np.float32))
+    frames = envs.render()
+    assert len(frames) == 2 and all(f.dtype == np.uint8 for f in frames)

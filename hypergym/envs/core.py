@@ -370,13 +370,17 @@ class LTVCore:
             ok = ok & inside[:, j]
         return np.asarray(~ok)
 
-    def observe(self) -> NDArray[np.float32]:
-        """Observations of every environment: measured states, progress, scheduling."""
+    def observe(self, idx: NDArray[np.intp] | None = None) -> NDArray[np.float32]:
+        """Observations of environments ``idx`` (default all), ``(len(idx), n_obs)``.
+
+        Measured states, progress and scheduling. Only environments ``idx`` draw sensor
+        noise, so observing a few (those just reset) leaves the others' noise streams alone.
+        """
         spec = self.spec
-        x = self.x
+        x, k = (self.x, self.k) if idx is None else (self.x[idx], self.k[idx])
         if self.sensor is not None and spec.sensor_noise is not None:
-            x = x + spec.sensor_noise * self.sensor.next(self.rngs)
-        obs = np.take(spec.schedule_rows, self.k, axis=0)
+            x = x + spec.sensor_noise * self.sensor.next(self.rngs, idx)
+        obs = np.take(spec.schedule_rows, k, axis=0)
         high = spec.obs_high[:self.n]
         v = obs[:, :self.n]
         # in float64, rounded once to float32 on storing; the bounds are float32 numbers, so

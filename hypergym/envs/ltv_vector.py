@@ -20,7 +20,9 @@ the episode's end where the env signals it (the minor-circle programs, task wind
 ``max_episode_steps`` steps since the reset if it is set (as ``gym.make(id,
 max_episode_steps=...)`` does with a ``TimeLimit``; the re-entry env's registered limit is its
 default). Options given to :meth:`~LTVVectorEnv.reset` apply to that reset only; autoresets use
-the make-kwargs.
+the make-kwargs. :meth:`~LTVVectorEnv.reset_subenvs` resets chosen sub-environments at once
+instead, leaving the others as they are: a same-step autoreset (stable-baselines3's ``VecEnv``,
+:mod:`controllers.rl.vec_env`) calls it on those that have just ended.
 
 Actions. One rule for every env: an array of shape ``(num_envs, m)``, or ``(num_envs,)`` when
 ``m = 1``, of real, finite numbers; anything else raises :class:`ValueError` naming the shape.
@@ -175,6 +177,81 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         info = {"state": core.x.copy(), "t": self._time(), "scales": scales,
                 "_state": mask, "_t": mask, "_scales": mask}
         return obs, info
+
+    def reset_subenvs(self, indices: Sequence[int] | NDArray[np.integer[Any]], *,
+                      seeds: Sequence[int | None] | None = None,
+                      options: Sequence[dict[str, Any] | None] | None = None
+                      ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Reset sub-environments ``indices`` now; the others are left as they are.
+
+        Sub-environment ``i`` resets as a scalar env does: ``reset(seed=s)`` for a seed ``s``
+        (a new generator seeded ``s``), ``reset()`` for None (its generator goes on; a new one
+        from OS entropy if it has none yet). Its next :meth:`step` is a normal step, not the
+        NEXT_STEP autoreset.
+
+        Parameters
+        ----------
+        indices : sequence of int
+            Distinct sub-environments, in ``[0, num_envs)``.
+        seeds : sequence of int or None, optional
+            One per index (default all None).
+        options : sequence of dict or None, optional
+            The scalar env's reset options, one per index (default None: the make-kwargs).
+
+        Returns
+        -------
+        obs : ndarray of float32, shape (len(indices), n_obs)
+            Their first observations, in the order of ``indices``.
+        info : dict
+            ``state`` (SI, ``(len(indices), n)``), ``t`` (s) and ``scales`` (a dict of arrays)
+            of those sub-environments, in the same order (no ``_key`` masks).
+
+        Raises
+        ------
+        ValueError
+            For a bad or repeated index, a seed that is not None or a non-negative integer, a
+            wrong number of seeds or options, or a bad option (named).
+        RuntimeError
+            Before the first reset, unless ``indices`` are every sub-environment.
+        """
+        N, core = self.num_envs, self.core
+        idx = np.asarray(indices)
+        if (idx.ndim != 1 or (idx.size and idx.dtype.kind not in "iu")
+                or not ((idx >= 0) & (idx < N)).all() or np.unique(idx).size != idx.size):
+            raise ValueError(f"indices must be distinct integers in [0, {N}), got {indices!r}")
+        idx = idx.astype(np.intp)
+        n = idx.size
+        seed_list = [None] * n if seeds is None else list(seeds)
+        opt_list = [None] * n if options is None else list(options)
+        if len(seed_list) != n or len(opt_list) != n:
+            raise ValueError(f"give one seed and one options dict per index ({n}), got "
+                             f"{len(seed_list)} seeds and {len(opt_list)} options")
+        for s in seed_list:
+            if s is not None and not (_is_int(s) and s >= 0):
+                raise ValueError(f"a seed must be None or a non-negative integer, got {s!r}")
+        per_env = [self.config.parse_options(o) for o in opt_list]
+        first = not core.rngs
+        if first and n != N:
+            raise RuntimeError("call reset() (or reset_subenvs of every sub-environment) first")
+        rngs: list[Any] = [None] * N if first else list(core.rngs)
+        for i, s in zip(idx.tolist(), seed_list, strict=True):
+            if s is not None or first:
+                rngs[i] = seeding.np_random(None if s is None else int(s))[0]
+        core.rngs = rngs
+        self._prev_done[idx] = False
+        core.reset(idx, per_env)
+        if self.render_mode is not None:
+            if first or n == N:
+                self._history = []
+                self._starts[:] = 0
+                self._record(np.full((N, self.config.n_actions), math.nan))
+            elif n:  # the last record now shows their reset, from which their frames start
+                t, x, u = self._history[-1]
+                t[idx], x[idx], u[idx] = self._time()[idx], core.x[idx], math.nan
+                self._starts[idx] = len(self._history) - 1
+        scales = {key: core.scales[idx, j] for j, key in enumerate(self.config.plant.scale_keys)}
+        info = {"state": core.x[idx], "t": self._time()[idx], "scales": scales}
+        return core.observe(idx), info
 
     def step(self, actions: NDArray[np.float32]
              ) -> tuple[NDArray[np.float32], FloatArray, NDArray[np.bool_], NDArray[np.bool_],
