@@ -1,21 +1,36 @@
-# rl-zoo3 hyperparameters for the hypergym environments (PPO).
-#   python -m rl_zoo3.train --algo ppo --env hypergym/ReentryPitch-v0 --gym-packages hypergym \
-#       --conf-file hyperparams/ppo.yml
-# A starting point, not tuned. The observation components span 1e-2 (deg) to 30 (Mach) and the
-# per-step reward is small (-(x'Qx + u'Ru) dt), hence VecNormalize of observations and rewards.
-# gamma = 0.99 at dt = 0.1 s is a 10 s horizon, about one or two short periods.
+# PPO for the hypergym RL benchmark: the hyperparameters that trained the committed policies.
+# Read by controllers.rl.train (`hypergym rl-train`, benchmarks/rl_protocol.py). One block per
+# family; the keys follow rl-zoo3's (n_envs, n_timesteps, then the algorithm's keywords) except
+# that policy_kwargs is a mapping, the policy is the zero-offset policy of
+# controllers.rl.zero_offset, the normalisation is the fixed one of controllers.rl.tasks (no
+# VecNormalize), and eval_points is the number of points of the learning curve.
+# Training is on 300-step task windows (controllers.rl.tasks); gamma = 0.99 is a horizon of
+# 100 steps (10 s of re-entry at dt = 0.1 s, 5 s of minor circle at dt = 0.05 s), several
+# short-period time constants. Not tuned by a search yet: a starting point from the issue's
+# scratch runs (PPO on windows, 64-64 tanh).
 
-hypergym/ReentryPitch-v0:
+reentry_pitch: &ppo
   n_envs: 8
-  n_timesteps: !!float 2e6
-  policy: 'MlpPolicy'
-  normalize: true
-  n_steps: 1024
+  n_timesteps: 400000
+  eval_points: 5
+  n_steps: 512
   batch_size: 256
-  gae_lambda: 0.95
   gamma: 0.99
+  gae_lambda: 0.95
   n_epochs: 10
-  ent_coef: 0.0
-  learning_rate: !!float 3e-4
+  learning_rate: 0.0003
   clip_range: 0.2
-  policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[64, 64], vf=[64, 64]))"
+  ent_coef: 0.0
+  policy_kwargs:
+    log_std_init: -1.0
+    net_arch: {pi: [64, 64], vf: [64, 64]}
+
+minor_circle_long:
+  <<: *ppo
+  n_envs: 6
+  n_timesteps: 1000000
+
+minor_circle_lat:
+  <<: *ppo
+  n_envs: 6
+  n_timesteps: 1000000

@@ -1,18 +1,29 @@
-# rl-zoo3 hyperparameters for the hypergym environments (SAC).
-#   python -m rl_zoo3.train --algo sac --env hypergym/ReentryPitch-v0 --gym-packages hypergym \
-#       --conf-file hyperparams/sac.yml
-# A starting point, not tuned (see ppo.yml for the normalisation and the discount).
+# SAC for the hypergym RL benchmark: the hyperparameters that trained the committed policies.
+# Read by controllers.rl.train; format as in hyperparams/ppo.yml. n_envs is the number of
+# training make-kwargs of the family (clean and disturbed, and each circle for the minor
+# circle), one environment each; one gradient step per vector step.
 
-hypergym/ReentryPitch-v0:
-  n_timesteps: !!float 5e5
-  policy: 'MlpPolicy'
-  normalize: true
-  learning_rate: !!float 3e-4
-  buffer_size: 300000
+reentry_pitch: &sac
+  n_envs: 2
+  n_timesteps: 60000
+  eval_points: 5
+  learning_rate: 0.0003
+  buffer_size: 200000
   batch_size: 256
   gamma: 0.99
   tau: 0.005
-  learning_starts: 10000
+  learning_starts: 2000
   train_freq: 1
   gradient_steps: 1
-  policy_kwargs: "dict(net_arch=[256, 256])"
+  policy_kwargs:
+    net_arch: [128, 128]
+
+minor_circle_long:
+  <<: *sac
+  n_envs: 6
+  n_timesteps: 180000
+
+minor_circle_lat:
+  <<: *sac
+  n_envs: 6
+  n_timesteps: 180000

@@ -1,0 +1,136 @@
+"""A trained policy's deterministic actor in numpy, for fast evaluation through the envs.
+
+:class:`NumpyActor` evaluates what SB3's ``predict(..., deterministic=True)`` returns on the
+normalised observation (the Gaussian mean for PPO, the squashed mean for SAC, the actor for
+TD3), with the zero-offset difference of :mod:`controllers.rl.zero_offset` where the policy
+has it, in float64 rather than through torch: for one observation it is far faster, and it
+acts on a batch of observations alike. It implements :class:`controllers.protocol.Controller`
+(``reset``, ``act(obs, t)``) on the env's raw observations, normalising them itself.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controllers.rl.tasks import Normalizer
+
+__all__ = ["NumpyActor", "network_layers"]
+
+FloatArray = NDArray[np.float64]
+Layer = tuple[FloatArray, FloatArray | None, Callable[[FloatArray], FloatArray] | None]
+
+
+def network_layers(module: Any) -> tuple[list[Layer], int | None]:
+    """A torch MLP as numpy layers ``(W, b, activation)``, and its zero-state difference.
+
+    Parameters
+    ----------
+    module : torch.nn.Module
+        A ``Linear``, an activation (``Tanh``, ``ReLU``), a ``Sequential`` of them, or a
+        :class:`~controllers.rl.zero_offset.ZeroStateDifference` around one.
+
+    Returns
+    -------
+    layers : list
+        In order; an activation applies after its layer.
+    n_states : int or None
+        The difference's ``n_states`` if the module (at its top) is one, else None.
+    """
+    import torch.nn as nn
+
+    from controllers.rl.zero_offset import ZeroStateDifference
+
+    acts: dict[type, Callable[[FloatArray], FloatArray]] = {
+        nn.Tanh: np.tanh, nn.ReLU: lambda v: np.maximum(v, 0.0)}
+    if isinstance(module, ZeroStateDifference):
+        inner, _ = network_layers(module.net)
+        return inner, module.n_states
+    out: list[list[Any]] = []
+    mods = list(module) if isinstance(module, nn.Sequential) else [module]
+    for mod in mods:
+        if isinstance(mod, nn.Linear):
+            b = None if mod.bias is None else mod.bias.detach().double().numpy()
+            out.append([mod.weight.detach().double().numpy(), b, None])
+        elif type(mod) in acts and out:
+            out[-1][2] = acts[type(mod)]
+        elif isinstance(mod, nn.Sequential | ZeroStateDifference):
+            raise ValueError(f"nested {type(mod).__name__} in a policy network is not supported")
+        else:
+            raise ValueError(f"unsupported layer {mod!r} in the policy network")
+    return [(W, b, f) for W, b, f in out], None
+
+
+def _run(layers: list[Layer], z: FloatArray) -> FloatArray:
+    for W, b, f in layers:
+        z = z @ W.T
+        if b is not None:
+            z = z + b
+        if f is not None:
+            z = f(z)
+    return z
+
+
+class NumpyActor:
+    """The deterministic actor of an SB3 PPO, SAC or TD3 MLP policy (module notes).
+
+    Parameters
+    ----------
+    model : stable_baselines3 algorithm
+        The trained model.
+    normalizer : Normalizer
+        The fixed normalisation it was trained with.
+    name : str
+        Its name in comparisons.
+    """
+
+    def __init__(self, model: Any, normalizer: Normalizer, name: str = "learned") -> None:
+        self.name = name
+        self.normalizer = normalizer
+        self._offset = np.asarray(normalizer.offset)
+        self._scale = np.asarray(normalizer.scale)
+        pol = model.policy
+        # (hidden part, its zero-state difference, head applied after the difference, squash)
+        if hasattr(pol, "actor") and hasattr(pol.actor, "latent_pi"):  # SAC
+            self._body, self._n0 = network_layers(pol.actor.latent_pi)
+            self._head = network_layers(pol.actor.mu)[0]
+            self._squash = True
+        elif hasattr(pol, "actor"):  # TD3: mu = [difference of the layers], tanh
+            mu = list(pol.actor.mu)
+            self._body, self._n0 = network_layers(mu[0] if len(mu) == 2 else
+                                                  type(pol.actor.mu)(*mu[:-1]))
+            self._head = []
+            self._squash = True
+        else:  # PPO
+            self._body, self._n0 = network_layers(pol.mlp_extractor.policy_net)
+            self._head = network_layers(pol.action_net)[0]
+            self._squash = False
+        if self._n0 is not None and self._n0 != normalizer.n_states:
+            raise ValueError(f"the policy differences {self._n0} state rows but the normaliser "
+                             f"has {normalizer.n_states}")
+
+    def reset(self, profile: Any = None, seed: int | None = None) -> None:
+        """Nothing to reset: the actor is deterministic and memoryless."""
+
+    def actions(self, obs: NDArray[Any]) -> NDArray[np.float32]:
+        """Normalised actions of a batch of raw observations ``(N, n_obs) -> (N, m)``."""
+        z = (np.asarray(obs, dtype=np.float64) - self._offset) / self._scale
+        z = z.astype(np.float32).astype(np.float64)  # what SB3 is fed: float32
+        if self._n0 is not None:
+            z0 = z.copy()
+            z0[:, :self._n0] = 0.0
+            both = _run(self._body, np.concatenate([z, z0]))
+            h = both[:len(z)] - both[len(z):]
+        else:
+            h = _run(self._body, z)
+        a = _run(self._head, h)
+        if self._squash:
+            a = np.tanh(a)
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
+        """Normalised command at one raw observation ``obs`` (``t`` unused, s)."""
+        return self.actions(np.asarray(obs)[None])[0]

@@ -1,0 +1,75 @@
+"""Crash-safe files of the RL protocol: atomic writes, and reads that name a corrupt file.
+
+A run of the sweep can be killed at any moment (a session ends every running command). Every
+file is therefore written to a temporary file in its folder, flushed to disk and moved over
+its name with ``os.replace``: a reader sees the old file or the new one, never part of one.
+A file that is unreadable anyway (written by something else, or damaged) raises
+:class:`CorruptFileError` naming it, so that a resume can set it aside and redo that run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+__all__ = ["CorruptFileError", "atomic_write_bytes", "atomic_write_json", "read_json"]
+
+
+class CorruptFileError(ValueError):
+    """A file of the protocol that cannot be read; ``path`` names it."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        super().__init__(f"{path} is corrupt ({reason}); delete it or move it aside to redo it")
+        self.path = path
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (module notes); the folder is created."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return out
+
+
+def atomic_write_json(path: str | os.PathLike[str], data: Any) -> Path:
+    """Write ``data`` as indented JSON to ``path`` atomically."""
+    return atomic_write_bytes(path, (json.dumps(data, indent=2, default=float) + "\n").encode())
+
+
+def read_json(path: str | os.PathLike[str], keys: tuple[str, ...] = ()) -> Any:
+    """The JSON object at ``path``, which must hold ``keys``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` does not exist.
+    CorruptFileError
+        If it is not valid JSON, not an object, or lacks one of ``keys`` (named).
+    """
+    p = Path(path)
+    text = p.read_text()
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise CorruptFileError(p, f"not valid JSON: {exc}") from None
+    if not isinstance(data, dict):
+        raise CorruptFileError(p, f"a JSON {type(data).__name__}, not an object")
+    missing = [k for k in keys if k not in data]
+    if missing:
+        raise CorruptFileError(p, f"missing {missing}")
+    return data
