@@ -1,50 +1,45 @@
-"""Train the learned policies the comparison uses.
+"""Train one policy of the RL protocol, or publish a finished run for the comparison.
 
-    python scripts/train.py --algo ppo --timesteps 1500000 --out policies/ppo_reentry_pitch
-    python scripts/train.py --algo sac --timesteps 150000 --out policies/sac_reentry_pitch
-    python scripts/train.py --env mc-long --algo ppo --timesteps 1000000 \\
-        --out policies/ppo_minor_circle_long
-    python scripts/train.py --env mc-lat --algo sac --timesteps 100000 \\
-        --out policies/sac_minor_circle_lat
+    python scripts/train.py --family reentry_pitch --algo ppo --seed 0
+    python scripts/train.py --publish --family reentry_pitch --algo ppo --seed 0
 
-Writes ``OUT.zip``, ``OUT.vecnormalize.pkl`` and ``OUT.json`` (budget and wall time) via
-:func:`controllers.learned.train`, with a progress bar. The minor-circle policies are trained
-on the three circles at once (one parallel environment per circle, cycled), with severe
-turbulence and randomised parameters, at the default ``eps``; the observation's nominal bank
-angle tells the circles apart.
+Training is :func:`controllers.rl.train.train_run` (task windows, fixed normalisation, the
+zero-offset policy, ``hyperparams/<algo>.yml``, a progress bar and TensorBoard logs under
+``OUT/tensorboard``), then the full-episode evaluation; both are skipped if already done.
+``--publish`` copies the run into ``policies/<algo>_<family>/``, where ``hypergym compare``
+finds its learned rows. The whole sweep is ``benchmarks/rl_protocol.py``.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+from pathlib import Path
 
-from controllers.learned import ALGORITHMS, TRAINING_ENV, train
+from controllers.compare.scenarios import POLICY_DIR
+from controllers.rl.protocol import publish, run_one
+from controllers.rl.tasks import FAMILIES
+from controllers.rl.train import ALGORITHMS
 
-ENVS = {"reentry-pitch": "hypergym/ReentryPitch-v0",
-        "mc-long": "hypergym/MinorCircleLongitudinal-v0",
-        "mc-lat": "hypergym/MinorCircleLateral-v0"}
-CIRCLES = (1.0, 0.5, 0.1)
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "rl"
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description="Train a PPO or SAC policy on a hypergym env")
+    """Parse the arguments and train (or publish) one run."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--family", choices=FAMILIES, required=True)
     parser.add_argument("--algo", choices=ALGORITHMS, required=True)
-    parser.add_argument("--env", choices=sorted(ENVS), default="reentry-pitch")
-    parser.add_argument("--timesteps", type=int, required=True, help="training budget (steps)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", required=True, help="output stem, e.g. policies/ppo")
-    parser.add_argument("--n-envs", type=int, default=4, help="parallel envs (PPO)")
-    parser.add_argument("--log-std-init", type=float, default=None,
-                        help="PPO's initial log std of the action noise (default -1)")
+    parser.add_argument("--out", type=Path, default=OUT, help="root folder of the sweep")
+    parser.add_argument("--timesteps", type=int, default=None,
+                        help="budget in place of the hyperparameter file's (a quick look)")
+    parser.add_argument("--publish", action="store_true",
+                        help=f"copy the finished run into {POLICY_DIR}")
     args = parser.parse_args()
-    kwargs: dict | list = dict(TRAINING_ENV)
-    if args.env != "reentry-pitch":
-        kwargs = [{**TRAINING_ENV, "r_bar": r} for r in CIRCLES]
-    meta = train(args.algo, args.out, timesteps=args.timesteps, seed=args.seed,
-                 env_id=ENVS[args.env], env_kwargs=kwargs, n_envs=args.n_envs,
-                 log_std_init=args.log_std_init)
-    print(json.dumps({k: meta[k] for k in ("algo", "timesteps", "seed", "wall_time_s")}))
+    if args.publish:
+        print(publish(args.out, POLICY_DIR, args.family, args.algo, args.seed))
+    else:
+        print(run_one(args.out, args.family, args.algo, args.seed, timesteps=args.timesteps,
+                      progress_bar=True))
 
 
 if __name__ == "__main__":

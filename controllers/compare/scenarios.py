@@ -80,11 +80,12 @@ randomised density, aerodynamic coefficients, inertia and control effectiveness,
 0.01 deg (0.01 deg/s) sensor noise on the angles and rates (1.7e-4 m/s on the speed)."""
 
 CONTROLLERS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "ppo", "sac",
-               "open-loop")
+               "td3", "open-loop")
 """Every controller name :func:`build_controllers` knows."""
 
 POLICY_DIR = Path(__file__).resolve().parents[2] / "policies"
-"""Where the committed learned policies live (``scripts/train.py`` writes them)."""
+"""Where the committed learned policies live: ``<algo>_<family>/`` folders, seed 0 of the RL
+protocol's sweep (:mod:`controllers.rl.protocol`, ``benchmarks/rl_protocol.py``)."""
 
 
 @cache
@@ -254,12 +255,19 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CON
 
 
 def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Path) -> None:
-    """Append the saved policy at ``path``, or the reason it is missing to ``skipped``."""
-    from controllers.learned import LearnedPolicy
+    """Append the saved policy in folder ``path``, or why it cannot be loaded to ``skipped``.
+
+    A missing or corrupt file skips that controller (named), not the whole comparison.
+    """
+    from controllers.rl.files import CorruptFileError
+    from controllers.rl.protocol import load_actor
 
     try:
-        out.append(LearnedPolicy(path))
+        out.append(load_actor(path, name=name))
     except FileNotFoundError as exc:
+        skipped.append(f"{name}: {exc.filename or exc} is missing: run benchmarks/"
+                       "rl_protocol.py and publish its seed-0 runs")
+    except CorruptFileError as exc:
         skipped.append(f"{name}: {exc}")
 
 

@@ -28,7 +28,7 @@ from controllers.rl.evaluate import EVAL_SEEDS, Evaluation, evaluate, zero_state
 from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.tasks import FAMILIES, Normalizer, family
 
-__all__ = ["SEEDS", "evaluate_run", "load_actor", "plan", "report", "run_one"]
+__all__ = ["SEEDS", "evaluate_run", "load_actor", "plan", "publish", "report", "run_one"]
 
 SEEDS: dict[str, int] = {"ppo": 5, "sac": 2, "td3": 2}
 """Training seeds per algorithm in the default plan."""
@@ -94,6 +94,21 @@ def evaluate_run(folder: Path, fam_name: str, cache: Path,
     out["wall_time_s"] = time.perf_counter() - t0
     atomic_write_json(folder / "eval.json", out)
     return out
+
+
+def publish(out: str | Path, dest: str | Path, fam: str, algo: str, seed: int = 0) -> Path:
+    """Copy a finished run into ``dest/<algo>_<family>/`` (the comparison's learned rows).
+
+    Copies ``policy.zip``, ``run.json`` (seed, budget, wall time, hyperparameters, versions,
+    normaliser, learning curve) and ``eval.json``, each atomically.
+    """
+    src = run_dir(Path(out), fam, algo, seed)
+    read_json(src / "run.json", ("algo", "normalizer"))
+    read_json(src / "eval.json", ("clean", "disturbed"))
+    target = Path(dest) / f"{algo}_{fam}"
+    for name in ("policy.zip", "run.json", "eval.json"):
+        atomic_write_bytes(target / name, (src / name).read_bytes())
+    return target
 
 
 def _finished(path: Path, keys: tuple[str, ...]) -> bool:

@@ -29,7 +29,8 @@ from controllers.rl.evaluate import evaluate
 from controllers.rl.files import atomic_write_bytes, atomic_write_json
 from controllers.rl.tasks import Family, Normalizer, family
 
-__all__ = ["ALGORITHMS", "CURVE_SEEDS", "HYPERPARAMS", "hyperparameters", "train_run"]
+__all__ = ["ALGORITHMS", "CURVE_SEEDS", "HYPERPARAMS", "hyperparameters", "train_run",
+           "training_env"]
 
 ALGORITHMS = ("ppo", "sac", "td3")
 """The algorithms of the benchmark."""
@@ -61,18 +62,28 @@ def _policy_class(algo: str) -> Any:
             "td3": zo.ZeroOffsetTD3Policy}[algo]
 
 
-def _vec_env(fam: Family, n_envs: int, seed: int, normalizer: Normalizer) -> Any:
+def training_env(fam: Family | str, n_envs: int, seed: int,
+                 normalizer: Normalizer | None = None) -> Any:
+    """The training environments of a family as an SB3 ``VecEnv``, normalised.
+
+    ``n_envs`` scalar envs on the family's training make-kwargs (cycled), each in a
+    ``Monitor``, seeded ``seed + i``, under :class:`~controllers.rl.normalize.VecFixedNormalize`
+    with the family's normaliser (or ``normalizer``).
+    """
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from controllers.rl.normalize import VecFixedNormalize
 
     def maker(i: int) -> Any:
+        assert isinstance(fam, Family)
         return lambda: Monitor(fam.make_train_env(i))
 
+    if isinstance(fam, str):
+        fam = family(fam)
     venv = DummyVecEnv([maker(i) for i in range(n_envs)])
     venv.seed(seed)
-    return VecFixedNormalize(venv, normalizer)
+    return VecFixedNormalize(venv, fam.normalizer() if normalizer is None else normalizer)
 
 
 def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
@@ -116,7 +127,7 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
     norm = fam.normalizer()
     run_dir = Path(out) / family_name / algo / f"seed{int(seed)}"
     torch.set_num_threads(1)
-    venv = _vec_env(fam, n_envs, int(seed), norm)
+    venv = training_env(fam, n_envs, int(seed), norm)
     kwargs = dict(hyper)
     kwargs["policy_kwargs"] = {**kwargs.get("policy_kwargs", {}), "n_states": norm.n_states}
     if algo == "td3" and "action_noise_sigma" in kwargs:

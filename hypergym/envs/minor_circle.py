@@ -293,6 +293,16 @@ class MinorCircleEnv(LTVEnv):
     :class:`ValueError` naming it. The make-kwargs and their defaults are the fields of
     :class:`MinorCircleParams`.
 
+    ## Training and Evaluation Tasks
+
+    The benchmark (``controllers.rl``, ``benchmarks/rl_protocol.py``) trains the longitudinal
+    and lateral loops on task windows and evaluates on whole programs. Training: one
+    environment per circle (``r_bar`` 1.0, 0.5 and 0.1), clean and disturbed, each with a
+    300-step window starting anywhere along its program (``window=(0, T - 15, 15)``, ``T``
+    the program's length in s). Evaluation: the whole program with no window, exactly as
+    ``hypergym compare`` flies it, scored as cost over the TV-LQR optimum's cost on the same
+    seed.
+
     ## Version History
 
     * v0: Initial version.

@@ -279,6 +279,17 @@ class ReentryPitchEnv(LTVEnv):
     :class:`ValueError` naming it. The make-kwargs and their defaults are the fields of
     :class:`ReentryPitchParams`.
 
+    ## Training and Evaluation Tasks
+
+    The benchmark (``controllers.rl``, ``benchmarks/rl_protocol.py``) trains on task windows
+    and evaluates on the whole profile. Training: ``window=(0, 1080, 30)``, 300-step episodes
+    starting anywhere along the entry, clean and disturbed, so that a budget of a few hundred
+    thousand steps holds thousands of upsets over the whole schedule (a full episode is 11,100
+    steps, nearly all of them spent holding an already regulated state). Evaluation: the full
+    profile with no window, exactly as ``hypergym compare`` flies it, scored as cost over the
+    TV-LQR optimum's cost on the same seed. The clean cost is dominated by any action
+    commanded at zero error, which the benchmark's policies remove by construction.
+
     ## Version History
 
     * v0: Initial version.

@@ -1,0 +1,73 @@
+"""The RL protocol: the plan, a run trained and evaluated end to end, resumed, and reported."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from controllers.rl.protocol import load_actor, plan, report, run_one
+from controllers.rl.tasks import FAMILIES
+
+
+def test_plan_puts_two_seeds_of_everything_first():
+    runs = plan()
+    assert len(runs) == len(FAMILIES) * (5 + 2 + 2)
+    assert len(set(runs)) == len(runs)
+    first = runs[: len(FAMILIES) * 3 * 2]
+    assert all(s < 2 for _, _, s in first)
+    assert sorted({s for f, a, s in runs if a == "ppo"}) == [0, 1, 2, 3, 4]
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rl")
+    status = [run_one(out, "minor_circle_lat", "ppo", s, timesteps=2000, seeds=(0, 1))
+              for s in (0, 1)]
+    return out, status
+
+
+def test_a_run_is_trained_evaluated_and_resumed(sweep):
+    out, status = sweep
+    assert all("trained 3072 steps" in s for s in status)  # one rollout of 6 x 512 steps
+    folder = out / "minor_circle_lat" / "ppo" / "seed0"
+    meta = json.loads((folder / "run.json").read_text())
+    assert meta["timesteps"] == 3072 and meta["seed"] == 0 and meta["curve"]
+    ev = json.loads((folder / "eval.json").read_text())
+    assert np.array(ev["clean"]["cost"]).shape == (3, 2)  # three circles, two seeds
+    assert ev["zero_state_action"]["max_abs"] < 1e-9  # the zero-offset policy
+    again = run_one(out, "minor_circle_lat", "ppo", 0, timesteps=2000, seeds=(0, 1))
+    assert again.endswith("trained before, evaluated before")
+
+
+def test_a_corrupt_evaluation_is_named_and_redone(sweep, capsys):
+    out, _ = sweep
+    folder = out / "minor_circle_lat" / "ppo" / "seed1"
+    good = json.loads((folder / "eval.json").read_text())
+    (folder / "eval.json").write_text('{"clean": {"cost": [[1.0, ')  # a crash mid-write
+    status = run_one(out, "minor_circle_lat", "ppo", 1, timesteps=2000, seeds=(0, 1))
+    assert "trained before" in status and "evaluated in" in status
+    assert "eval.json is corrupt" in capsys.readouterr().out
+    assert json.loads((folder / "eval.json").read_text())["clean"] == good["clean"]
+
+
+def test_a_truncated_policy_is_named(sweep, tmp_path):
+    out, _ = sweep
+    src = out / "minor_circle_lat" / "ppo" / "seed0"
+    bad = tmp_path / "seed0"
+    bad.mkdir()
+    (bad / "run.json").write_bytes((src / "run.json").read_bytes())
+    (bad / "policy.zip").write_bytes((src / "policy.zip").read_bytes()[:200])
+    from controllers.rl.files import CorruptFileError
+
+    with pytest.raises(CorruptFileError, match="policy.zip"):
+        load_actor(bad)
+
+
+def test_report_has_every_condition(sweep):
+    out, _ = sweep
+    text = report(out, n_resamples=200)
+    assert "| minor_circle_lat | ppo | clean |" in text
+    assert "| minor_circle_lat | ppo | disturbed |" in text
+    assert (out / "curves-minor_circle_lat.png").stat().st_size > 10_000
