@@ -14,12 +14,21 @@ torch thread. The results (``results.md``, ``curves-<family>.png``, each run's `
 
 from __future__ import annotations
 
-import argparse
-import concurrent.futures as cf
-import sys
-from pathlib import Path
+import os
 
-from tqdm import tqdm
+# One thread per run: the runs go side by side on the cores, and idle OpenBLAS workers of one
+# run spinning beside another run's stall its small matrix exponentials many-fold. Set before
+# numpy is imported, and inherited by the spawned runs.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import concurrent.futures as cf  # noqa: E402
+import multiprocessing as mp  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from tqdm import tqdm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "rl"
@@ -27,7 +36,7 @@ OUT = ROOT / "benchmarks" / "results" / "rl"
 
 def main(argv: list[str] | None = None) -> None:
     """Parse the arguments, run the missing runs, print the report."""
-    from controllers.rl.protocol import SEEDS, plan, report, run_one
+    from controllers.rl.protocol import SEEDS, plan, report, report_ood, run_one, run_ood
     from controllers.rl.tasks import FAMILIES
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -40,16 +49,22 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--timesteps", type=int, default=None,
                     help="budget per run in place of the hyperparameter files' (a quick look)")
     ap.add_argument("--report", action="store_true", help="only gather the finished runs")
+    ap.add_argument("--ood", action="store_true",
+                    help="evaluate the finished runs out of distribution, then report")
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.error(f"--workers must be >= 1, got {args.workers}")
     seeds = {a: (args.seeds if args.seeds is not None else SEEDS[a]) for a in args.algos}
     if not args.report:
         runs = plan(args.families, seeds)
-        with cf.ProcessPoolExecutor(args.workers, max_tasks_per_child=1) as pool, \
+        # spawned, not forked: a fresh interpreter per run, no thread pools inherited mid-use
+        spawn = mp.get_context("spawn")
+        with cf.ProcessPoolExecutor(args.workers, mp_context=spawn,
+                                    max_tasks_per_child=1) as pool, \
                 tqdm(total=len(runs), desc="runs", unit="run") as bar:
-            futures = {pool.submit(run_one, args.out, f, a, s, timesteps=args.timesteps): (f, a, s)
-                       for f, a, s in runs}
+            futures = {(pool.submit(run_ood, args.out, f, a, s) if args.ood else
+                        pool.submit(run_one, args.out, f, a, s, timesteps=args.timesteps)):
+                       (f, a, s) for f, a, s in runs}
             for fut in cf.as_completed(futures):
                 try:
                     tqdm.write(fut.result())
@@ -58,6 +73,8 @@ def main(argv: list[str] | None = None) -> None:
                     tqdm.write(f"{f} {a} seed {s}: FAILED ({type(exc).__name__}: {exc})")
                 bar.update(1)
     print(report(args.out))
+    if args.ood:
+        print(report_ood(args.out))
 
 
 if __name__ == "__main__":

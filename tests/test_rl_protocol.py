@@ -71,3 +71,15 @@ def test_report_has_every_condition(sweep):
     assert "| minor_circle_lat | ppo | clean |" in text
     assert "| minor_circle_lat | ppo | disturbed |" in text
     assert (out / "curves-minor_circle_lat.png").stat().st_size > 10_000
+
+
+def test_out_of_distribution_evaluation_and_table(sweep):
+    from controllers.rl.protocol import report_ood, run_ood
+
+    out, _ = sweep
+    for s in (0, 1):
+        assert "OOD evaluated in" in run_ood(out, "minor_circle_lat", "ppo", s, seeds=(0,))
+    assert run_ood(out, "minor_circle_lat", "ppo", 0, seeds=(0,)).endswith("evaluated before")
+    text = report_ood(out, n_resamples=200)
+    assert "| minor_circle_lat | ppo | mc-lat-r0.5-eps0.003 |" in text
+    assert "| minor_circle_lat | ppo | mc-lat-r0.5-eps0.01 |" in text

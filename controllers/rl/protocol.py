@@ -28,7 +28,19 @@ from controllers.rl.evaluate import EVAL_SEEDS, Evaluation, evaluate, zero_state
 from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.tasks import FAMILIES, Normalizer, family
 
-__all__ = ["SEEDS", "evaluate_run", "load_actor", "plan", "publish", "report", "run_one"]
+__all__ = [
+    "OOD",
+    "SEEDS",
+    "evaluate_ood",
+    "evaluate_run",
+    "load_actor",
+    "plan",
+    "publish",
+    "report",
+    "report_ood",
+    "run_one",
+    "run_ood",
+]
 
 SEEDS: dict[str, int] = {"ppo": 5, "sac": 2, "td3": 2}
 """Training seeds per algorithm in the default plan."""
@@ -96,6 +108,30 @@ def evaluate_run(folder: Path, fam_name: str, cache: Path,
     return out
 
 
+OOD: dict[str, tuple[str, ...]] = {
+    "reentry_pitch": ("betts70", "betts70-disturbed"),
+    "minor_circle_long": ("mc-long-r0.5-eps0.003", "mc-long-r0.5-eps0.01"),
+    "minor_circle_lat": ("mc-lat-r0.5-eps0.003", "mc-lat-r0.5-eps0.01"),
+}
+"""Out-of-distribution scenarios of each family: another entry (Betts' heat-limited optimum)
+for the re-entry policies, trained on the Shuttle entry; faster speed programs (eps = 3e-3
+and 1e-2) for the minor-circle policies, trained at eps = 1e-3."""
+
+
+def evaluate_ood(folder: Path, fam_name: str, cache: Path,
+                 seeds: Sequence[int] = EVAL_SEEDS) -> dict[str, Any]:
+    """Evaluate a finished run on its family's :data:`OOD` scenarios; writes ``ood.json``."""
+    from controllers.compare.scenarios import scenarios
+
+    main, sweep = scenarios(full=True)
+    by_name = {s.name: s for s in main + sweep}
+    actor = load_actor(folder)
+    ev = evaluate(actor, [by_name[n] for n in OOD[fam_name]], seeds, cache)
+    out = {"seeds": list(seeds), "ood": ev.to_json()}
+    atomic_write_json(folder / "ood.json", out)
+    return out
+
+
 def publish(out: str | Path, dest: str | Path, fam: str, algo: str, seed: int = 0) -> Path:
     """Copy a finished run into ``dest/<algo>_<family>/`` (the comparison's learned rows).
 
@@ -144,6 +180,47 @@ def run_one(out: str | Path, fam: str, algo: str, seed: int, *,
         ev = evaluate_run(folder, fam, out / "cache", seeds)
         status.append(f"evaluated in {ev['wall_time_s']:.0f} s")
     return f"{fam} {algo} seed {seed}: " + ", ".join(status)
+
+
+def run_ood(out: str | Path, fam: str, algo: str, seed: int,
+            seeds: Sequence[int] = EVAL_SEEDS) -> str:
+    """Evaluate a finished run out of distribution (unless done); a one-line status."""
+    folder = run_dir(Path(out), fam, algo, seed)
+    if _finished(folder / "ood.json", ("ood",)):
+        return f"{fam} {algo} seed {seed}: OOD evaluated before"
+    t0 = time.perf_counter()
+    evaluate_ood(folder, fam, Path(out) / "cache", seeds)
+    return f"{fam} {algo} seed {seed}: OOD evaluated in {time.perf_counter() - t0:.0f} s"
+
+
+def report_ood(out: str | Path, n_resamples: int = 2000) -> str:
+    """The out-of-distribution table (Markdown): one row per family, algorithm and scenario."""
+    from controllers.rl.stats import aggregate_cost_ratio
+
+    out = Path(out)
+    lines = ["| family | algorithm | scenario | IQM cost/TV-LQR | CI low | CI high | seeds | "
+             "episodes | divergences |", "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+    for fam in FAMILIES:
+        for algo in SEEDS:
+            evs = []
+            for folder in sorted((out / fam / algo).glob("seed*")):
+                try:
+                    evs.append(Evaluation.from_json(read_json(folder / "ood.json",
+                                                              ("ood",))["ood"]))
+                except (FileNotFoundError, CorruptFileError):
+                    continue
+            if len(evs) < 2:
+                continue
+            for i, name in enumerate(evs[0].scenarios):
+                r = np.stack([e.ratio[i] for e in evs])
+                d = np.stack([e.diverged[i] for e in evs])
+                sm = aggregate_cost_ratio(r, d, n_resamples=n_resamples)
+                lines.append(f"| {fam} | {algo} | {name} | {sm.ci.point:.4g} | "
+                             f"{sm.ci.low:.4g} | {sm.ci.high:.4g} | {sm.n_seeds} | "
+                             f"{sm.n_episodes} | {sm.divergences} |")
+    text = "\n".join(lines) + "\n"
+    atomic_write_bytes(out / "results-ood.md", text.encode())
+    return text
 
 
 def report(out: str | Path, n_resamples: int = 2000) -> str:
