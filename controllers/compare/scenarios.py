@@ -265,8 +265,9 @@ def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Pat
     try:
         out.append(load_actor(path, name=name))
     except FileNotFoundError as exc:
-        skipped.append(f"{name}: {exc.filename or exc} is missing: run benchmarks/"
-                       "rl_protocol.py and publish its seed-0 runs")
+        skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); only "
+                       "runs that pass the quality floor of tests/test_rl_policies.py are "
+                       "published (benchmarks/results/rl/results.md has every run)")
     except CorruptFileError as exc:
         skipped.append(f"{name}: {exc}")
 

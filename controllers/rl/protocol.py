@@ -264,8 +264,7 @@ def report(out: str | Path, n_resamples: int = 2000) -> str:
                 n_resamples=n_resamples)
         if bands:
             plot_learning_curves(bands, out / f"curves-{fam}.png",
-                                 title=f"{fam}: full clean episodes (seeds 100, 101) during "
-                                       "training on task windows")
+                                 title=f"{fam}: full clean episodes while training on windows")
     text = markdown_table(rows) + "\n\n" + "\n".join(lines) + "\n"
     atomic_write_bytes(out / "results.md", text.encode())
     return text
