@@ -37,11 +37,13 @@ OUT = ROOT / "benchmarks" / "results" / "rl"
 def main(argv: list[str] | None = None) -> None:
     """Parse the arguments, run the missing runs, print the report."""
     from controllers.rl.protocol import SEEDS, plan, report, report_ood, run_one, run_ood
-    from controllers.rl.tasks import FAMILIES
+    from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=OUT)
-    ap.add_argument("--families", nargs="+", default=list(FAMILIES), choices=FAMILIES)
+    ap.add_argument("--families", nargs="+", default=list(FAMILIES),
+                    choices=FAMILIES + HOLDOUT_FAMILIES,
+                    help="default: the three families (the held-out-circle splits on request)")
     ap.add_argument("--algos", nargs="+", default=list(SEEDS), choices=list(SEEDS))
     ap.add_argument("--seeds", type=int, default=None,
                     help="training seeds per algorithm (default: 5 PPO, 2 SAC, 2 TD3)")

@@ -34,3 +34,14 @@ minor_circle_lat:
   <<: *ppo
   n_envs: 6
   n_timesteps: 1000000
+
+# the held-out-circle splits (trained on r_bar = 1.0 and 0.1): as their families
+minor_circle_long_holdout:
+  <<: *ppo
+  n_envs: 4
+  n_timesteps: 1000000
+
+minor_circle_lat_holdout:
+  <<: *ppo
+  n_envs: 4
+  n_timesteps: 1000000

@@ -27,3 +27,14 @@ minor_circle_lat:
   <<: *sac
   n_envs: 6
   n_timesteps: 180000
+
+# the held-out-circle splits (trained on r_bar = 1.0 and 0.1): as their families
+minor_circle_long_holdout:
+  <<: *sac
+  n_envs: 4
+  n_timesteps: 180000
+
+minor_circle_lat_holdout:
+  <<: *sac
+  n_envs: 4
+  n_timesteps: 180000

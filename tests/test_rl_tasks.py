@@ -87,3 +87,10 @@ def test_normalizer_json_roundtrip_and_bad_input(reentry):
         Normalizer(offset=(0.0,), scale=(1.0,), reward_scale=float("nan"), n_states=1)
     with pytest.raises(ValueError, match="unknown family"):
         family("cartpole")
+
+
+@pytest.mark.parametrize("name", ["minor_circle_long_holdout", "minor_circle_lat_holdout"])
+def test_holdout_split_never_trains_on_the_judged_circle(name):
+    fam = family(name)
+    assert sorted({kw["r_bar"] for kw in fam.train_kwargs}) == [0.1, 1.0]
+    assert [s.r_bar for s in fam.scenarios("clean") + fam.scenarios("disturbed")] == [0.5, 0.5]

@@ -26,7 +26,7 @@ import numpy as np
 
 from controllers.rl.evaluate import EVAL_SEEDS, Evaluation, evaluate, zero_state_actions
 from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
-from controllers.rl.tasks import FAMILIES, Normalizer, family
+from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES, Normalizer, family
 
 __all__ = [
     "OOD",
@@ -232,7 +232,7 @@ def report(out: str | Path, n_resamples: int = 2000) -> str:
     out = Path(out)
     rows: list[TableRow] = []
     lines: list[str] = []
-    for fam in FAMILIES:
+    for fam in FAMILIES + HOLDOUT_FAMILIES:
         bands = {}
         for algo in SEEDS:
             evs, curves = [], []

@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from controllers.compare.scenarios import MC_CIRCLES, Scenario, scenarios
 
-__all__ = ["FAMILIES", "Family", "Normalizer", "family"]
+__all__ = ["FAMILIES", "HOLDOUT_FAMILIES", "Family", "Normalizer", "family"]
 
 FloatArray = NDArray[np.float64]
 
@@ -196,22 +196,25 @@ def _reentry() -> Family:
                   eval_clean=("shuttle",), eval_disturbed=("shuttle-disturbed",))
 
 
-def _minor_circle(loop: str) -> Family:
+def _minor_circle(loop: str, holdout: float | None = None) -> Family:
     from controllers.compare.scenarios import MC_DISTURBED
 
     env_id = {"long": "hypergym/MinorCircleLongitudinal-v0",
               "lat": "hypergym/MinorCircleLateral-v0"}[loop]
     kws: list[dict[str, Any]] = []
     for r in MC_CIRCLES:
+        if r == holdout:
+            continue
         # the windows start anywhere along the circle's program at eps = 1e-3
         horizon = _horizon(env_id, r_bar=r)
         window = _window(horizon, 0.05)
         kws.append({"r_bar": r, "window": window})
         kws.append({"r_bar": r, "window": window, **MC_DISTURBED})
     tag = f"mc-{loop}"
-    return Family(f"minor_circle_{loop}", env_id, tuple(kws),
-                  eval_clean=tuple(f"{tag}-r{r:g}" for r in MC_CIRCLES),
-                  eval_disturbed=tuple(f"{tag}-r{r:g}-disturbed" for r in MC_CIRCLES))
+    judged = MC_CIRCLES if holdout is None else (holdout,)
+    return Family(f"minor_circle_{loop}" + ("" if holdout is None else "_holdout"), env_id,
+                  tuple(kws), eval_clean=tuple(f"{tag}-r{r:g}" for r in judged),
+                  eval_disturbed=tuple(f"{tag}-r{r:g}-disturbed" for r in judged))
 
 
 def _horizon(env_id: str, **kwargs: Any) -> float:
@@ -228,6 +231,9 @@ def _horizon(env_id: str, **kwargs: Any) -> float:
 
 FAMILIES: tuple[str, ...] = ("reentry_pitch", "minor_circle_long", "minor_circle_lat")
 """The families of the benchmark."""
+HOLDOUT_FAMILIES: tuple[str, ...] = ("minor_circle_long_holdout", "minor_circle_lat_holdout")
+"""The held-out-circle splits: trained on r_bar = 1.0 and 0.1 only (the training normaliser
+too), evaluated on r_bar = 0.5 alone, a circle never flown in training."""
 
 
 def family(name: str) -> Family:
@@ -238,4 +244,6 @@ def family(name: str) -> Family:
         return _minor_circle("long")
     if name == "minor_circle_lat":
         return _minor_circle("lat")
-    raise ValueError(f"unknown family {name!r}; known: {list(FAMILIES)}")
+    if name in HOLDOUT_FAMILIES:
+        return _minor_circle(name.split("_")[2], holdout=0.5)
+    raise ValueError(f"unknown family {name!r}; known: {list(FAMILIES + HOLDOUT_FAMILIES)}")
