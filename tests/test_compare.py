@@ -126,3 +126,21 @@ def test_bad_controller_name():
     with pytest.raises(ValueError, match="unknown controller"):
         run_comparison(FAST[:1], "/tmp/unused", episodes=1, controllers=("pid",),
                        progress=False)
+
+
+def test_a_truncated_or_missing_policy_is_skipped_and_named(tmp_path):
+    """A damaged policy file skips that controller with its reason, not the comparison."""
+    from controllers.compare.scenarios import POLICY_DIR, Scenario, build_controllers
+
+    good = POLICY_DIR / "ppo_reentry_pitch"
+    bad = tmp_path / "ppo_reentry_pitch"
+    bad.mkdir()
+    (bad / "run.json").write_bytes((good / "run.json").read_bytes())
+    (bad / "policy.zip").write_bytes((good / "policy.zip").read_bytes()[:300])
+    sc = Scenario("shuttle", "shuttle")
+    env = sc.make_env()
+    ctrls, skipped = build_controllers(sc, env, ("tv-lqr", "ppo", "sac"), policy_dir=tmp_path)
+    env.close()
+    assert [c.name for c in ctrls] == ["tv-lqr"]
+    assert any("ppo" in s and "policy.zip is corrupt" in s for s in skipped)
+    assert any(s.startswith("sac: no committed policy") for s in skipped)
