@@ -30,10 +30,10 @@ minor_circle_long:
   n_envs: 6
   n_timesteps: 1000000
 
-minor_circle_lat:
+minor_circle_lat:  # 2M: at 1M its learning curve was still falling steeply
   <<: *ppo
   n_envs: 6
-  n_timesteps: 1000000
+  n_timesteps: 2000000
 
 # the held-out-circle splits (trained on r_bar = 1.0 and 0.1): as their families
 minor_circle_long_holdout:

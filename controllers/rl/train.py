@@ -173,6 +173,7 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
     atomic_write_bytes(run_dir / "policy.zip", tmp.read_bytes())
     tmp.unlink()
     hyper_saved = hyperparameters(algo, family_name)
+    hyper_saved["n_timesteps"] = budget  # what the run was trained with (an override too)
     meta = {"family": family_name, "algo": algo, "seed": int(seed), "env_id": fam.env_id,
             "timesteps": int(model.num_timesteps), "budget": budget, "n_envs": n_envs,
             "wall_time_s": wall, "hyperparameters": hyper_saved,
