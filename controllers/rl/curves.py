@@ -8,9 +8,8 @@ per algorithm.
 
 from __future__ import annotations
 
-import contextlib
+import io
 import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from controllers.rl.files import atomic_write_bytes
 from controllers.rl.stats import _CHUNK_ELEMENTS, _check_confidence, _check_count, _quantile
 
 __all__ = ["CurveBand", "learning_curve_band", "plot_learning_curves"]
@@ -236,16 +236,9 @@ def plot_learning_curves(curves: Mapping[str, CurveBand], path: str | os.PathLik
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=dpi)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    if not out.parent.is_dir():
+        raise FileNotFoundError(f"the folder of {out} does not exist")
+    atomic_write_bytes(out, buf.getvalue())
     return out
