@@ -50,6 +50,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--timesteps", type=int, default=None,
                     help="budget per run in place of the hyperparameter files' (a quick look)")
+    ap.add_argument("--curriculum", action="store_true",
+                    help="train in the families' curriculum stages (clean first); use its own "
+                         "--out")
     ap.add_argument("--report", action="store_true", help="only gather the finished runs")
     ap.add_argument("--ood", action="store_true",
                     help="evaluate the finished runs out of distribution, then report")
@@ -65,7 +68,8 @@ def main(argv: list[str] | None = None) -> None:
                                     max_tasks_per_child=1) as pool, \
                 tqdm(total=len(runs), desc="runs", unit="run") as bar:
             futures = {(pool.submit(run_ood, args.out, f, a, s) if args.ood else
-                        pool.submit(run_one, args.out, f, a, s, timesteps=args.timesteps)):
+                        pool.submit(run_one, args.out, f, a, s, timesteps=args.timesteps,
+                                    curriculum=args.curriculum)):
                        (f, a, s) for f, a, s in runs}
             for fut in cf.as_completed(futures):
                 try:

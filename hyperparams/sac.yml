@@ -15,6 +15,7 @@ reentry_pitch: &sac
   learning_starts: 2000
   train_freq: 1
   gradient_steps: 1
+  ent_coef: auto  # SB3's default, stated: the search draws it
   policy_kwargs:
     net_arch: [128, 128]
 

@@ -7,15 +7,16 @@ import json
 import numpy as np
 import pytest
 
-from controllers.rl.protocol import load_actor, plan, report, run_one
+from controllers.rl.protocol import SEEDS, load_actor, plan, report, run_one
 from controllers.rl.tasks import FAMILIES
 
 
 def test_plan_puts_two_seeds_of_everything_first():
     runs = plan()
-    assert len(runs) == len(FAMILIES) * (5 + 2 + 2)
+    assert SEEDS == {"ppo": 5, "sac": 2, "td3": 2, "ppo-residual": 3}
+    assert len(runs) == len(FAMILIES) * (5 + 2 + 2 + 3)
     assert len(set(runs)) == len(runs)
-    first = runs[: len(FAMILIES) * 3 * 2]
+    first = runs[: len(FAMILIES) * 4 * 2]
     assert all(s < 2 for _, _, s in first)
     assert sorted({s for f, a, s in runs if a == "ppo"}) == [0, 1, 2, 3, 4]
 

@@ -94,3 +94,34 @@ def test_holdout_split_never_trains_on_the_judged_circle(name):
     fam = family(name)
     assert sorted({kw["r_bar"] for kw in fam.train_kwargs}) == [0.1, 1.0]
     assert [s.r_bar for s in fam.scenarios("clean") + fam.scenarios("disturbed")] == [0.5, 0.5]
+
+
+@pytest.mark.parametrize("name", FAMILIES)
+def test_the_curriculum_goes_from_clean_to_every_task(name):
+    from controllers.compare.scenarios import is_disturbed
+
+    fam = family(name)
+    stages = fam.curriculum()
+    ends = [end for end, _ in stages]
+    assert ends == sorted(ends) and ends[-1] == 1.0 and len(set(ends)) == len(ends)
+    assert stages[-1][1] == fam.train_kwargs
+    for _, tasks in stages[:-1]:
+        assert tasks and not any(is_disturbed(k) for k in tasks)
+    if name.startswith("minor_circle"):
+        assert {k["r_bar"] for k in stages[0][1]} == {1.0}  # the slowest bank program first
+
+
+def test_a_curriculum_run_trains_every_stage(tmp_path):
+    import json
+
+    from controllers.rl.train import train_run
+
+    # 6 envs x 512 steps a rollout: the stages end at 0.2, 0.5 and 1.0 of 9216 steps, one
+    # rollout each
+    meta = train_run("minor_circle_lat", "ppo", 0, tmp_path, timesteps=9216,
+                     progress_bar=False, tensorboard=False, curriculum=True)
+    assert meta["timesteps"] == 9216
+    saved = json.loads((tmp_path / "minor_circle_lat" / "ppo" / "seed0" / "run.json")
+                       .read_text())
+    assert [s["end"] for s in saved["curriculum"]] == [0.2, 0.5, 1.0]
+    assert len(saved["curriculum"][0]["train_kwargs"]) == 1

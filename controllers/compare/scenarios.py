@@ -35,6 +35,7 @@ __all__ = [
     "POLICY_DIR",
     "Scenario",
     "build_controllers",
+    "is_disturbed",
     "mc_schedule",
     "profile_by_name",
     "scenarios",
@@ -80,12 +81,18 @@ randomised density, aerodynamic coefficients, inertia and control effectiveness,
 0.01 deg (0.01 deg/s) sensor noise on the angles and rates (1.7e-4 m/s on the speed)."""
 
 CONTROLLERS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "ppo", "sac",
-               "td3", "open-loop")
+               "td3", "ppo-residual", "open-loop")
 """Every controller name :func:`build_controllers` knows."""
 
 POLICY_DIR = Path(__file__).resolve().parents[2] / "policies"
 """Where the committed learned policies live: ``<algo>_<family>/`` folders, seed 0 of the RL
 protocol's sweep (:mod:`controllers.rl.protocol`, ``benchmarks/rl_protocol.py``)."""
+
+
+def is_disturbed(env_kwargs: dict[str, Any]) -> bool:
+    """Whether make-kwargs ``env_kwargs`` turn turbulence, randomisation or sensor noise on."""
+    return bool(env_kwargs.get("turbulence") or env_kwargs.get("randomize")
+                or env_kwargs.get("sensor_noise"))
 
 
 @cache
@@ -140,8 +147,7 @@ class Scenario:
     @property
     def disturbed(self) -> bool:
         """Whether turbulence, randomisation or sensor noise is on."""
-        return bool(self.env_kwargs.get("turbulence") or self.env_kwargs.get("randomize")
-                    or self.env_kwargs.get("sensor_noise"))
+        return is_disturbed(self.env_kwargs)
 
     def nominal(self) -> Any:
         """The scenario's nominal: a (compressed) EntryProfile or a MinorCircleProfile."""
@@ -250,20 +256,24 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CON
         elif name == "open-loop":
             out.append(ZeroControl())
         else:
-            _add_learned(out, skipped, name, policy_dir / f"{name}_reentry_pitch")
+            _add_learned(out, skipped, name, policy_dir / f"{name}_reentry_pitch",
+                         scenario, env)
     return out, skipped
 
 
-def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Path) -> None:
+def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Path,
+                 scenario: Scenario, env: Any) -> None:
     """Append the saved policy in folder ``path``, or why it cannot be loaded to ``skipped``.
 
-    A missing or corrupt file skips that controller (named), not the whole comparison.
+    A missing or corrupt file skips that controller (named), not the whole comparison. A
+    residual policy is bound to ``scenario``'s design.
     """
     from controllers.rl.files import CorruptFileError
     from controllers.rl.protocol import load_actor
 
     try:
-        out.append(load_actor(path, name=name))
+        actor = load_actor(path, name=name)
+        out.append(actor.bind(scenario, env) if hasattr(actor, "bind") else actor)
     except FileNotFoundError as exc:
         skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); only "
                        "runs that pass the quality floor of tests/test_rl_policies.py are "
@@ -313,7 +323,8 @@ def _minor_circle_controllers(scenario: Scenario, env: Any, names: tuple[str, ..
         elif name == "open-loop":
             out.append(ZeroControl(int(env.action_space.shape[0])))
         else:
-            _add_learned(out, skipped, name, policy_dir / f"{name}_minor_circle_{scenario.loop}")
+            _add_learned(out, skipped, name, policy_dir / f"{name}_minor_circle_{scenario.loop}",
+                         scenario, env)
     return out, skipped
 
 

@@ -98,14 +98,19 @@ def tvlqr_costs(scenario: Scenario, seeds: Sequence[int], cache: Path | None = N
 
 def evaluate(controller: Controller, scenarios: Sequence[Scenario],
              seeds: Sequence[int] = EVAL_SEEDS, cache: Path | None = None) -> Evaluation:
-    """Fly ``controller`` on every scenario and seed; divide by the TV-LQR's costs."""
+    """Fly ``controller`` on every scenario and seed; divide by the TV-LQR's costs.
+
+    A controller with a ``bind(scenario, env)`` method (one built on the scenario's nominal,
+    :class:`~controllers.rl.residual.ResidualActor`) is bound to each scenario first.
+    """
     cost = np.empty((len(scenarios), len(seeds)))
     diverged = np.zeros((len(scenarios), len(seeds)), dtype=bool)
     ref = np.empty_like(cost)
     for i, sc in enumerate(scenarios):
         env = sc.make_env()
+        flown = controller.bind(sc, env) if hasattr(controller, "bind") else controller
         for j, s in enumerate(seeds):
-            rec = fly_episode(env, controller, int(s))
+            rec = fly_episode(env, flown, int(s))
             cost[i, j], diverged[i, j] = rec.cost, rec.terminated
         env.close()
         ref[i] = tvlqr_costs(sc, seeds, cache)

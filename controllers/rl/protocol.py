@@ -42,7 +42,7 @@ __all__ = [
     "run_ood",
 ]
 
-SEEDS: dict[str, int] = {"ppo": 5, "sac": 2, "td3": 2}
+SEEDS: dict[str, int] = {"ppo": 5, "sac": 2, "td3": 2, "ppo-residual": 3}
 """Training seeds per algorithm in the default plan."""
 
 
@@ -68,6 +68,9 @@ def run_dir(out: Path, fam: str, algo: str, seed: int) -> Path:
 def load_actor(folder: Path, name: str | None = None) -> Any:
     """The :class:`~controllers.rl.actor.NumpyActor` of a finished run's folder.
 
+    For a residual run, its :class:`~controllers.rl.residual.ResidualActor` (unbound: the
+    comparison and :func:`~controllers.rl.evaluate.evaluate` bind it to each scenario).
+
     Raises
     ------
     FileNotFoundError
@@ -78,17 +81,26 @@ def load_actor(folder: Path, name: str | None = None) -> Any:
     import stable_baselines3 as sb3
 
     from controllers.rl.actor import NumpyActor
+    from controllers.rl.train import RESIDUAL, sb3_algorithm
 
     meta = read_json(folder / "run.json", ("algo", "normalizer"))
-    cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[meta["algo"]]
+    try:
+        cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[sb3_algorithm(meta["algo"])]
+    except ValueError as exc:
+        raise CorruptFileError(folder / "run.json", str(exc)) from None
     try:
         model = cls.load(folder / "policy.zip", device="cpu")
     except FileNotFoundError:
         raise
     except Exception as exc:  # a truncated or foreign zip: SB3 raises several kinds
         raise CorruptFileError(folder / "policy.zip", f"{type(exc).__name__}: {exc}") from None
-    return NumpyActor(model, Normalizer.from_json(meta["normalizer"]),
-                      name=name or meta["algo"])
+    actor = NumpyActor(model, Normalizer.from_json(meta["normalizer"]),
+                       name=name or meta["algo"])
+    if meta["algo"] == RESIDUAL:
+        from controllers.rl.residual import ResidualActor
+
+        return ResidualActor(actor, name=actor.name)
+    return actor
 
 
 def evaluate_run(folder: Path, fam_name: str, cache: Path,
@@ -161,8 +173,12 @@ def _finished(path: Path, keys: tuple[str, ...]) -> bool:
 
 def run_one(out: str | Path, fam: str, algo: str, seed: int, *,
             timesteps: int | None = None, progress_bar: bool = False,
-            seeds: Sequence[int] = EVAL_SEEDS) -> str:
-    """Train (unless finished) and evaluate (unless done) one run; a one-line status."""
+            seeds: Sequence[int] = EVAL_SEEDS, curriculum: bool = False) -> str:
+    """Train (unless finished) and evaluate (unless done) one run; a one-line status.
+
+    ``curriculum`` trains in the family's curriculum stages
+    (:func:`~controllers.rl.train.train_run`).
+    """
     from controllers.rl.train import train_run
 
     out = Path(out)
@@ -172,7 +188,8 @@ def run_one(out: str | Path, fam: str, algo: str, seed: int, *,
             folder / "policy.zip").exists():
         status.append("trained before")
     else:
-        meta = train_run(fam, algo, seed, out, timesteps=timesteps, progress_bar=progress_bar)
+        meta = train_run(fam, algo, seed, out, timesteps=timesteps, progress_bar=progress_bar,
+                         curriculum=curriculum)
         status.append(f"trained {meta['timesteps']} steps in {meta['wall_time_s']:.0f} s")
     if _finished(folder / "eval.json", ("clean", "disturbed")):
         status.append("evaluated before")

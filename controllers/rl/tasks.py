@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from controllers.compare.scenarios import MC_CIRCLES, Scenario, scenarios
+from controllers.compare.scenarios import MC_CIRCLES, Scenario, is_disturbed, scenarios
 
 __all__ = ["FAMILIES", "HOLDOUT_FAMILIES", "Family", "Normalizer", "family"]
 
@@ -161,14 +161,36 @@ class Family:
         by_name = {s.name: s for s in main + sweep}
         return [by_name[n] for n in names]
 
-    def make_train_env(self, i: int, *, render_mode: str | None = None) -> Any:
-        """Training environment ``i`` (its make-kwargs cycled), without a time limit."""
+    def make_train_env(self, i: int, *, render_mode: str | None = None,
+                       tasks: Sequence[dict[str, Any]] | None = None) -> Any:
+        """Training environment ``i`` (its make-kwargs cycled), without a time limit.
+
+        ``tasks`` replaces :attr:`train_kwargs` (a curriculum stage's).
+        """
         import gymnasium as gym
 
         import hypergym  # noqa: F401  (registers the environments)
 
-        kw = dict(self.train_kwargs[i % len(self.train_kwargs)])
+        pool = self.train_kwargs if tasks is None else tuple(tasks)
+        kw = dict(pool[i % len(pool)])
         return gym.make(self.env_id, max_episode_steps=None, render_mode=render_mode, **kw)
+
+    def curriculum(self) -> tuple[tuple[float, tuple[dict[str, Any], ...]], ...]:
+        """The staged curriculum: ``(end, make-kwargs)`` pairs, ``end`` a budget fraction.
+
+        Clean windows first, then every training task (clean and disturbed). On the minor
+        circle, the first stage flies the largest circle alone (the slowest bank program), the
+        second every circle clean, the third every task. The normaliser is the family's, from
+        every task, throughout. The last stage's make-kwargs are :attr:`train_kwargs`.
+        """
+        clean = tuple(k for k in self.train_kwargs if not is_disturbed(k))
+        stages: list[tuple[float, tuple[dict[str, Any], ...]]] = []
+        radii = sorted({k["r_bar"] for k in clean if "r_bar" in k}, reverse=True)
+        if len(radii) > 1:
+            stages.append((0.2, tuple(k for k in clean if k["r_bar"] == radii[0])))
+        stages.append((0.5, clean))
+        stages.append((1.0, self.train_kwargs))
+        return tuple(stages)
 
     def normalizer(self) -> Normalizer:
         """The fixed normaliser of this family's training environments."""

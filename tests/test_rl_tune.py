@@ -1,0 +1,55 @@
+"""The hyperparameter search: its space holds the files' blocks, scoring, resume and report."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import optuna
+import pytest
+
+import controllers.rl.tune as tune_mod
+from controllers.rl.tasks import FAMILIES
+from controllers.rl.train import ALGORITHMS, hyperparameters
+from controllers.rl.tune import CAP, _file_params, _score, report, sample, tune
+
+
+@pytest.mark.parametrize("algo", ALGORITHMS)
+@pytest.mark.parametrize("fam", FAMILIES)
+def test_trial_zero_is_the_hyperparameter_files_block(algo, fam):
+    base = hyperparameters(algo, fam)
+    trial = optuna.trial.FixedTrial(_file_params(algo, base))
+    assert sample(algo, trial, base) == base
+
+
+def test_a_diverged_or_non_finite_ratio_scores_as_the_cap():
+    assert _score(2.0) == pytest.approx(math.log10(2.0))
+    assert _score(math.inf) == _score(math.nan) == _score(10 * CAP) == math.log10(CAP)
+
+
+@pytest.fixture()
+def tiny(monkeypatch):
+    monkeypatch.setattr(tune_mod, "TRIAL_FRACTION", {"ppo": 0.005, "sac": 0.01, "td3": 0.01})
+
+
+def test_a_study_runs_resumes_and_replaces_a_killed_trial(tmp_path, tiny):
+    lines: list[str] = []
+    s = tune(tmp_path, "reentry_pitch", "ppo", 2, log=lines.append)
+    assert [t["number"] for t in s["trials"]] == [0, 1] and len(lines) == 2
+    assert s["file_block"]["number"] == 0 and s["trial_budget"] == 2000
+    # a trial left running by a killed process is failed and replaced; none is rerun
+    study = tune_mod._study(tmp_path, "reentry_pitch", "ppo")
+    study.ask()
+    s = tune(tmp_path, "reentry_pitch", "ppo", 3, log=lines.append)
+    states = [t["state"] for t in s["trials"]]
+    assert states[2] == "FAIL" and len(states) == 4 and len(lines) == 3
+    saved = json.loads((tmp_path / "reentry_pitch-ppo.json").read_text())
+    assert saved["best"]["ratio"] == min(t["ratio"] for t in saved["trials"]
+                                         if t["state"] == "COMPLETE")
+    table = report(tmp_path)
+    assert "| reentry_pitch | ppo | 3 (" in table and (tmp_path / "results-tune.md").exists()
+
+
+def test_a_corrupt_summary_is_named_in_the_report(tmp_path):
+    (tmp_path / "reentry_pitch-sac.json").write_text('{"family": "reen')
+    assert "reentry_pitch-sac.json" in report(tmp_path)
