@@ -57,7 +57,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hypergym.envs.gusts import BatchedGusts, dryden_tables
-from hypergym.envs.kernels import pair_advance, pair_cost, quadratic_rows, step_rows
+from hypergym.envs.kernels import (
+    einsum_order_holds,
+    float_quadratic,
+    pair_advance,
+    pair_cost,
+    quadratic_rows,
+    step_rows,
+)
 from hypergym.envs.noise import NormalStreams
 from hypergym.envs.randomization import draw_scales
 from hypergym.envs.spec import EnvSpec, ResetOptions
@@ -89,6 +96,17 @@ def transitions(plant: LTVPlant, scales: tuple[float, ...], with_gusts: bool,
 
     return LazyTransitions(model, plant.grid, cache=cache,
                            steps_per_chunk=PAIR_CHUNK if len(plant.states) == 2 else CHUNK)
+
+
+def _column_form(W: FloatArray) -> Any:
+    """:func:`float_quadratic` of a diagonal ``W`` of order 2 or more, to apply to columns.
+
+    None for a full or 1x1 ``W``, or where this numpy's einsum adds in another order.
+    """
+    W = np.asarray(W, dtype=np.float64)
+    if W.shape[0] < 2 or np.count_nonzero(W - np.diag(np.diagonal(W))):
+        return None
+    return float_quadratic(W) if einsum_order_holds() else None
 
 
 class LTVCore:
@@ -148,6 +166,12 @@ class LTVCore:
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
+        # diagonal quadratic costs as the scalar env's float kernels applied to the columns:
+        # the same operations, element by element, as einsum's loop on each row (so the same
+        # bits, where einsum_order_holds), in about half einsum's time for 2 to 8 diagonal
+        # weights (and more than its time for a full matrix)
+        self._cost_q = _column_form(spec.Q) if not self.pair else None
+        self._cost_r = _column_form(spec.R) if self.r_pair is None else None
         self._high = spec.obs_high[:n].astype(np.float64)
         self._low = -self._high
 
@@ -359,10 +383,15 @@ class LTVCore:
         """``x' Q x`` and ``u' R u`` of every environment (SI weights)."""
         if self.q_pair is not None:
             cost_state = pair_cost(x[:, 0], x[:, 1], self.q_pair)
-            if self.r_pair is not None:
-                return cost_state, self.r_pair * u[:, 0] * u[:, 0]
-            return cost_state, quadratic_rows(u, self.spec.R)
-        return quadratic_rows(x, self.spec.Q), quadratic_rows(u, self.spec.R)
+        elif self._cost_q is not None:
+            cost_state = np.asarray(self._cost_q(x.T), dtype=np.float64)
+        else:
+            cost_state = quadratic_rows(x, self.spec.Q)
+        if self.r_pair is not None:
+            return cost_state, self.r_pair * u[:, 0] * u[:, 0]
+        if self._cost_r is not None:
+            return cost_state, np.asarray(self._cost_r(u.T), dtype=np.float64)
+        return cost_state, quadratic_rows(u, self.spec.R)
 
     def outside(self, x: FloatArray) -> NDArray[np.bool_]:
         """Whether each state is beyond its divergence limits (a NaN state is)."""

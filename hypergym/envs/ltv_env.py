@@ -23,7 +23,6 @@ from hypergym.envs.kernels import (
     float_observer,
     float_quadratic,
     pair_advance,
-    pair_cost,
 )
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
@@ -31,6 +30,8 @@ from hypergym.envs.validate import as_actions
 __all__ = ["LTVEnv", "check_render_mode"]
 
 FloatArray = NDArray[np.float64]
+_NO_CHUNK = -(1 << 62)
+"""First step of the chunk in hand before any is loaded (no step falls in its range)."""
 
 
 def check_render_mode(render_mode: Any, modes: list[str]) -> str | None:
@@ -90,6 +91,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._noise = None if spec.sensor_noise is None else spec.sensor_noise.tolist()
         self._rows: list[Any] = []
         self._rows_j = -1
+        self._rows_k0 = _NO_CHUNK
         self._rows_of: Any = None
         self._chunk_steps = 1
         self._k = 0
@@ -148,6 +150,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if core.trans[0] is not self._rows_of:  # the chunk in hand is of other transitions
             self._rows_of = core.trans[0]
             self._rows_j = -1
+            self._rows_k0 = _NO_CHUNK
             self._chunk_steps = core.trans[0].steps_per_chunk
         self._done = None
         t = self.time
@@ -277,30 +280,42 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """:meth:`step` of a two-state plant with one input, on Python floats.
 
-        The kernels of the batched core (:mod:`hypergym.envs.kernels`) called on floats rather
-        than one-element arrays, several times faster.
+        The kernels of the batched core (:mod:`hypergym.envs.kernels`: ``pair_advance``,
+        ``pair_cost``) written out on floats, in their order of operations, rather than called
+        on one-element arrays: several times faster, and the same numbers.
         """
-        a = action if type(action) is np.ndarray else np.asarray(action)
-        if a.dtype.kind not in "fiu" or a.size != 1:
-            a = as_actions(action, (1,))  # raises, naming what is wrong
-        cmd = float(a.item())
-        if not math.isfinite(cmd):
+        if type(action) is np.ndarray and action.dtype.kind == "f" and action.size == 1:
+            cmd = action.item()
+        else:
+            a = np.asarray(action)
+            if a.dtype.kind not in "fiu" or a.size != 1:
+                a = as_actions(action, (1,))  # raises, naming what is wrong
+            cmd = float(a.item())
+        if not -math.inf < cmd < math.inf:
             raise ValueError(f"action {action!r} is not finite: NaN or inf is not a valid "
                              "command")
         u = (-1.0 if cmd < -1.0 else (1.0 if cmd > 1.0 else cmd)) * self._u_max[0]
+        i = k - self._rows_k0
+        if not 0 <= i < self._chunk_steps:
+            self._load_rows(k)
+            i = k - self._rows_k0
+        r0, r1 = self._rows[i]
+        x0, x1 = self._x
         core = self.core
-        r0, r1 = self._row(k)
-        v = [u]
-        if core.gusts is not None:
+        if core.gusts is None:  # pair_advance with one input, unrolled
+            y0 = r0[0] * x0 + r0[1] * x1 + r0[2] * u
+            y1 = r1[0] * x0 + r1[1] * x1 + r1[2] * u
+        else:
             kk = core.k
             kk[0] = k
-            v += (core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()
+            v = [u, *(core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()]
             core.advance_gusts(kk)
-        # the vector env's kernel, on Python floats
-        y0, y1 = self._x = pair_advance(r0, r1, self._x[0], self._x[1], v)
+            y0, y1 = pair_advance(r0, r1, x0, x1, v)
+        self._x = (y0, y1)
         k += 1
         self._k = k  # (the core's step index is only read through the gusts, set above)
-        cost_state = pair_cost(y0, y1, self._q_pair)
+        q = self._q_pair  # pair_cost, written out
+        cost_state = q[0] * y0 * y0 + q[1] * y0 * y1 + q[2] * y1 * y1
         cost_control = self._r_pair * u * u
         lim = self._lim
         terminated = not (abs(y0) <= lim[0] and abs(y1) <= lim[1])
@@ -359,12 +374,19 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     def _row(self, k: int) -> list[list[float]]:
         """``[Phi_k, Gamma_k]`` as lists of floats, from the chunk in hand (loaded if need be)."""
+        i = k - self._rows_k0
+        if not 0 <= i < self._chunk_steps:
+            self._load_rows(k)
+            i = k - self._rows_k0
+        return self._rows[i]
+
+    def _load_rows(self, k: int) -> None:
+        """Hold the chunk of the transition table that step ``k`` is in, as lists of floats."""
         c = self._chunk_steps
         j = k // c
-        if j != self._rows_j:
-            self._rows = self.core.trans[0].chunk(j).tolist()
-            self._rows_j = j
-        return self._rows[k - j * c]
+        self._rows = self.core.trans[0].chunk(j).tolist()
+        self._rows_j = j
+        self._rows_k0 = j * c
 
     def _mark_done(self, terminated: bool) -> None:
         if terminated:
