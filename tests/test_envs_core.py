@@ -4,6 +4,7 @@ environment and arithmetic kernels that do not depend on the batch."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from hypergym.envs.core import LTVCore, nominal_transitions, transitions
 from hypergym.envs.kernels import pair_advance, quadratic_rows, step_rows
@@ -80,3 +81,19 @@ def test_diagonal_costs_on_columns_equal_einsum_bit_for_bit():
         assert np.array_equal(got, want) and not np.signbit(got).any()
     assert _column_form(np.ones((3, 3))) is None  # a full matrix stays with einsum
     assert _column_form(np.eye(1)) is None
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 8])
+@pytest.mark.parametrize("order", ["C", "F"])
+def test_outside_flags_every_state_beyond_its_limit_and_nan(n, order):
+    from types import SimpleNamespace
+
+    core = SimpleNamespace(n=n, spec=SimpleNamespace(limits=np.arange(1.0, n + 1.0)))
+    rng = np.random.default_rng(n)
+    x = np.asarray(rng.uniform(-1.5, 1.5, (64, n)) * np.arange(1.0, n + 1.0), order=order)
+    x[3, -1] = np.nan
+    x[4] = np.arange(1.0, n + 1.0)  # on the limits: inside
+    want = ~(np.abs(x) <= core.spec.limits).all(axis=1)
+    got = LTVCore.outside(core, x)  # type: ignore[arg-type]  (needs only n and limits)
+    np.testing.assert_array_equal(got, want)
+    assert got[3] and not got[4]

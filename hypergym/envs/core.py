@@ -98,6 +98,13 @@ def transitions(plant: LTVPlant, scales: tuple[float, ...], with_gusts: bool,
                            steps_per_chunk=PAIR_CHUNK if len(plant.states) == 2 else CHUNK)
 
 
+_ROW_WORDS: dict[int, type[np.unsignedinteger[Any]]] = {2: np.uint16, 4: np.uint32,
+                                                         8: np.uint64}
+"""Unsigned integer types as wide as a row of 2, 4 or 8 numpy bools (one byte each)."""
+_ALL_TRUE = {n: sum(1 << (8 * i) for i in range(n)) for n in _ROW_WORDS}
+"""A row of ``n`` true bools (each byte 1) read as one such word (any byte order)."""
+
+
 def _column_form(W: FloatArray) -> Any:
     """:func:`float_quadratic` of a diagonal ``W`` of order 2 or more, to apply to columns.
 
@@ -174,6 +181,11 @@ class LTVCore:
         self._cost_r = _column_form(spec.R) if self.r_pair is None else None
         self._high = spec.obs_high[:n].astype(np.float64)
         self._low = -self._high
+        # whether a state inside the divergence limits is always observed inside the bounds
+        # (|x| <= l implies |x s| <= |l s| <= high, rounding being monotone): then, without
+        # sensor noise, only the rows that have just left the limits can need clipping
+        self.inside_observed_inside = spec.sensor_noise is None and bool(np.all(
+            self._high >= np.abs(spec.limits * spec.to_obs)))
 
     # ---------------------------------------------------------------------------- resets
     def reset(self, idx: NDArray[np.intp], options: Sequence[ResetOptions]) -> None:
@@ -197,7 +209,6 @@ class LTVCore:
         k_end = np.full(idx.size, n_steps, dtype=np.intp)
         draws01 = np.empty((idx.size, self.n))
         given: list[tuple[int, FloatArray]] = []
-        n = self.n
         for j, i in enumerate(idx):
             opt = options[j]
             rng = self.rngs[i]
@@ -217,7 +228,7 @@ class LTVCore:
             if window is not None:
                 k_end[j] = min(int(k0[j]) + max(1, round(window.duration / dt)), n_steps)
             if opt.initial_state is None:
-                draws01[j] = rng.random(n)
+                rng.random(out=draws01[j])  # = rng.random(n), drawn in place
             else:
                 given.append((j, opt.initial_state))
             if z0 is not None:
@@ -396,18 +407,35 @@ class LTVCore:
     def outside(self, x: FloatArray) -> NDArray[np.bool_]:
         """Whether each state is beyond its divergence limits (a NaN state is)."""
         inside = np.abs(x) <= self.spec.limits
+        if self.n in _ROW_WORDS and inside.flags.c_contiguous:
+            # a row of n bools read as one word: all true or not
+            return np.asarray(inside.view(_ROW_WORDS[self.n])[:, 0] != _ALL_TRUE[self.n])
         ok = inside[:, 0]
         for j in range(1, self.n):  # column by column: faster than .all(axis=1) for small n
             ok = ok & inside[:, j]
         return np.asarray(~ok)
 
-    def observe(self, idx: NDArray[np.intp] | None = None) -> NDArray[np.float32]:
+    def observe(self, idx: NDArray[np.intp] | None = None,
+                beyond: NDArray[np.intp] | None = None) -> NDArray[np.float32]:
         """Observations of environments ``idx`` (default all), ``(len(idx), n_obs)``.
 
         Measured states, progress and scheduling. Only environments ``idx`` draw sensor
         noise, so observing a few (those just reset) leaves the others' noise streams alone.
+        ``beyond`` (with ``idx`` None, and only where :attr:`inside_observed_inside`) names
+        the environments whose state may be outside the divergence limits; only those are
+        clipped, which gives the same observations, since the others need no clipping.
         """
         spec = self.spec
+        if beyond is not None and idx is None and self.inside_observed_inside:
+            obs = np.take(spec.schedule_rows, self.k, axis=0)
+            v = self.x * spec.to_obs
+            if beyond.size:
+                w = v[beyond]
+                np.fmin(w, self._high, out=w)
+                np.maximum(w, self._low, out=w)
+                v[beyond] = w
+            obs[:, :self.n] = v
+            return obs
         x, k = (self.x, self.k) if idx is None else (self.x[idx], self.k[idx])
         if self.sensor is not None and spec.sensor_noise is not None:
             x = x + spec.sensor_noise * self.sensor.next(self.rngs, idx)

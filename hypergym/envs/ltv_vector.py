@@ -276,7 +276,8 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
             raise ValueError(f"actions must have shape ({N}, {m})"
                              f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
         a = as_actions(actions, (N, m), "actions")
-        if not np.isfinite(a).all():
+        # a finite sum (one pass) says every entry is; only a non-finite one is looked into
+        if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
             raise ValueError(f"actions of sub-environments {bad.tolist()} are not finite: "
                              f"{a[bad].tolist()}; NaN or inf is not a valid command")
@@ -288,8 +289,9 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         k = core.k
         if any_done:  # their step is discarded: run it on a row they already hold
             if core.stepper is None:
-                held = np.where(core.slot_j >= 0, core.slot_j * CHUNK, core.k0)
-                k = np.where(done, held, k)
+                sj = core.slot_j[idx]
+                k = k.copy()
+                k[idx] = np.where(sj >= 0, sj * CHUNK, core.k0[idx])
             else:
                 k = np.where(done, 0, k)
                 assert core.planar is not None
@@ -315,7 +317,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
             if any_done:
                 self._starts[idx] = len(self._history)
             self._record(np.where(done[:, None], math.nan, u) if any_done else u)
-        obs = core.observe()
+        obs = core.observe(beyond=np.flatnonzero(terminated))
         mask = self._mask
         info = {"cost_state": cost_state, "cost_control": cost_control,
                 "state": core.x.copy(), "t": self._time(), "controls": u,
