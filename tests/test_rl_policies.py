@@ -2,9 +2,9 @@
 diverging (a quality floor, not the benchmark), and was trained with the committed
 hyperparameter files.
 
-A run is published to ``policies/`` only if it passes this floor: seed 0 of PPO does in every
-family; seed 0 of SAC and TD3 does not in any (the RL benchmark's table reports them), so the
-comparison skips those rows and says why."""
+A run is published to ``policies/`` only if it passes this floor: seed 0 of PPO and of the
+residual PPO (on the GMS design) does in every family; seed 0 of SAC and TD3 does not in any
+(the RL benchmark's table reports them), so the comparison skips those rows and says why."""
 
 from __future__ import annotations
 
@@ -35,8 +35,9 @@ def test_committed_policy_beats_the_open_loop_on_full_profiles(algo, fam):
     actor = load_actor(POLICY_DIR / f"{algo}_{fam}")
     for sc in family(fam).scenarios("clean")[:1] + family(fam).scenarios("disturbed")[:1]:
         env = sc.make_env()
+        flown = actor.bind(sc, env) if hasattr(actor, "bind") else actor  # a residual policy
         for seed in SEEDS:
-            learned = fly_episode(env, actor, seed)
+            learned = fly_episode(env, flown, seed)
             open_loop = fly_episode(env, ZeroControl(int(env.action_space.shape[0])), seed)
             assert not learned.terminated, f"{sc.name} seed {seed} diverged"
             assert len(learned.t) == env.unwrapped.n_steps + 1  # the full profile
