@@ -254,8 +254,11 @@ def report(folder: str | Path) -> str:
         wall = sum(t["wall_time_s"] or 0.0 for t in done)
         own = s["file_block"]["ratio"] if s.get("file_block") else None
         best = s.get("best") or {}
-        best_cell = f"{best['ratio']:.3g}x (trial {best['number']})" if best else "-"
-        own_cell = "-" if own is None else f"{own:.3g}x"
+        best_cell = ("-" if not best else "every trial diverged" if best["ratio"] >= CAP
+                     else f"{best['ratio']:.3g}x (trial {best['number']})")
+        own_cell = "-" if own is None else "diverged" if own >= CAP else f"{own:.3g}x"
+        if best and best["ratio"] >= CAP:
+            best = {}  # no parameters to show
         lines.append(
             f"| {s['family']} | {s['algo']} | {len(done)} ({pruned}) | {s['trial_budget']} | "
             f"{own_cell} | {best_cell} | "
