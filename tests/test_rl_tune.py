@@ -53,3 +53,19 @@ def test_a_study_runs_resumes_and_replaces_a_killed_trial(tmp_path, tiny):
 def test_a_corrupt_summary_is_named_in_the_report(tmp_path):
     (tmp_path / "reentry_pitch-sac.json").write_text('{"family": "reen')
     assert "reentry_pitch-sac.json" in report(tmp_path)
+
+
+ADOPTED = {"minor_circle_lat"}
+"""Families whose PPO block is their search's best trial; the others keep the untuned block,
+the search's trial 0, because the picks lost to it at the full budget (hyperparams/ppo.yml)."""
+
+
+@pytest.mark.parametrize("fam", FAMILIES)
+def test_the_ppo_file_holds_its_committed_search_trial(fam):
+    from controllers.rl.train import HYPERPARAMS
+
+    summary = HYPERPARAMS.parent / "benchmarks" / "results" / "rl" / "tune" / f"{fam}-ppo.json"
+    s = json.loads(summary.read_text())
+    trial = s["best"] if fam in ADOPTED else s["file_block"]
+    assert trial["state"] == "COMPLETE"
+    assert _file_params("ppo", hyperparameters("ppo", fam)) == trial["params"]
