@@ -144,3 +144,34 @@ def test_a_truncated_or_missing_policy_is_skipped_and_named(tmp_path):
     assert [c.name for c in ctrls] == ["tv-lqr"]
     assert any("ppo" in s and "policy.zip is corrupt" in s for s in skipped)
     assert any(s.startswith("sac: no committed policy") for s in skipped)
+
+
+def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, monkeypatch):
+    import importlib
+
+    sc_mod = importlib.import_module("controllers.compare.scenarios")  # (the package's
+    # attribute of that name is the function `scenarios`)
+    sc = [Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2)]
+    real_add = sc_mod._add_learned
+    marks = iter(["policy-a", "policy-a", "policy-b"])
+
+    def add(out, skipped, name, path, scenario, env):  # the committed PPO, relabelled
+        real_add(out, skipped, name, path, scenario, env)
+        out[-1].fingerprint = next(marks)
+
+    monkeypatch.setattr(sc_mod, "_add_learned", add)
+    flown: list[int] = []
+    real_fly = runner.fly_episode
+
+    def counting(env, ctrl, seed):
+        flown.append(seed)
+        return real_fly(env, ctrl, seed)
+
+    monkeypatch.setattr(runner, "fly_episode", counting)
+    run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
+    run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
+    assert flown == [0]  # the same file: read back
+    run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
+    assert flown == [0, 0]  # another file under the same name: flown again
+    cached = json.loads((tmp_path / "episodes" / "mc-lat-fast" / "ppo" / "0.json").read_text())
+    assert cached["fingerprint"] == "policy-b"

@@ -2,7 +2,9 @@
 
 Each episode's metrics are written to ``DIR/episodes/<scenario>/<controller>/<seed>.json``
 as soon as it finishes; a rerun with the same ``DIR`` loads them instead of flying the
-episode again, so an interrupted ``hypergym compare --all`` resumes where it stopped.
+episode again, so an interrupted ``hypergym compare --all`` resumes where it stopped. A learned
+policy's episodes carry its file's fingerprint, so a policy republished under the same name is
+flown again rather than read back.
 Episodes with the same seed see the same initial state, parameter draws and disturbances
 whatever the controller.
 """
@@ -128,11 +130,15 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                 for seed in seeds:
                     bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
                     path = _cache_path(out, sc.name, ctrl.name, seed)
-                    if path.exists():
-                        m = json.loads(path.read_text())
-                    else:
+                    # a learned policy's episodes are cached with its file's fingerprint: a
+                    # republished policy of the same name is flown again, not read back
+                    mark = getattr(ctrl, "fingerprint", None)
+                    m = json.loads(path.read_text()) if path.exists() else None
+                    if m is None or m.get("fingerprint") != mark:
                         rec = fly_episode(env, ctrl, seed)
                         m = episode_metrics(rec, check, error_index)
+                        if mark is not None:
+                            m["fingerprint"] = mark
                         path.parent.mkdir(parents=True, exist_ok=True)
                         path.write_text(json.dumps(m))
                     per[ctrl.name][seed] = m

@@ -89,6 +89,7 @@ class NumpyActor:
 
     def __init__(self, model: Any, normalizer: Normalizer, name: str = "learned") -> None:
         self.name = name
+        self.fingerprint: str | None = None  # set by load_actor: the policy file's hash
         self.normalizer = normalizer
         self._offset = np.asarray(normalizer.offset)
         self._scale = np.asarray(normalizer.scale)

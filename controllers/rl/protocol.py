@@ -17,6 +17,7 @@ table, and the learning curves as PNGs (median and 95 % band over seeds).
 
 from __future__ import annotations
 
+import hashlib
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -96,6 +97,8 @@ def load_actor(folder: Path, name: str | None = None) -> Any:
         raise CorruptFileError(folder / "policy.zip", f"{type(exc).__name__}: {exc}") from None
     actor = NumpyActor(model, Normalizer.from_json(meta["normalizer"]),
                        name=name or meta["algo"])
+    # what the comparison's episode cache is keyed on: the policy's bytes
+    actor.fingerprint = hashlib.sha256((folder / "policy.zip").read_bytes()).hexdigest()[:16]
     if meta["algo"] == RESIDUAL:
         from controllers.rl.residual import ResidualActor
 

@@ -122,10 +122,13 @@ class ResidualActor:
         self.residual = residual
         self.base = base
         self.name = name
+        self.fingerprint: str | None = getattr(residual, "fingerprint", None)
 
     def bind(self, scenario: Scenario, env: Any) -> ResidualActor:
         """The same correction on the design of ``scenario``'s nominal, in ``env``."""
-        return ResidualActor(self.residual, base_controller(scenario, env), self.name)
+        bound = ResidualActor(self.residual, base_controller(scenario, env), self.name)
+        bound.fingerprint = self.fingerprint
+        return bound
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Reset the design (the correction is memoryless)."""
