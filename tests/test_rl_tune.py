@@ -43,6 +43,7 @@ def test_a_study_runs_resumes_and_replaces_a_killed_trial(tmp_path, tiny):
     s = tune(tmp_path, "reentry_pitch", "ppo", 3, log=lines.append)
     states = [t["state"] for t in s["trials"]]
     assert states[2] == "FAIL" and len(states) == 4 and len(lines) == 3
+    assert s["trials"][3]["params"] != s["trials"][1]["params"]  # not the first draw again
     saved = json.loads((tmp_path / "reentry_pitch-ppo.json").read_text())
     assert saved["best"]["ratio"] == min(t["ratio"] for t in saved["trials"]
                                          if t["state"] == "COMPLETE")

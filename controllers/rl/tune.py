@@ -13,7 +13,8 @@ learning-curve episodes (full clean episodes of the family's scenarios on
   trial worse than the median of the earlier ones at the same step, from half its budget on
   (early points of a learning curve rank runs poorly);
 * trial 0 is the file's own block (enqueued), so the study says whether the search beats it;
-* the sampler is TPE, seeded, with :data:`STARTUP_TRIALS` random trials first.
+* the sampler is TPE with :data:`STARTUP_TRIALS` random trials first, seeded by the number of
+  trials the study holds (so a run is reproducible, and a resumed one draws new points).
 
 A study lives in an Optuna journal file, ``DIR/<family>-<algo>.journal``: append-only, so a
 crash loses at most the running trial. On resume, a trial left running by a killed process is
@@ -170,6 +171,9 @@ def tune(folder: str | Path, fam: str, algo: str, n_trials: int = 6,
         study.tell(t.number, state=TrialState.FAIL)  # left running by a killed process
     if not study.trials:
         study.enqueue_trial(_file_params(algo, base), user_attrs={"file_block": True})
+    # seeded by the trials so far: a resumed study draws new points, not the first ones again
+    study.sampler = optuna.samplers.TPESampler(seed=len(study.trials),
+                                               n_startup_trials=STARTUP_TRIALS + 1)
     done = len(study.get_trials(deepcopy=False,
                                 states=(TrialState.COMPLETE, TrialState.PRUNED)))
 
