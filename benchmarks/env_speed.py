@@ -22,9 +22,11 @@ ratio is the median of the per-repeat ratios. Results go to ``benchmarks/results
 
 from __future__ import annotations
 
+import gc
 import json
 import platform
 import statistics
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -44,7 +46,12 @@ N_SINGLE = 20_000
 N_VECTOR_STEPS = 300
 NUM_ENVS = 1024
 REPEATS = 7
-RESULTS = Path(__file__).resolve().parent / "results" / "env_speed.json"
+GC_OFF = "--gc-off" in sys.argv[1:]
+"""``--gc-off``: the cyclic garbage collector off during the single envs' timed loops, as
+``timeit`` does (its passes land in some repeats and not others); results then go to
+``env_speed-gc-off.json``."""
+RESULTS = Path(__file__).resolve().parent / "results" / (
+    "env_speed-gc-off.json" if GC_OFF else "env_speed.json")
 
 
 def time_single(env: gym.Env, n: int) -> float:
@@ -52,12 +59,17 @@ def time_single(env: gym.Env, n: int) -> float:
     env.reset(seed=0)
     env.action_space.seed(0)
     actions = [env.action_space.sample() for _ in range(n)]
+    if GC_OFF:
+        gc.disable()
     t0 = time.perf_counter()
     for a in actions:
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    return n / (time.perf_counter() - t0)
+    rate = n / (time.perf_counter() - t0)
+    if GC_OFF:
+        gc.enable()
+    return rate
 
 
 def time_vector(envs: Any, n: int) -> float:
