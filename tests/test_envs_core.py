@@ -81,6 +81,7 @@ def test_diagonal_costs_on_columns_equal_einsum_bit_for_bit():
         assert np.array_equal(got, want) and not np.signbit(got).any()
     assert _column_form(np.ones((3, 3))) is None  # a full matrix stays with einsum
     assert _column_form(np.eye(1)) is None
+    assert _column_form(np.diag([1.0, -0.0])) is None  # a signed zero weight too
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 4, 8])

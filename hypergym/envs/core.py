@@ -108,10 +108,13 @@ _ALL_TRUE = {n: sum(1 << (8 * i) for i in range(n)) for n in _ROW_WORDS}
 def _column_form(W: FloatArray) -> Any:
     """:func:`float_quadratic` of a diagonal ``W`` of order 2 or more, to apply to columns.
 
-    None for a full or 1x1 ``W``, or where this numpy's einsum adds in another order.
+    None for a full or 1x1 ``W``, for a negative (or -0.0) weight, whose zero products would
+    carry a sign einsum's +0.0 accumulators drop, or where this numpy's einsum adds in another
+    order.
     """
     W = np.asarray(W, dtype=np.float64)
-    if W.shape[0] < 2 or np.count_nonzero(W - np.diag(np.diagonal(W))):
+    d = np.diagonal(W)
+    if W.shape[0] < 2 or np.count_nonzero(W - np.diag(d)) or np.signbit(d).any():
         return None
     return float_quadratic(W) if einsum_order_holds() else None
 
