@@ -108,7 +108,7 @@ def test_the_curriculum_goes_from_clean_to_every_task(name):
     for _, tasks in stages[:-1]:
         assert tasks and not any(is_disturbed(k) for k in tasks)
     if name.startswith("minor_circle"):
-        assert {k["r_bar"] for k in stages[0][1]} == {1.0}  # the slowest bank program first
+        assert {k["r_bar"] for k in stages[0][1]} == {1.0}  # the great circle first
 
 
 def test_a_curriculum_run_trains_every_stage(tmp_path):

@@ -179,9 +179,10 @@ class Family:
         """The staged curriculum: ``(end, make-kwargs)`` pairs, ``end`` a budget fraction.
 
         Clean windows first, then every training task (clean and disturbed). On the minor
-        circle, the first stage flies the largest circle alone (the slowest bank program), the
-        second every circle clean, the third every task. The normaliser is the family's, from
-        every task, throughout. The last stage's make-kwargs are :attr:`train_kwargs`.
+        circle, the first stage flies the largest circle alone (r_bar = 1, the great circle, the
+        least banked), the second every circle clean, the third every task. The normaliser is
+        the family's, from every task, throughout. The last stage's make-kwargs are
+        :attr:`train_kwargs`.
         """
         clean = tuple(k for k in self.train_kwargs if not is_disturbed(k))
         stages: list[tuple[float, tuple[dict[str, Any], ...]]] = []
