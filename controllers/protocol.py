@@ -13,7 +13,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Controller"]
+__all__ = ["Controller", "bound"]
 
 
 @runtime_checkable
@@ -35,3 +35,14 @@ class Controller(Protocol):
     def act(self, obs: NDArray[np.floating[Any]], t: float) -> NDArray[np.float32]:
         """Return the action for observation ``obs`` at time ``t`` (s)."""
         ...
+
+
+def bound(controller: Any, scenario: Any, env: Any) -> Any:
+    """``controller`` ready to fly ``scenario`` in ``env``.
+
+    A controller built on a scenario's nominal (one with a ``bind(scenario, env)`` method,
+    such as :class:`~controllers.rl.residual.ResidualActor`) is bound to it; any other is
+    returned as it is.
+    """
+    bind = getattr(controller, "bind", None)
+    return controller if bind is None else bind(scenario, env)

@@ -16,6 +16,7 @@ import pytest
 from controllers.compare.runner import fly_episode
 from controllers.compare.scenarios import POLICY_DIR
 from controllers.policies import ZeroControl
+from controllers.protocol import bound
 from controllers.rl.protocol import load_actor
 from controllers.rl.tasks import FAMILIES, family
 from controllers.rl.train import ALGORITHMS, hyperparameters
@@ -35,7 +36,7 @@ def test_committed_policy_beats_the_open_loop_on_full_profiles(algo, fam):
     actor = load_actor(POLICY_DIR / f"{algo}_{fam}")
     for sc in family(fam).scenarios("clean")[:1] + family(fam).scenarios("disturbed")[:1]:
         env = sc.make_env()
-        flown = actor.bind(sc, env) if hasattr(actor, "bind") else actor  # a residual policy
+        flown = bound(actor, sc, env)  # a residual policy is bound to the scenario's design
         for seed in SEEDS:
             learned = fly_episode(env, flown, seed)
             open_loop = fly_episode(env, ZeroControl(int(env.action_space.shape[0])), seed)

@@ -102,3 +102,16 @@ def test_a_residual_run_trains_loads_and_starts_from_the_design(tmp_path):
     assert ev["zero_state_action"]["max_abs"] < 1e-9
     # after one PPO update from a near-zero action head, the design still holds every circle
     assert not np.any(ev["clean"]["diverged"])
+
+
+def test_bound_binds_only_a_controller_built_on_a_scenario():
+    from controllers.policies import ZeroControl
+    from controllers.protocol import bound
+
+    sc = _scenario("mc-lat-r0.1")
+    env = sc.make_env()
+    plain = ZeroControl(2)
+    assert bound(plain, sc, env) is plain
+    residual = bound(ResidualActor(_Zero()), sc, env)
+    assert isinstance(residual, ResidualActor) and residual.base is not None
+    env.close()

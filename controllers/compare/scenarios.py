@@ -19,7 +19,7 @@ from controllers.compare.metrics import SpecCheck, pitch_spec_check
 from controllers.design.minor_circle import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
 from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
-from controllers.protocol import Controller
+from controllers.protocol import Controller, bound
 from hypergym.models import reentry_pitch
 from hypergym.trajectories import EntryProfile
 
@@ -273,7 +273,7 @@ def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Pat
 
     try:
         actor = load_actor(path, name=name)
-        out.append(actor.bind(scenario, env) if hasattr(actor, "bind") else actor)
+        out.append(bound(actor, scenario, env))
     except FileNotFoundError as exc:
         skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); only "
                        "runs that pass the quality floor of tests/test_rl_policies.py are "

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from controllers.compare.runner import fly_episode
 from controllers.compare.scenarios import Scenario
 from controllers.policies import TVLQR
-from controllers.protocol import Controller
+from controllers.protocol import Controller, bound
 from controllers.rl.files import CorruptFileError, atomic_write_json, read_json
 
 __all__ = ["EVAL_SEEDS", "Evaluation", "evaluate", "tvlqr_costs", "zero_state_actions"]
@@ -108,7 +108,7 @@ def evaluate(controller: Controller, scenarios: Sequence[Scenario],
     ref = np.empty_like(cost)
     for i, sc in enumerate(scenarios):
         env = sc.make_env()
-        flown = controller.bind(sc, env) if hasattr(controller, "bind") else controller
+        flown = bound(controller, sc, env)
         for j, s in enumerate(seeds):
             rec = fly_episode(env, flown, int(s))
             cost[i, j], diverged[i, j] = rec.cost, rec.terminated

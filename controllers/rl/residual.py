@@ -126,9 +126,7 @@ class ResidualActor:
 
     def bind(self, scenario: Scenario, env: Any) -> ResidualActor:
         """The same correction on the design of ``scenario``'s nominal, in ``env``."""
-        bound = ResidualActor(self.residual, base_controller(scenario, env), self.name)
-        bound.fingerprint = self.fingerprint
-        return bound
+        return ResidualActor(self.residual, base_controller(scenario, env), self.name)
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Reset the design (the correction is memoryless)."""

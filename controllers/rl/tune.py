@@ -130,9 +130,8 @@ def _study(folder: Path, fam: str, algo: str, warmup: int = 0) -> Any:
 
     folder.mkdir(parents=True, exist_ok=True)
     storage = JournalStorage(JournalFileBackend(str(folder / f"{fam}-{algo}.journal")))
-    return optuna.create_study(
+    return optuna.create_study(  # (the sampler is set by tune, from the trials so far)
         study_name=f"{fam}-{algo}", storage=storage, direction="minimize", load_if_exists=True,
-        sampler=optuna.samplers.TPESampler(seed=0, n_startup_trials=STARTUP_TRIALS + 1),
         pruner=optuna.pruners.MedianPruner(n_startup_trials=STARTUP_TRIALS,
                                            n_warmup_steps=warmup))
 

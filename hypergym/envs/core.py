@@ -429,16 +429,6 @@ class LTVCore:
         clipped, which gives the same observations, since the others need no clipping.
         """
         spec = self.spec
-        if beyond is not None and idx is None and self.inside_observed_inside:
-            obs = np.take(spec.schedule_rows, self.k, axis=0)
-            v = self.x * spec.to_obs
-            if beyond.size:
-                w = v[beyond]
-                np.fmin(w, self._high, out=w)
-                np.maximum(w, self._low, out=w)
-                v[beyond] = w
-            obs[:, :self.n] = v
-            return obs
         x, k = (self.x, self.k) if idx is None else (self.x[idx], self.k[idx])
         if self.sensor is not None and spec.sensor_noise is not None:
             x = x + spec.sensor_noise * self.sensor.next(self.rngs, idx)
@@ -447,8 +437,12 @@ class LTVCore:
         # so clipping before the rounding gives what clipping after it would. A NaN (a
         # diverged nonlinear flight) is observed at the upper bound.
         v = x * spec.to_obs
-        np.fmin(v, self._high, out=v)
-        np.maximum(v, self._low, out=v)
+        rows = beyond if idx is None and self.inside_observed_inside else None
+        if rows is None:
+            np.fmin(v, self._high, out=v)
+            np.maximum(v, self._low, out=v)
+        elif rows.size:  # only the rows beyond the limits can need clipping
+            v[rows] = np.maximum(np.fmin(v[rows], self._high), self._low)
         obs[:, :self.n] = v
         return obs
 

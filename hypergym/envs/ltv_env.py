@@ -281,8 +281,9 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         """:meth:`step` of a two-state plant with one input, on Python floats.
 
         The kernels of the batched core (:mod:`hypergym.envs.kernels`: ``pair_advance``,
-        ``pair_cost``) written out on floats, in their order of operations, rather than called
-        on one-element arrays: several times faster, and the same numbers.
+        ``pair_cost``) and :meth:`_row` written out on floats, in their order of operations:
+        the same numbers (the reference and vector-equals-scalar tests hold them equal), and
+        about 5 % faster than calling them, on the env's hottest path.
         """
         if type(action) is np.ndarray and action.dtype.kind == "f" and action.size == 1:
             cmd = action.item()
@@ -385,7 +386,6 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         c = self._chunk_steps
         j = k // c
         self._rows = self.core.trans[0].chunk(j).tolist()
-        self._rows_j = j
         self._rows_k0 = j * c
 
     def _mark_done(self, terminated: bool) -> None:
