@@ -7,6 +7,7 @@ Operands span many binades, so that any other order of addition would round diff
 
 from __future__ import annotations
 
+import gc
 import math
 
 import numpy as np
@@ -21,6 +22,7 @@ from hypergym.envs.kernels import (
     lane_order,
     quadratic_rows,
     step_rows,
+    step_tuples,
 )
 
 pytestmark = pytest.mark.skipif(not einsum_order_holds(),
@@ -43,7 +45,7 @@ def test_float_matvec_equals_step_rows_bit_for_bit(n, length):
     f = float_matvec(n, length)
     for _ in range(200):
         M, z = _wide(rng, (1, n, length)), _wide(rng, (1, length))
-        assert f(M[0].tolist(), z[0].tolist()) == tuple(step_rows(M, z)[0].tolist())
+        assert f(M[0].ravel().tolist(), z[0].tolist()) == tuple(step_rows(M, z)[0].tolist())
 
 
 @pytest.mark.parametrize("n", [1, 3, 4, 8])
@@ -80,3 +82,11 @@ def test_float_inside_treats_nan_as_outside():
     assert inside([1.0, -2.0])
     assert not inside([1.0 + 1e-12, 0.0])
     assert not inside([0.0, math.nan])
+
+
+def test_step_tuples_hold_each_step_flat_and_leave_the_collector():
+    rows = np.random.default_rng(3).standard_normal((5, 2, 3))
+    tuples = step_tuples(rows)
+    assert [list(t) for t in tuples] == rows.reshape(5, 6).tolist()
+    gc.collect()  # a tuple of floats is untracked at its first pass: never an old object
+    assert not any(gc.is_tracked(t) for t in tuples)

@@ -8,6 +8,7 @@ import math
 import optuna
 import pytest
 
+import controllers.rl.train as train_mod
 import controllers.rl.tune as tune_mod
 from controllers.rl.tasks import FAMILIES
 from controllers.rl.train import ALGORITHMS, hyperparameters
@@ -30,6 +31,8 @@ def test_a_diverged_or_non_finite_ratio_scores_as_the_cap():
 @pytest.fixture()
 def tiny(monkeypatch):
     monkeypatch.setattr(tune_mod, "TRIAL_FRACTION", {"ppo": 0.005, "sac": 0.01, "td3": 0.01})
+    # one curve seed: the study's bookkeeping is under test, not the scores (it halves the time)
+    monkeypatch.setattr(train_mod, "CURVE_SEEDS", (100,))
 
 
 def test_a_study_runs_resumes_and_replaces_a_killed_trial(tmp_path, tiny):

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 __all__ = ["einsum", "einsum_order_holds", "float_inside", "float_matvec", "float_observer",
            "float_quadratic", "lane_order", "pair_advance", "pair_cost", "quadratic_rows",
-           "step_rows"]
+           "step_rows", "step_tuples"]
 
 FloatArray = NDArray[np.float64]
 
@@ -171,9 +171,32 @@ def _dot_source(terms: Sequence[tuple[str, str] | None], length: int) -> str:
     return " + ".join(lanes)
 
 
+def step_tuples(rows: FloatArray) -> list[tuple[float, ...]]:
+    """Each step's matrix of ``rows`` as one flat tuple of Python floats, in row order.
+
+    Parameters
+    ----------
+    rows : ndarray, shape (c, n, w)
+        The matrices of ``c`` steps (a chunk of a transition table).
+
+    Returns
+    -------
+    list of tuple
+        ``c`` tuples of ``n * w`` floats.
+
+    Notes
+    -----
+    Tuples, not nested lists: the cyclic garbage collector stops tracking a tuple of floats at
+    its first pass, so a held chunk never reaches the old generation. Nested lists did, and
+    every few chunks they triggered a full collection over all of the process's objects.
+    """
+    c = rows.shape[0]
+    return list(zip(*rows.reshape(c, -1).T.tolist(), strict=True))
+
+
 @lru_cache(maxsize=32)
-def float_matvec(n_rows: int, length: int) -> Callable[[Sequence[Sequence[float]],
-                                                        Sequence[float]], tuple[float, ...]]:
+def float_matvec(n_rows: int, length: int) -> Callable[[Sequence[float], Sequence[float]],
+                                                        tuple[float, ...]]:
     """``M z`` on Python floats, rounded as :func:`step_rows` rounds one row.
 
     Parameters
@@ -184,20 +207,19 @@ def float_matvec(n_rows: int, length: int) -> Callable[[Sequence[Sequence[float]
     Returns
     -------
     callable
-        ``f(M, z) -> tuple`` of ``n_rows`` floats, ``M`` a sequence of ``n_rows`` rows of
-        ``length`` floats and ``z`` a sequence of ``length`` floats (SI).
+        ``f(M, z) -> tuple`` of ``n_rows`` floats, ``M`` the ``n_rows`` rows of ``length``
+        floats flattened in row order (one of :func:`step_tuples`' tuples) and ``z`` a
+        sequence of ``length`` floats (SI).
     """
     zs = [f"z{j}" for j in range(length)]
     lines = ["def matvec(M, z):", f"    {', '.join(zs)}, = z"]
     for i in range(n_rows):
-        lines.append(f"    r = M[{i}]")
-        terms = [(f"r[{j}]", zs[j]) for j in range(length)]
+        terms = [(f"M[{i * length + j}]", zs[j]) for j in range(length)]
         lines.append(f"    y{i} = {_dot_source(terms, length)}")
     lines.append(f"    return ({', '.join(f'y{i}' for i in range(n_rows))},)")
     scope: dict[str, Any] = {}
     exec("\n".join(lines), scope)
-    fn: Callable[[Sequence[Sequence[float]], Sequence[float]], tuple[float, ...]] = (
-        scope["matvec"])
+    fn: Callable[[Sequence[float], Sequence[float]], tuple[float, ...]] = scope["matvec"]
     return fn
 
 
@@ -246,7 +268,7 @@ def einsum_order_holds(max_length: int = 40, trials: int = 16) -> bool:
         for _ in range(trials):
             M = rng.standard_normal((1, 1, length)) * np.exp2(rng.integers(-30, 30, (1, 1, length)))
             z = rng.standard_normal((1, length)) * np.exp2(rng.integers(-30, 30, (1, length)))
-            if f(M[0].tolist(), z[0].tolist())[0] != step_rows(M, z)[0, 0]:
+            if f(M[0, 0].tolist(), z[0].tolist())[0] != step_rows(M, z)[0, 0]:
                 return False
         if length <= 12:
             W = rng.standard_normal((length, length))

@@ -23,6 +23,7 @@ from hypergym.envs.kernels import (
     float_observer,
     float_quadratic,
     pair_advance,
+    step_tuples,
 )
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions
@@ -300,18 +301,20 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if not 0 <= i < self._chunk_steps:
             self._load_rows(k)
             i = k - self._rows_k0
-        r0, r1 = self._rows[i]
         x0, x1 = self._x
         core = self.core
         if core.gusts is None:  # pair_advance with one input, unrolled
-            y0 = r0[0] * x0 + r0[1] * x1 + r0[2] * u
-            y1 = r1[0] * x0 + r1[1] * x1 + r1[2] * u
+            a0, a1, a2, b0, b1, b2 = self._rows[i]
+            y0 = a0 * x0 + a1 * x1 + a2 * u
+            y1 = b0 * x0 + b1 * x1 + b2 * u
         else:
+            r = self._rows[i]
+            w = len(r) // 2
             kk = core.k
             kk[0] = k
             v = [u, *(core.gusts.value(kk)[0, core.gust_cols] / core.divisors[k]).tolist()]
             core.advance_gusts(kk)
-            y0, y1 = pair_advance(r0, r1, x0, x1, v)
+            y0, y1 = pair_advance(r[:w], r[w:], x0, x1, v)
         self._x = (y0, y1)
         k += 1
         self._k = k  # (the core's step index is only read through the gusts, set above)
@@ -339,7 +342,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                      ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """:meth:`step` of a linear plant of any size, on Python floats.
 
-        The rows of the transitions as lists and :func:`~hypergym.envs.kernels.float_matvec`,
+        The rows of the transitions as tuples and :func:`~hypergym.envs.kernels.float_matvec`,
         which rounds as the vector env's einsum kernel does, several times faster than numpy
         on one-row arrays.
         """
@@ -373,8 +376,8 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 self.render()
         return self._observe(), -(cost_state + cost_control) * self._dt, terminated, truncated, info
 
-    def _row(self, k: int) -> list[list[float]]:
-        """``[Phi_k, Gamma_k]`` as lists of floats, from the chunk in hand (loaded if need be)."""
+    def _row(self, k: int) -> tuple[float, ...]:
+        """``[Phi_k, Gamma_k]`` as one flat tuple of floats (row order), from the chunk held."""
         i = k - self._rows_k0
         if not 0 <= i < self._chunk_steps:
             self._load_rows(k)
@@ -382,10 +385,10 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return self._rows[i]
 
     def _load_rows(self, k: int) -> None:
-        """Hold the chunk of the transition table that step ``k`` is in, as lists of floats."""
+        """Hold the chunk of the transitions that step ``k`` is in, as :func:`step_tuples`."""
         c = self._chunk_steps
         j = k // c
-        self._rows = self.core.trans[0].chunk(j).tolist()
+        self._rows = step_tuples(self.core.trans[0].chunk(j))
         self._rows_k0 = j * c
 
     def _mark_done(self, terminated: bool) -> None:

@@ -1,6 +1,7 @@
-"""Record the reference rollouts of every registered env (``tests/data/reference_rollouts.npz``).
+"""Record the reference rollouts of every registered env (``tests/data/reference_rollouts*.npz``).
 
 Run from the repository root: ``.venv/bin/python tests/data/record_reference_rollouts.py``.
+It writes the file of this machine's kind (:func:`machine_key`, :func:`reference_path`).
 
 The file pins the behaviour of the environments as they were before the env core was unified
 (commit dcc6cce): for every registered id, and for every combination of turbulence,
@@ -10,6 +11,20 @@ through terminations, truncations and (vector) autoresets. ``tests/test_envs_ref
 replays the same runs and compares every observation, reward, flag and true state bit for
 bit. Do not re-record unless a change of behaviour is intended; say so in the README's
 version notes when you do.
+
+The rollouts are bit-exact on one kind of machine only. The nominal profiles come from
+adaptive integrations, and numpy's float64 maths (``exp``, ``sin``, ...) dispatches to
+AVX-512 code on CPUs that have it, which rounds some results differently from the AVX2 and
+baseline code; a last-bit difference moves the integrator's steps, and so every later digit
+the integrator does not control. Hence one file per kind of machine:
+
+* ``reference_rollouts.npz``: recorded at dcc6cce, before the unification, on the machines of
+  the first sessions (numpy found AVX512_SKX);
+* ``reference_rollouts-avx2.npz``: recorded at b486c9c (which replays the first file bit for
+  bit on those machines) on an AVX2 machine without AVX-512 (an AMD EPYC).
+
+On a kind of machine with no file, the test compares with the first file to a stated
+tolerance instead.
 """
 
 from __future__ import annotations
@@ -23,7 +38,28 @@ import numpy as np
 
 import hypergym  # noqa: F401
 
-OUT = Path(__file__).resolve().parent / "reference_rollouts.npz"
+DATA = Path(__file__).resolve().parent
+
+
+def machine_key() -> str:
+    """The kind of machine, as far as the references' rounding goes: ``"avx512"`` where numpy
+    dispatches AVX-512 (Skylake-X level) code, ``"avx2"`` where it has AVX2 and FMA3 only,
+    else ``"baseline"``."""
+    from numpy._core._multiarray_umath import __cpu_features__ as features
+
+    if features.get("AVX512_SKX"):
+        return "avx512"
+    if features.get("AVX2") and features.get("FMA3"):
+        return "avx2"
+    return "baseline"
+
+
+def reference_path(key: str) -> Path:
+    """The reference file of machines of kind ``key`` (it may not exist)."""
+    return DATA / ("reference_rollouts.npz" if key == "avx512" else
+                   f"reference_rollouts-{key}.npz")
+
+
 NUM_ENVS = 3
 SEED = 1234
 STEPS = {"hypergym/ReentryPitch-v0": 400}
@@ -119,5 +155,6 @@ def record() -> dict[str, np.ndarray]:
 
 if __name__ == "__main__":
     data = record()
-    np.savez_compressed(OUT, **data)
-    print(f"wrote {len(data)} arrays to {OUT}", file=sys.stderr)
+    out = reference_path(machine_key())
+    np.savez_compressed(out, **data)
+    print(f"wrote {len(data)} arrays to {out}", file=sys.stderr)
