@@ -61,8 +61,8 @@ def test_the_batched_core_does_not_depend_on_the_batch():
         assert (float(y0[i]), float(y1[i])) == pair_advance(r0, r1, zi[0], zi[1], zi[2:])
 
 
-def test_diagonal_costs_on_columns_equal_einsum_bit_for_bit():
-    from hypergym.envs.core import _column_form
+def test_diagonal_costs_of_a_batch_equal_einsum_bit_for_bit():
+    from hypergym.envs.core import _diagonal_form
     from hypergym.envs.kernels import einsum_order_holds, quadratic_rows
 
     rng = np.random.default_rng(7)
@@ -72,16 +72,16 @@ def test_diagonal_costs_on_columns_equal_einsum_bit_for_bit():
         x = rng.standard_normal((513, n)) * np.exp2(rng.integers(-40, 40, (513, n)))
         x[5] = 0.0
         x[6, 0] = -0.0
-        f = _column_form(W)
+        f = _diagonal_form(W)
         if not einsum_order_holds():
             assert f is None
             continue
-        got = np.asarray(f(x.T))
+        got = np.asarray(f(x))
         want = quadratic_rows(x, W)
         assert np.array_equal(got, want) and not np.signbit(got).any()
-    assert _column_form(np.ones((3, 3))) is None  # a full matrix stays with einsum
-    assert _column_form(np.eye(1)) is None
-    assert _column_form(np.diag([1.0, -0.0])) is None  # a signed zero weight too
+    assert _diagonal_form(np.ones((3, 3))) is None  # a full matrix stays with einsum
+    assert _diagonal_form(np.eye(1)) is None
+    assert _diagonal_form(np.diag([1.0, -0.0])) is None  # a signed zero weight too
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 4, 8])

@@ -58,8 +58,8 @@ from numpy.typing import NDArray
 
 from hypergym.envs.gusts import BatchedGusts, dryden_tables
 from hypergym.envs.kernels import (
+    diagonal_quadratic,
     einsum_order_holds,
-    float_quadratic,
     pair_advance,
     pair_cost,
     quadratic_rows,
@@ -105,8 +105,8 @@ _ALL_TRUE = {n: sum(1 << (8 * i) for i in range(n)) for n in _ROW_WORDS}
 """A row of ``n`` true bools (each byte 1) read as one such word (any byte order)."""
 
 
-def _column_form(W: FloatArray) -> Any:
-    """:func:`float_quadratic` of a diagonal ``W`` of order 2 or more, to apply to columns.
+def _diagonal_form(W: FloatArray) -> Any:
+    """:func:`diagonal_quadratic` of a diagonal ``W`` of order 2 or more, for a batch.
 
     None for a full or 1x1 ``W``, for a negative (or -0.0) weight, whose zero products would
     carry a sign einsum's +0.0 accumulators drop, or where this numpy's einsum adds in another
@@ -116,7 +116,7 @@ def _column_form(W: FloatArray) -> Any:
     d = np.diagonal(W)
     if W.shape[0] < 2 or np.count_nonzero(W - np.diag(d)) or np.signbit(d).any():
         return None
-    return float_quadratic(W) if einsum_order_holds() else None
+    return diagonal_quadratic(d) if einsum_order_holds() else None
 
 
 class LTVCore:
@@ -180,8 +180,8 @@ class LTVCore:
         # the same operations, element by element, as einsum's loop on each row (so the same
         # bits, where einsum_order_holds), in about half einsum's time for 2 to 8 diagonal
         # weights (and more than its time for a full matrix)
-        self._cost_q = _column_form(spec.Q) if not self.pair else None
-        self._cost_r = _column_form(spec.R) if self.r_pair is None else None
+        self._cost_q = _diagonal_form(spec.Q) if not self.pair else None
+        self._cost_r = _diagonal_form(spec.R) if self.r_pair is None else None
         self._high = spec.obs_high[:n].astype(np.float64)
         self._low = -self._high
         # whether a state inside the divergence limits is always observed inside the bounds
@@ -398,13 +398,13 @@ class LTVCore:
         if self.q_pair is not None:
             cost_state = pair_cost(x[:, 0], x[:, 1], self.q_pair)
         elif self._cost_q is not None:
-            cost_state = np.asarray(self._cost_q(x.T), dtype=np.float64)
+            cost_state = self._cost_q(x)
         else:
             cost_state = quadratic_rows(x, self.spec.Q)
         if self.r_pair is not None:
             return cost_state, self.r_pair * u[:, 0] * u[:, 0]
         if self._cost_r is not None:
-            return cost_state, np.asarray(self._cost_r(u.T), dtype=np.float64)
+            return cost_state, self._cost_r(u)
         return cost_state, quadratic_rows(u, self.spec.R)
 
     def outside(self, x: FloatArray) -> NDArray[np.bool_]:

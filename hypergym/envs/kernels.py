@@ -27,9 +27,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["einsum", "einsum_order_holds", "float_inside", "float_matvec", "float_observer",
-           "float_quadratic", "lane_order", "pair_advance", "pair_cost", "quadratic_rows",
-           "step_rows", "step_tuples"]
+__all__ = ["diagonal_quadratic", "einsum", "einsum_order_holds", "float_inside", "float_matvec",
+           "float_observer", "float_quadratic", "lane_order", "pair_advance", "pair_cost",
+           "quadratic_rows", "step_rows", "step_tuples"]
 
 FloatArray = NDArray[np.float64]
 
@@ -252,6 +252,46 @@ def float_quadratic(W: FloatArray) -> Callable[[Sequence[float]], float]:
     exec("\n".join(lines), scope)
     fn: Callable[[Sequence[float]], float] = scope["quadratic"]
     return fn
+
+
+def diagonal_quadratic(d: FloatArray) -> Callable[[FloatArray], FloatArray]:
+    """``x' diag(d) x`` of every row of a batch, rounded as :func:`quadratic_rows` rounds it.
+
+    For non-negative weights only (not even ``-0.0``). Each product is ``(d_j x_j) x_j``, which
+    is then never ``-0.0``; so the ``+0.0`` that starts each of einsum's accumulators, and the
+    empty accumulators, change nothing, and the products are summed in :func:`lane_order`'s
+    order alone: two passes over the batch and ``n - 1`` column additions, against ``4 n``
+    passes for :func:`float_quadratic` applied to columns. Zero weights are skipped, as
+    :func:`float_quadratic` skips them (the same for a finite ``x``).
+
+    Parameters
+    ----------
+    d : ndarray, shape (n,)
+        The weights (inverse squared units of ``x``), each ``>= +0.0``.
+
+    Returns
+    -------
+    callable
+        ``f(x) -> ndarray (N,)`` for ``x`` of shape ``(N, n)``.
+    """
+    d = np.array(d, dtype=np.float64)
+    if np.signbit(d).any():
+        raise ValueError(f"diagonal_quadratic needs weights >= +0.0, got {d.tolist()}")
+    lanes = [[j for j in order if d[j] != 0.0] for order in lane_order(d.size)]
+    lanes = [lane for lane in lanes if lane]
+
+    def quadratic(x: FloatArray) -> FloatArray:
+        t = x * d
+        t *= x
+        total = None
+        for lane in lanes:
+            acc = t[:, lane[0]]
+            for j in lane[1:]:
+                acc = t[:, j] + acc
+            total = acc if total is None else total + acc
+        return np.zeros(x.shape[0]) if total is None else np.ascontiguousarray(total)
+
+    return quadratic
 
 
 @lru_cache(maxsize=1)
