@@ -23,16 +23,10 @@ _spec.loader.exec_module(record)
 
 KEY = record.machine_key()
 EXACT = record.reference_path(KEY).exists()
-"""Whether this kind of machine has its own file: bit for bit against it, else to TOLERANCE
-against the first (see the recording script's docstring)."""
+"""Whether this kind of machine has its own file: bit for bit against it, else to
+``record.TOLERANCE`` against the first (see the recording script's docstring)."""
 FIRST = np.load(record.reference_path("avx512"))
 REFERENCE = np.load(record.reference_path(KEY)) if EXACT else FIRST
-TOLERANCE = 1e-4
-"""Elsewhere, the largest difference allowed, relative to the larger of each value and a
-thousandth of its series' largest magnitude. Between the AVX-512 and the AVX2 machines the
-rollouts differ by up to 2.4e-5 of that (the randomised re-entry vector run, where the
-re-entry profile's last-bit differences grow through the diverging part of the run); a change
-of behaviour moves them by far more."""
 CHANGED: set[tuple[str, str, str]] = {
     ("hypergym/ReentryPitch-v0", case, "vector")
     for case in ("turbulence", "noise", "all", "nonlinear_turbulence")
@@ -52,26 +46,7 @@ def test_reference_rollout_is_reproduced_bit_for_bit(env_id, case, kw, kind):
     run = record.scalar_run if kind == "scalar" else record.vector_run
     got = run(env_id, kw)
     for field, value in got.items():
-        ref = REFERENCE[f"{env_id}|{case}|{kind}|{field}"]
-        assert value.shape == ref.shape, field
-        assert value.dtype == ref.dtype, field
-        if EXACT:
-            np.testing.assert_array_equal(value, ref, err_msg=f"{field} differs", strict=True)
-            # and bit for bit, so that a -0.0 for 0.0 or a different NaN would fail as well
-            assert value.tobytes() == ref.tobytes(), f"{field} differs in its bits"
-        else:
-            _assert_close(value, ref, field)
-
-
-def _assert_close(value: np.ndarray, ref: np.ndarray, field: str) -> None:
-    """``value`` equals ``ref`` to TOLERANCE (flags exactly)."""
-    if ref.dtype == bool:
-        np.testing.assert_array_equal(value, ref, err_msg=f"{field} differs", strict=True)
-        return
-    v, r = value.astype(np.float64), ref.astype(np.float64)
-    floor = 1e-3 * np.abs(r).max()
-    relative = np.abs(v - r) / np.maximum(np.abs(r), floor) if floor > 0 else np.abs(v - r)
-    assert relative.max() <= TOLERANCE, f"{field} differs by {relative.max():.3g} (relative)"
+        record.assert_matches(value, REFERENCE[f"{env_id}|{case}|{kind}|{field}"], field, EXACT)
 
 
 @pytest.mark.parametrize(("env_id", "case", "kw"), record.cases(),
@@ -87,5 +62,4 @@ def test_the_references_of_every_machine_kind_agree(env_id, case, kw, kind):
             other = np.load(path)
             for field in ("obs", "reward", "terminated", "truncated", "state"):
                 name = f"{env_id}|{case}|{kind}|{field}"
-                assert other[name].shape == FIRST[name].shape, (key, name)
-                _assert_close(other[name], FIRST[name], f"{key}: {name}")
+                record.assert_matches(other[name], FIRST[name], f"{key}: {name}", exact=False)

@@ -54,6 +54,33 @@ def machine_key() -> str:
     return "baseline"
 
 
+TOLERANCE = 1e-4
+"""On another kind of machine, the largest difference allowed, relative to the larger of each
+value and a thousandth of its series' largest magnitude. Between the AVX-512 and the AVX2
+machines the rollouts differ by up to 2.4e-5 of that (the randomised re-entry vector run, where
+the re-entry profile's last-bit differences grow through the diverging part of the run); a
+change of behaviour moves them by far more."""
+
+
+def assert_matches(value: np.ndarray, ref: np.ndarray, name: str, exact: bool) -> None:
+    """``value`` equals ``ref``: bit for bit if ``exact``, else to :data:`TOLERANCE` (flags
+    and shapes exactly)."""
+    value, ref = np.asarray(value), np.asarray(ref)
+    assert value.shape == ref.shape, f"{name}: shape {value.shape} against {ref.shape}"
+    assert value.dtype == ref.dtype, f"{name}: dtype {value.dtype} against {ref.dtype}"
+    if exact or ref.dtype == bool:
+        np.testing.assert_array_equal(value, ref, err_msg=f"{name} differs", strict=True)
+        # and bit for bit, so that a -0.0 for 0.0 or a different NaN would fail as well
+        assert not exact or value.tobytes() == ref.tobytes(), f"{name} differs in its bits"
+        return
+    v, r = value.astype(np.complex128), ref.astype(np.complex128)
+    floor = 1e-3 * np.abs(r).max() if r.size else 0.0
+    relative = np.abs(v - r) / np.maximum(np.abs(r), floor) if floor > 0 else np.abs(v - r)
+    worst = float(np.nanmax(relative)) if relative.size else 0.0
+    assert worst <= TOLERANCE, f"{name} differs by {worst:.3g} (relative)"
+    np.testing.assert_array_equal(np.isnan(v), np.isnan(r), err_msg=f"{name}: NaNs differ")
+
+
 def reference_path(key: str) -> Path:
     """The reference file of machines of kind ``key`` (it may not exist)."""
     return DATA / ("reference_rollouts.npz" if key == "avx512" else
