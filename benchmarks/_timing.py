@@ -6,13 +6,15 @@ and the first result; slow callables are repeated fewer times so that a sweep st
 
 from __future__ import annotations
 
+import json
 import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Generic, TypeVar
+from pathlib import Path
+from typing import Any, Generic, TypeVar
 
-__all__ = ["Timing", "time_call"]
+__all__ = ["Timing", "time_call", "write_results"]
 
 T = TypeVar("T")
 
@@ -71,3 +73,11 @@ def time_call(fn: Callable[[], T], repeats: int = 7, *, slow: float = 0.5,
         fn()
         runs.append(time.perf_counter() - start)
     return Timing(median=statistics.median(runs), runs=tuple(runs), result=result)
+
+
+def write_results(path: Path, results: dict[str, Any]) -> dict[str, Any]:
+    """Write ``results`` as indented JSON to ``path`` (folders made), say so, return them."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(results, indent=2) + "\n")
+    print(f"written {path}")
+    return results

@@ -23,7 +23,6 @@ ratio is the median of the per-repeat ratios. Results go to ``benchmarks/results
 from __future__ import annotations
 
 import gc
-import json
 import platform
 import statistics
 import sys
@@ -34,6 +33,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import scipy
+from _timing import write_results
 from scipy.linalg import expm
 
 import hypergym
@@ -175,10 +175,7 @@ def main() -> dict[str, Any]:
     tc = results["transition table"]
     print(f"transition table of {tc['steps']} steps: hypergym ZOH {tc['hypergym_zoh_s'] * 1e3:.1f}"
           f" ms, scipy.linalg.expm on stacked 6x6 {tc['scipy_expm_stacked_s'] * 1e3:.0f} ms")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"written {RESULTS}")
-    return results
+    return write_results(RESULTS, results)
 
 
 if __name__ == "__main__":

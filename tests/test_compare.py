@@ -146,6 +146,31 @@ def test_a_truncated_or_missing_policy_is_skipped_and_named(tmp_path):
     assert any(s.startswith("sac: no committed policy") for s in skipped)
 
 
+@pytest.mark.parametrize("loop", [None, "lat"])
+def test_the_committed_policies_are_built_and_act_as_their_files(loop):
+    """The learned branch of build_controllers: each committed policy is loaded, bound to the
+    scenario (the residual to its design) and acts as the file loaded directly does."""
+    from controllers.compare.scenarios import POLICY_DIR, build_controllers
+    from controllers.rl.protocol import load_actor
+
+    sc = (Scenario("shuttle-x100", "shuttle", compression=100.0) if loop is None else
+          Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2))
+    env = sc.make_env()
+    ctrls, skipped = build_controllers(sc, env, ("ppo", "ppo-residual"))
+    assert skipped == [] and [c.name for c in ctrls] == ["ppo", "ppo-residual"]
+    family = "reentry_pitch" if loop is None else "minor_circle_lat"
+    obs, info = env.reset(seed=3)
+    for c in ctrls:
+        direct = load_actor(POLICY_DIR / f"{c.name}_{family}", name=c.name)
+        direct = direct.bind(sc, env) if hasattr(direct, "bind") else direct
+        for ctrl in (c, direct):
+            ctrl.reset(seed=3)
+        a = c.act(obs, info["t"])
+        assert a.shape == env.action_space.shape and np.all(np.isfinite(a))
+        np.testing.assert_array_equal(a, direct.act(obs, info["t"]))
+    env.close()
+
+
 def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, monkeypatch):
     import importlib
 

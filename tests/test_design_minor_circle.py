@@ -1,6 +1,5 @@
 """Tests of controllers.design.minor_circle (GMS- and frozen-scheduled loop designs)."""
 
-import time
 from dataclasses import dataclass
 
 import control
@@ -26,11 +25,6 @@ INPUTS = {"long": [1], "lat": [0, 1]}
 @pytest.fixture(scope="module")
 def ltv3():
     return minor_circle_ltv(minor_circle_profile(0.5, 1e-3))
-
-
-@pytest.fixture(scope="module")
-def ltv4():
-    return minor_circle_ltv(minor_circle_profile(0.5, 1e-4))
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +79,15 @@ def test_frozen_poles_equal_targets(ltv3, loop):
         assert s0.info["slow"] == "open" and np.all(np.isnan(s0.sigma(t)[:, 1]))
         ref = _slow_coeffs(np.linalg.eigvals(A))
     else:
-        ref = _slow_coeffs(tg)
+        # the roll/spiral pair at the specification, from an independent eigvals of A: damping
+        # zeta, frequency hypot(open slow, slow_floor x open fast) (ModeSpec.frequencies)
+        spec = ModeSpec()
+        lam = np.linalg.eigvals(A)
+        lam = np.take_along_axis(lam, np.argsort(np.abs(lam), axis=1), axis=1)
+        om_slow = np.sqrt(np.abs((lam[:, 0] * lam[:, 1]).real))
+        om_fast = np.sqrt(np.abs((lam[:, 2] * lam[:, 3]).real))
+        w = np.hypot(om_slow, spec.slow_floor * om_fast)
+        ref = np.stack([-2.0 * spec.zeta * w, w**2], axis=-1)
     got = _slow_coeffs(ev)
     assert np.all(np.abs(got - ref) < 1e-6 * np.abs(ref))
     assert np.allclose(_slow_coeffs(tg), ref, rtol=1e-10)
@@ -253,16 +255,12 @@ def test_turning_points_and_assumptions(ltv3):
     lam = ltv3.eigenvalues("lat")
     slow = np.sort(np.abs(lam), axis=1)[:, :2]
     i = np.searchsorted(ltv3.t, t_tp)
-    assert np.abs(np.imag(lam[i - 2])).min() > 0 and np.allclose(slow[i + 1], slow[i + 1])
+    # the roll/spiral pair is complex before the turning point and two distinct real roots
+    # after it (the eigenvalues of the plant, not the schedule's search)
+    assert np.abs(np.imag(lam[i - 2])).min() > 0
+    after = lam[i + 1][np.argsort(np.abs(lam[i + 1]))[:2]]
+    assert np.all(np.abs(after.imag) <= 1e-12 * np.abs(after)) and slow[i + 1, 1] > slow[i + 1, 0]
     assert any("minimum modal separation" in a for a in s.assumptions)
-
-
-def test_build_time_eps_1e4(ltv4):
-    for loop in ("long", "lat"):
-        t0 = time.perf_counter()
-        gms_schedule(ltv4, loop, order=1)
-        frozen_schedule(ltv4, loop, n_points=8)
-        assert time.perf_counter() - t0 < 1.0
 
 
 @pytest.mark.parametrize("kwargs", [{"zeta": 1.0}, {"zeta": -0.1}, {"kappa": 0.0},

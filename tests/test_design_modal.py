@@ -71,11 +71,13 @@ def test_rotating_family_against_matrix_exponential():
     assert np.max(err[:, 1]) < 2 * w / 0.4
 
 
-@pytest.mark.parametrize("bad", ["shape", "order", "output"])
-def test_bad_inputs(bad):
+@pytest.mark.parametrize(("bad", "message"), [("shape", r"A must have shape \(n_t, k, k\)"),
+                                              ("order", "strictly increasing"),
+                                              ("output", "output")])
+def test_bad_inputs(bad, message):
     t = np.linspace(0, 1, 5)
     A = np.broadcast_to(-np.eye(2), (5, 2, 2))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=message):
         if bad == "shape":
             modal_family(t, A[:, :1])
         elif bad == "order":
