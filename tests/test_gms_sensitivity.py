@@ -32,18 +32,17 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from controllers.gms import (
-    PITCH_PARAMETERS,
     cosine_like,
     gms_sensitivity,
     initial_condition_derivatives,
     liouville_invariant,
-    pitch_coefficient_derivatives,
     sine_like,
     slowness,
     solve_second_order,
 )
 from controllers.gms.clock import cumulative_integral, derivative
 from hypergym.models import reentry_pitch
+from hypergym.models.pitch import PITCH_PARAMETERS, pitch_coefficient_derivatives
 from hypergym.trajectories import shuttle_entry
 from hypergym.vehicles import replace_fields
 from hypergym.vehicles.aero import PolynomialInAlphaDeg

@@ -25,11 +25,9 @@ from controllers.gms.higher_order import GMSLinearSolution, solve_linear
 from controllers.gms.modes import TurningPoint, find_turning_points, label_modes, track_clocks
 from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
 from controllers.gms.sensitivity import (
-    PITCH_PARAMETERS,
     GMSSensitivity,
     gms_sensitivity,
     initial_condition_derivatives,
-    pitch_coefficient_derivatives,
 )
 from controllers.gms.stability import (
     AmplitudeCriterion,
@@ -42,7 +40,6 @@ from controllers.gms.turning_points import first_sign_change, locate_sign_change
 from controllers.gms.vector import eigensystem
 
 __all__ = [
-    "PITCH_PARAMETERS",
     "AmplitudeCriterion",
     "GMSLinearSolution",
     "GMSSensitivity",
@@ -68,7 +65,6 @@ __all__ = [
     "liouville_invariant",
     "locate_sign_changes",
     "particular_solution",
-    "pitch_coefficient_derivatives",
     "resonance_measure",
     "series_frequency_response",
     "sine_like",

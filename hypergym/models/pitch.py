@@ -77,7 +77,10 @@ from hypergym.models.planar import PlanarTrim
 from hypergym.trajectories import EntryProfile
 from hypergym.vehicles import Vehicle, replace_fields
 
-__all__ = ["PitchModel", "reentry_pitch"]
+__all__ = ["PITCH_PARAMETERS", "PitchModel", "pitch_coefficient_derivatives", "reentry_pitch"]
+
+PITCH_PARAMETERS = ("C_L_alpha", "C_D", "C_m_alpha", "C_m_q", "C_m_alpha_dot")
+"""Parameters of :func:`pitch_coefficient_derivatives`."""
 
 FloatArray = NDArray[np.float64]
 
@@ -268,3 +271,74 @@ def _with_vehicle(profile: EntryProfile, vehicle: Vehicle) -> EntryProfile:
     return dataclasses.replace(profile, vehicle=vehicle)
 
 
+def pitch_coefficient_derivatives(
+    model: PitchModel | EntryProfile, parameter: str,
+) -> tuple[FloatArray, FloatArray]:
+    r"""Derivatives of the pitch coefficients for a relative change of an aerodynamic parameter.
+
+    Parameters
+    ----------
+    model : PitchModel or EntryProfile
+        The pitch model (a profile is turned into one by
+        :func:`reentry_pitch` with its own vehicle).
+    parameter : str
+        One of :data:`PITCH_PARAMETERS`: ``C_L_alpha`` (the lift-curve slope, wherever it
+        appears), ``C_D`` (the whole drag fit, through :math:`V'/V`), ``C_m_alpha``,
+        ``C_m_q``, ``C_m_alpha_dot``.
+
+    Returns
+    -------
+    d_omega1, d_omega0 : ndarray
+        :math:`\partial\omega_1/\partial\epsilon` (1/xi) and
+        :math:`\partial\omega_0/\partial\epsilon` (1/xi^2) for :math:`p \to p(1+\epsilon)` on
+        the model's ``xi`` grid, the nominal trajectory held fixed (Notes). Both coefficients
+        are linear in each parameter, so these are also the exact differences per unit
+        :math:`\epsilon`.
+
+    Raises
+    ------
+    ValueError
+        For an unknown parameter.
+
+    Notes
+    -----
+    The derivatives are those of :math:`\omega_1 = V'/V + \delta[C_{L\alpha} - \sigma(C_{m\dot
+    \alpha} + C_{mq})]` and :math:`\omega_0 = -\delta\sigma C_{m\alpha} + (\delta C_{L\alpha})'
+    + \delta (V'/V) C_{L\alpha} - \delta^2\sigma C_{L\alpha}C_{mq} + G` (``G`` the
+    gravity-gradient term), with :math:`V'/V = L\dot V/V^2 = -\delta C_D - L g\sin\gamma/V^2`:
+
+    * ``C_m_alpha``: :math:`\partial_\epsilon\omega_1 = 0`,
+      :math:`\partial_\epsilon\omega_0 = -\delta\sigma C_{m\alpha}`;
+    * ``C_m_q``: :math:`-\delta\sigma C_{mq}` and :math:`-\delta^2\sigma C_{L\alpha} C_{mq}`;
+    * ``C_m_alpha_dot``: :math:`-\delta\sigma C_{m\dot\alpha}` and 0 (its two
+      :math:`\delta^2` terms in :math:`\omega_0` cancel);
+    * ``C_L_alpha``: :math:`\delta C_{L\alpha}` and
+      :math:`\omega_0 + \delta\sigma C_{m\alpha} - G`;
+    * ``C_D`` (the whole drag fit): :math:`-\delta C_D` and :math:`-\delta^2 C_{L\alpha} C_D`
+
+    (:math:`\omega_0` is linear in :math:`C_{L\alpha}` apart from the :math:`C_{m\alpha}` and
+    gravity-gradient terms, which the ``C_L_alpha`` item uses; it avoids differencing
+    :math:`\delta C_{L\alpha}` on the grid.) These are the inputs
+    :func:`controllers.gms.gms_sensitivity` takes.
+    """
+    if parameter not in PITCH_PARAMETERS:
+        raise ValueError(f"parameter must be one of {PITCH_PARAMETERS}, got {parameter!r}")
+    pm = model if isinstance(model, PitchModel) else reentry_pitch(model)
+    prof, veh = pm.profile, pm.vehicle
+    d, s = pm.delta, pm.sigma
+    zero = np.zeros_like(pm.xi)
+    cla = np.asarray(veh.C_L_alpha(prof.alpha, prof.mach), dtype=float) + zero
+    if parameter == "C_m_alpha":
+        return zero, -d * s * veh.C_m_alpha.value
+    if parameter == "C_m_q":
+        cmq = veh.C_m_q.value
+        return -d * s * cmq, -(d**2) * s * cla * cmq
+    if parameter == "C_m_alpha_dot":
+        return -d * s * veh.C_m_alpha_dot.value, zero.copy()
+    if parameter == "C_D":
+        cd = np.asarray(veh.C_D(prof.alpha, prof.mach), dtype=float) + zero
+        return -d * cd, -(d**2) * cla * cd
+    L, V = veh.reference_length, prof.velocity
+    gravity_gradient = (3.0 * L / prof.radius * prof.gravity * L / V**2 * pm.nu
+                        * np.cos(2.0 * (prof.flight_path_angle + prof.alpha)))
+    return d * cla, pm.omega0 + d * s * veh.C_m_alpha.value - gravity_gradient
