@@ -127,6 +127,7 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
 
 from controllers.design.modal import ModalFamily, modal_family
+from controllers.gms.turning_points import locate_sign_changes
 
 __all__ = [
     "CONTROLLABILITY_TOL",
@@ -420,11 +421,6 @@ def _open_loop(A: FloatArray) -> tuple[ComplexArray, FloatArray, FloatArray, Flo
             disc[:, 1])
 
 
-def _crossings(t: FloatArray, f: FloatArray) -> list[float]:
-    i = np.nonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)[0]
-    return [float(t[j] - f[j] * (t[j + 1] - t[j]) / (f[j + 1] - f[j])) for j in i]
-
-
 def _place(A: FloatArray, B: FloatArray, loop: str, slow: str, poles: ComplexArray,
            sequence: str, omega_ref: FloatArray) -> FloatArray:
     """Gains ``(n, m, 4)``: both pairs (``"placed"``) or the fast pair only (``"open"``)."""
@@ -530,8 +526,9 @@ def _design(ltv: LTVLike, loop: str, spec: ModeSpec | None, sequence: str) -> _D
                          f"{A.shape} and {B.shape}")
     lam, of, os_, df, ds = _open_loop(A)
     names = PAIRS[loop]
-    tps = tuple(sorted([(names[0], x) for x in _crossings(t, df)]
-                       + [(names[1], x) for x in _crossings(t, ds)], key=lambda p: p[1]))
+    tps = tuple(sorted([(names[0], x) for x in locate_sign_changes(t, df).tolist()]
+                       + [(names[1], x) for x in locate_sign_changes(t, ds).tolist()],
+                       key=lambda p: p[1]))
     return _Design(ltv, loop, spec, spec.slow_mode(loop), sequence, t, A, B,
                    spec.frequencies(of, os_), lam, tps)
 

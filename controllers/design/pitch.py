@@ -62,9 +62,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
-from scipy.linalg import expm
 
 from hypergym.models import PitchModel
+from hypergym.models.discretize import zoh
 
 __all__ = [
     "GainSchedule",
@@ -343,11 +343,8 @@ def simulate_pitch_loop(model: PitchModel, gains: Callable[[ArrayLike], FloatArr
     n = int(np.floor((t1 - t0) / dt + 1e-9))
     ts = t0 + dt * np.arange(n + 1)
     mid = ts[:-1] + dt / 2
-    A, B = model.A(mid), model.B(mid)
-    M = np.zeros((n, 3, 3))
-    M[:, :2, :2], M[:, :2, 2:] = A, B
-    E = expm(M * dt)
-    Phi, Gam = E[:, :2, :2], E[:, :2, 2]
+    Phi, Gam = zoh(model.A(mid), model.B(mid), dt)
+    Gam = Gam[:, :, 0]
     K = np.asarray(gains(ts[:-1])) if gains is not None else np.zeros((n, 2))
     x: FloatArray = np.zeros((n + 1, 2))
     u: FloatArray = np.zeros(n)
