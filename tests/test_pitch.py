@@ -94,3 +94,24 @@ def test_time_compression(model):
         planar_trim(pc)
     with pytest.raises(ValueError, match="must be positive"):
         p.time_compressed(0.0)
+
+
+def test_coefficients_between_grid_points_interpolate_the_model(model):
+    # at the grid points the splines return the model's own samples, to the rounding of a
+    # cubic evaluated at the end of its interval (the last node: measured 1.4e-16 relative)
+    for name in ("Z", "M_alpha", "M_q", "M_delta"):
+        np.testing.assert_allclose(model.coefficient(name, model.t), getattr(model, name),
+                                   rtol=1e-14, atol=0.0)
+    # and the same matrices as A and B
+    t = 0.5 * (model.t[10:20] + model.t[11:21])
+    A, B = model.A(t), model.B(t)
+    np.testing.assert_array_equal(A[:, 0, 0], -model.coefficient("Z", t))
+    np.testing.assert_array_equal(B[:, 1, 0], model.coefficient("M_delta", t))
+    # Z' against central differences of the samples: both second order or better in the grid
+    # spacing, measured 5.6e-4 apart relative to max|Z'| on these 200 points
+    i = slice(200, 400)
+    fd = np.gradient(model.Z, model.t)[i]
+    dz = model.coefficient("Z", model.t, 1)[i]
+    assert np.max(np.abs(dz - fd)) < 1e-3 * np.max(np.abs(dz))
+    with pytest.raises(ValueError, match="name must be one of"):
+        model.coefficient("M_beta", t)

@@ -55,14 +55,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
 
+from controllers.gms.clock import cumulative_trapezoid_integral, liouville_invariant
 from hypergym.models import PitchModel
 from hypergym.models.discretize import zoh
 
@@ -106,38 +105,14 @@ class PitchSpec:
 
     def omega_n(self, model: PitchModel, t: ArrayLike) -> FloatArray:
         """Specified natural frequency (rad/s) at times ``t`` (s)."""
-        c = _Coefficients(model)
+        c = model.coefficient
         tt = np.asarray(t, dtype=float)
-        open_sq = np.maximum(-c.M_alpha(tt) - c.Z(tt) * c.M_q(tt), 0.0)
+        open_sq = np.maximum(-c("M_alpha", tt) - c("Z", tt) * c("M_q", tt), 0.0)
         return np.maximum(self.omega_min, self.kappa * np.sqrt(open_sq))
 
     def sigma(self, model: PitchModel, t: ArrayLike) -> FloatArray:
         """Specified envelope decay rate ``zeta omega_n`` (1/s)."""
         return self.zeta * self.omega_n(model, t)
-
-
-@dataclass(frozen=True, eq=False)
-class _Coefficients:
-    """Splines of the time-domain coefficients of a pitch model."""
-
-    model: PitchModel
-
-    @cached_property
-    def _s(self) -> dict[str, CubicSpline]:
-        m = self.model
-        return {n: CubicSpline(m.t, getattr(m, n)) for n in ("Z", "M_alpha", "M_q", "M_delta")}
-
-    def Z(self, t: Any, nu: int = 0) -> Any:
-        return self._s["Z"](t, nu)
-
-    def M_alpha(self, t: Any) -> Any:
-        return self._s["M_alpha"](t)
-
-    def M_q(self, t: Any) -> Any:
-        return self._s["M_q"](t)
-
-    def M_delta(self, t: Any) -> Any:
-        return self._s["M_delta"](t)
 
 
 @dataclass(frozen=True, eq=False)
@@ -166,10 +141,10 @@ class GainSchedule:
         return self.gains(t)
 
 
-def _place(c: _Coefficients, t: FloatArray, omega1: FloatArray, omega0: FloatArray,
+def _place(model: PitchModel, t: FloatArray, omega1: FloatArray, omega0: FloatArray,
            z_dot: FloatArray) -> FloatArray:
     """Gains giving the closed-loop coefficients ``omega1, omega0`` (``z_dot`` = Z')."""
-    Z, Ma, Mq, Md = c.Z(t), c.M_alpha(t), c.M_q(t), c.M_delta(t)
+    Z, Ma, Mq, Md = (model.coefficient(n, t) for n in ("Z", "M_alpha", "M_q", "M_delta"))
     k_q = (omega1 - Z + Mq) / Md
     m_q = Mq - Md * k_q
     k_a = (Ma - z_dot + omega0 + m_q * Z) / Md
@@ -201,11 +176,10 @@ def frozen_schedule(model: PitchModel, spec: PitchSpec | None = None, n_points: 
         raise ValueError(f"kind={kind!r}: use 'linear', 'nearest' or 'cubic'")
     if kind == "cubic" and n_points < 4:
         raise ValueError(f"cubic interpolation needs n_points >= 4, got {n_points}")
-    c = _Coefficients(model)
     t0, t1 = t_range or (float(model.t[0]), float(model.t[-1]))
     pts = np.linspace(t0, t1, int(n_points)) if n_points > 1 else np.array([(t0 + t1) / 2])
     wn = spec.omega_n(model, pts)
-    K = _place(c, pts, 2 * spec.zeta * wn, wn**2, np.zeros_like(pts))  # frozen: no Z'
+    K = _place(model, pts, 2 * spec.zeta * wn, wn**2, np.zeros_like(pts))  # frozen: no Z'
     if n_points == 1:
         def gains(t: ArrayLike) -> FloatArray:
             return np.broadcast_to(K[0], (*np.shape(t), 2)).copy()
@@ -246,7 +220,6 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
         raise ValueError(f"order={order!r} must be 0 or 1")
     if not r_max > 0:
         raise ValueError(f"r_max={r_max!r} must be positive")
-    c = _Coefficients(model)
     # the desired Omega_d and its log-derivative, analytic in the coefficient splines
     tg = model.t
     wn_grid = spec.omega_n(model, tg)
@@ -265,11 +238,12 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
     def gains(t: ArrayLike) -> FloatArray:
         tt = np.asarray(t, dtype=float)
         if order == 0:
-            return _place(c, tt, 2 * sig(tt), om_d(tt) / (1 - spec.zeta**2), c.Z(tt, 1))
+            return _place(model, tt, 2 * sig(tt), om_d(tt) / (1 - spec.zeta**2),
+                          model.coefficient("Z", tt, 1))
         corr, d_corr, weight = correction(tt)
         w1 = 2 * sig(tt) + weight * corr
         w0 = om_d(tt) + w1**2 / 4 + weight * (sig(tt, 1) + d_corr / 2)
-        return _place(c, tt, w1, w0, c.Z(tt, 1))
+        return _place(model, tt, w1, w0, model.coefficient("Z", tt, 1))
 
     info: dict[str, Any] = {"spec": spec, "order": order, "r_max": r_max, "warnings": ()}
     if order == 1:
@@ -298,14 +272,14 @@ def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
         ``Omega <= 0`` (not oscillatory: no envelope is claimed).
     """
     tt = np.asarray(t, dtype=float)
-    c = _Coefficients(schedule.model)
+    c = schedule.model.coefficient
     K = schedule(tt)
-    m_q = c.M_q(tt) - c.M_delta(tt) * K[..., 1]
-    m_a = c.M_alpha(tt) - c.M_delta(tt) * K[..., 0]
-    w1 = c.Z(tt) - m_q
-    w0 = c.Z(tt, 1) - m_a - m_q * c.Z(tt)
-    Om = w0 - w1**2 / 4 - np.gradient(w1, tt, edge_order=2) / 2
-    env = (Om / Om[0]) ** -0.25 * np.exp(-0.5 * cumulative_trapezoid(w1, tt, initial=0.0))
+    m_q = c("M_q", tt) - c("M_delta", tt) * K[..., 1]
+    m_a = c("M_alpha", tt) - c("M_delta", tt) * K[..., 0]
+    w1 = c("Z", tt) - m_q
+    w0 = c("Z", tt, 1) - m_a - m_q * c("Z", tt)
+    Om = liouville_invariant(tt, w1, w0)
+    env = (Om / Om[0]) ** -0.25 * np.exp(-0.5 * cumulative_trapezoid_integral(w1, tt))
     bad = np.nonzero(~(Om > 0))[0]
     if bad.size:
         env[bad[0]:] = np.nan

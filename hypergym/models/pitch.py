@@ -138,6 +138,27 @@ class PitchModel:
         names = ("Z", "M_alpha", "M_q", "M_delta")
         return {n: CubicSpline(self.t, getattr(self, n)) for n in names}
 
+    def coefficient(self, name: str, t: ArrayLike, nu: int = 0) -> FloatArray:
+        """A time-domain coefficient, or its ``nu``-th time derivative, between grid points.
+
+        Parameters
+        ----------
+        name : {"Z", "M_alpha", "M_q", "M_delta"}
+            The coefficient (1/s, 1/s^2, 1/s, 1/s^2), as in :meth:`A` and :meth:`B`.
+        t : array_like
+            Times (s).
+        nu : int
+            Order of the derivative (the cubic spline's, through the model's grid).
+
+        Returns
+        -------
+        ndarray
+            The coefficient (its units per second^nu) at ``t``.
+        """
+        if name not in self._splines:
+            raise ValueError(f"name must be one of {tuple(self._splines)}, got {name!r}")
+        return np.asarray(self._splines[name](np.asarray(t, dtype=float), nu))
+
     def A(self, t: ArrayLike) -> FloatArray:
         """State matrix ``A(t)`` (``(2, 2)`` or ``(n, 2, 2)``) for ``x = [d_alpha, d_q]``."""
         tt = np.asarray(t, dtype=float)
