@@ -127,6 +127,14 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
 
 from controllers.design.modal import ModalFamily, modal_family
+from controllers.design.placement import (
+    acker,
+    balance,
+    characteristic_polynomial,
+    modal_controllability,
+    modal_place,
+    pair_coefficients,
+)
 from controllers.gms.turning_points import locate_sign_changes
 
 __all__ = [
@@ -252,134 +260,24 @@ def _pair_poles(omega: FloatArray, zeta: float) -> ComplexArray:
     return np.stack([s[..., 0], s[..., 0].conj(), s[..., 1], s[..., 1].conj()], axis=-1)
 
 
-def _pair_coeffs(pair: ComplexArray) -> tuple[FloatArray, FloatArray]:
-    """``(a, b)`` of ``s^2 + a s + b`` with roots ``pair[..., 0:2]`` (conjugate or real)."""
-    return (np.asarray(-(pair[..., 0] + pair[..., 1]).real, dtype=float),
-            np.asarray((pair[..., 0] * pair[..., 1]).real, dtype=float))
-
-
-def _charpoly(poles: ComplexArray) -> FloatArray:
-    """Monic coefficients ``(..., 5)``, highest power first, of two pairs of poles."""
-    a, b = _pair_coeffs(poles[..., 0:2])
-    c, d = _pair_coeffs(poles[..., 2:4])
-    one = np.ones_like(a)
-    return np.stack([one, a + c, b + d + a * c, a * d + b * c, b * d], axis=-1)
-
-
-def _balance(A: FloatArray, sweeps: int = 6) -> FloatArray:
-    """Continuous diagonal balancing: ``s`` (n, k) making ``S^-1 A S`` rows ~ columns."""
-    n, k = A.shape[0], A.shape[1]
-    s = np.ones((n, k))
-    off = ~np.eye(k, dtype=bool)
-    for _ in range(sweeps):
-        for i in range(k):
-            M = A * s[:, None, :] / s[:, :, None]
-            col = np.linalg.norm(np.where(off[:, i], M[:, :, i], 0.0), axis=1)
-            row = np.linalg.norm(np.where(off[i], M[:, i, :], 0.0), axis=1)
-            ok = (col > 0) & (row > 0)
-            s[:, i] *= np.where(ok, np.sqrt(np.where(ok, row, 1.0) / np.where(ok, col, 1.0)),
-                                1.0)
-    return s
-
-
-def _acker(A: FloatArray, b: FloatArray, coeffs: FloatArray, omega: FloatArray) -> FloatArray:
-    """Batched single-input Ackermann gains ``(n, k)`` in balanced, time-scaled coordinates.
-
-    ``eig(A - b K) = roots(coeffs)``. With ``x = S xs`` and time in units of ``1/omega``:
-    ``As = S^-1 A S / omega``, ``bs = S^-1 b / omega`` and ``K = Ks S^-1``.
-    """
-    n, k = b.shape
-    s = _balance(A)
-    As = A * s[:, None, :] / s[:, :, None] / omega[:, None, None]
-    bs = b / s / omega[:, None]
-    cs = coeffs / omega[:, None] ** np.arange(k + 1)
-    cols = [bs]
-    for _ in range(k - 1):
-        cols.append(np.einsum("nij,nj->ni", As, cols[-1]))
-    ctrb = np.stack(cols, axis=-1)
-    P = np.broadcast_to(np.eye(k), (n, k, k)) * cs[:, -1, None, None]
-    power = np.broadcast_to(np.eye(k), (n, k, k))
-    for j in range(k - 1, -1, -1):
-        power = power @ As
-        P = P + cs[:, j, None, None] * power
-    e = np.zeros((n, k))
-    e[:, -1] = 1.0
-    y = np.linalg.solve(np.swapaxes(ctrb, 1, 2), e[..., None])[..., 0]
-    Ks = np.einsum("ni,nij->nj", y, P)
-    return np.asarray(Ks / s, dtype=float)
-
-
 def _place_loop(A: FloatArray, B: FloatArray, loop: str, poles: ComplexArray,
                 sequence: str, omega_ref: FloatArray) -> FloatArray:
     """Gains ``(n, m, 4)`` placing ``poles`` (n, 4) with the loop's design (module notes)."""
     n = A.shape[0]
-    coeffs = _charpoly(poles)
+    coeffs = characteristic_polynomial(poles)
     if loop == "long":
-        return _acker(A, B[:, :, 1], coeffs, omega_ref)[:, None, :]
+        return acker(A, B[:, :, 1], coeffs, omega_ref)[:, None, :]
     first, second = (0, 1) if sequence == "aileron_first" else (1, 0)
     sub = [1, 3] if sequence == "aileron_first" else [0, 2]
     pair = poles[:, 2:] if sequence == "aileron_first" else poles[:, :2]
-    c2 = np.stack([np.ones(n), *_pair_coeffs(pair)], axis=-1)
+    c2 = np.stack([np.ones(n), *pair_coefficients(pair)], axis=-1)
     A2 = A[:, sub][:, :, sub]
-    k2 = _acker(A2, B[:, sub, first], c2, omega_ref)
+    k2 = acker(A2, B[:, sub, first], c2, omega_ref)
     K = np.zeros((n, 2, 4))
     K[:, first, sub] = k2
     A1 = A - np.einsum("ni,nj->nij", B[:, :, first], K[:, first])
-    K[:, second] = _acker(A1, B[:, :, second], coeffs, omega_ref)
+    K[:, second] = acker(A1, B[:, :, second], coeffs, omega_ref)
     return K
-
-
-def _fast_left(A: FloatArray) -> tuple[ComplexArray, ComplexArray]:
-    """Eigenvalues ``(n, 4)`` by decreasing modulus and matching left eigenvectors (rows)."""
-    lam, W = np.linalg.eig(np.swapaxes(A, 1, 2))
-    order = np.argsort(-np.abs(lam), axis=1)
-    return (np.take_along_axis(lam, order, axis=1),
-            np.swapaxes(np.take_along_axis(W, order[:, None, :], axis=2), 1, 2))
-
-
-def _modal_place(A: FloatArray, b: FloatArray, fast: ComplexArray) -> FloatArray:
-    """Single-input gains ``(n, 4)`` moving the fast pair to ``fast`` (n, 2), the rest kept.
-
-    ``K = sum_i (lam_i - p_1)(lam_i - p_2) / ((lam_i - lam_i') w_i^T b) w_i^T`` over the
-    fast pair (module notes), independent of the scaling of the left eigenvectors ``w_i``.
-    """
-    lam, W = _fast_left(A)
-    lf, wf = lam[:, :2], W[:, :2, :]
-    gap = lf - lf[:, ::-1]
-    if np.any(np.abs(gap) <= 1e-9 * np.abs(lf)):
-        raise ValueError("the open-loop fast pair is (nearly) double: use slow='placed'")
-    num = (lf - fast[:, :1]) * (lf - fast[:, 1:])
-    kappa = num / (gap * np.einsum("nik,nk->ni", wf, b))
-    return np.asarray(np.einsum("ni,nik->nk", kappa, wf).real, dtype=float)
-
-
-def modal_controllability(A: ArrayLike, B: ArrayLike) -> FloatArray:
-    r"""Smallest modal input cosine of each pair (fast, slow), shape ``(n, 2)`` (-).
-
-    Parameters
-    ----------
-    A : array_like, shape (n, 4, 4)
-        State matrices (1/s).
-    B : array_like, shape (n, 4, m)
-        Input matrices of the inputs the design uses.
-
-    Returns
-    -------
-    ndarray, shape (n, 2)
-        :math:`\min_{i \in \text{pair}} \|w_i^T \hat B\| / (\|w_i\|\,\|\hat B\|_2)` with the
-        left eigenvectors :math:`w_i` of the diagonally balanced :math:`\hat A = S^{-1} A S`
-        and :math:`\hat B = S^{-1} B`; pairs by decreasing modulus. One for an input
-        aligned with the mode, zero for an uncontrollable mode (PBH test).
-    """
-    AA = np.asarray(A, dtype=float)
-    BB = np.asarray(B, dtype=float)
-    s = _balance(AA)
-    As = AA * s[:, None, :] / s[:, :, None]
-    Bs = BB / s[:, :, None]
-    _, W = _fast_left(As)
-    reach = np.linalg.norm(W @ Bs, axis=2) / np.linalg.norm(W, axis=2)
-    cos = reach / np.linalg.norm(Bs, 2, axis=(1, 2))[:, None]
-    return np.asarray(np.minimum(cos[:, 0::2], cos[:, 1::2]), dtype=float)
 
 
 def _slow_pair(lam: ComplexArray) -> ComplexArray:
@@ -427,7 +325,7 @@ def _place(A: FloatArray, B: FloatArray, loop: str, slow: str, poles: ComplexArr
     if slow == "placed":
         return _place_loop(A, B, loop, poles, sequence, omega_ref)
     K = np.zeros((A.shape[0], 1 if loop == "long" else 2, 4))
-    K[:, -1] = _modal_place(A, B[:, :, 1], poles[:, :2])  # elevon, or rudder for "lat"
+    K[:, -1] = modal_place(A, B[:, :, 1], poles[:, :2])  # elevon, or rudder for "lat"
     return K
 
 
@@ -906,7 +804,7 @@ def spec_deviation(schedule: MIMOGainSchedule, t: ArrayLike, x: ArrayLike,
     fam = modal_family(tt, Acl, output=[fast, fast, slow, slow],
                        reference=schedule.targets(tt))
     z = fam.amplitudes(xx)[:, [0, 2]]
-    s0 = 1.0 / _balance(Acl[:1])[0]
+    s0 = 1.0 / balance(Acl[:1])[0]
     size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None], axis=0)
     spec = np.exp(-cumulative_trapezoid(schedule.sigma(tt), tt, axis=0, initial=0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
