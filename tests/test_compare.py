@@ -172,19 +172,20 @@ def test_the_committed_policies_are_built_and_act_as_their_files(loop):
 
 
 def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, monkeypatch):
-    import importlib
+    import dataclasses
 
-    sc_mod = importlib.import_module("controllers.compare.scenarios")  # (the package's
-    # attribute of that name is the function `scenarios`)
+    from controllers.compare.registry import REGISTRY
+
     sc = [Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2)]
-    real_add = sc_mod._add_learned
+    real = REGISTRY["ppo"]
     marks = iter(["policy-a", "policy-a", "policy-b"])
 
-    def add(out, skipped, name, path, scenario, env):  # the committed PPO, relabelled
-        real_add(out, skipped, name, path, scenario, env)
-        out[-1].fingerprint = next(marks)
+    def build(ctx):  # the committed PPO, relabelled
+        ctrl = real.minor_circle(ctx)
+        ctrl.fingerprint = next(marks)
+        return ctrl
 
-    monkeypatch.setattr(sc_mod, "_add_learned", add)
+    monkeypatch.setitem(REGISTRY, "ppo", dataclasses.replace(real, minor_circle=build))
     flown: list[int] = []
     real_fly = runner.fly_episode
 

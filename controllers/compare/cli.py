@@ -14,14 +14,15 @@ __all__ = ["register"]
 
 
 def _run(args: argparse.Namespace) -> int:
+    from controllers.compare.registry import REGISTRY
     from controllers.compare.report import write_report
     from controllers.compare.runner import run_comparison
-    from controllers.compare.scenarios import CONTROLLERS, scenarios
+    from controllers.compare.scenarios import scenarios
 
-    names = tuple(args.controllers.split(",")) if args.controllers else CONTROLLERS
-    unknown = sorted(set(names) - set(CONTROLLERS))
+    names = tuple(args.controllers.split(",")) if args.controllers else tuple(REGISTRY)
+    unknown = sorted(set(names) - set(REGISTRY))
     if unknown:
-        raise ValueError(f"unknown controller(s) {unknown}; known: {list(CONTROLLERS)}")
+        raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
     main, sweep = scenarios(full=args.all)
     if args.no_sweep:
         sweep = []

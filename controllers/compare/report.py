@@ -37,6 +37,17 @@ def _controllers(results: dict[str, Any], names: list[str]) -> list[str]:
     return out
 
 
+def _controller_table(results: dict[str, Any], names: list[str]) -> list[str]:
+    """What each flown controller is, from the registry."""
+    from controllers.compare.registry import REGISTRY
+
+    lines = ["| controller | what it is |", "|---|---|"]
+    for c in _controllers(results, names):
+        entry = REGISTRY.get(c)
+        lines.append(f"| `{c}` | {entry.description if entry else '(not registered)'} |")
+    return lines
+
+
 def _table(results: dict[str, Any], names: list[str]) -> list[str]:
     lines = ["| scenario | controller | cost / LQR mean (p95) | peak error deg mean (p95) | "
              "divergences | spec violations | ISE deg^2 s mean (p95) | saturation s mean |",
@@ -220,6 +231,7 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
         "optimal only without disturbances). The peak error is d_alpha for re-entry and the "
         "longitudinal loop, d_beta for the lateral loop. `-disturbed`: severe Dryden "
         "turbulence, randomised parameters and sensor noise.", "",
+        "## Controllers", "", *_controller_table(results, main + sweep), "",
         "## Summary", "", *_table(results, main), "",
         "## Cost relative to LQR (mean)", "", *_matrix(results, main, _ratio_cell), "",
     ]

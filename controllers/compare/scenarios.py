@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.compare.metrics import SpecCheck, pitch_spec_check
+from controllers.compare.registry import REGISTRY, BuildContext, Entry, register
 from controllers.design.minor_circle import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
 from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
@@ -79,10 +80,6 @@ MC_DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
 """Disturbed minor-circle runs: severe Dryden turbulence (the only non-zero level at 33 km),
 randomised density, aerodynamic coefficients, inertia and control effectiveness, and
 0.01 deg (0.01 deg/s) sensor noise on the angles and rates (1.7e-4 m/s on the speed)."""
-
-CONTROLLERS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "ppo", "sac",
-               "td3", "ppo-residual", "open-loop")
-"""Every controller name :func:`build_controllers` knows."""
 
 POLICY_DIR = Path(__file__).resolve().parents[2] / "policies"
 """Where the committed learned policies live: ``<algo>_<family>/`` folders, seed 0 of the RL
@@ -217,69 +214,93 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
     return main, sweep
 
 
-def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = CONTROLLERS,
+def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
                       policy_dir: Path = POLICY_DIR) -> tuple[list[Controller], list[str]]:
-    """Design the requested controllers on the scenario's nominal.
+    """Design the requested controllers (default: every registered one) on a nominal.
+
+    Each is built on the scenario's nominal by its
+    :data:`~controllers.compare.registry.REGISTRY` factory.
 
     Returns
     -------
     controllers : list of Controller
     skipped : list of str
-        Human-readable reasons for controllers that could not be built (a learned policy
-        whose files are missing).
+        Human-readable reasons for controllers that could not be built: a learned policy
+        whose files are missing or corrupt, a controller with no design for the family.
+
+    Raises
+    ------
+    ValueError
+        For a name the registry does not hold.
     """
-    unknown = sorted(set(names) - set(CONTROLLERS))
+    names = names or CONTROLLERS
+    unknown = sorted(set(names) - set(REGISTRY))
     if unknown:
-        raise ValueError(f"unknown controller(s) {unknown}; known: {list(CONTROLLERS)}")
-    if scenario.loop is not None:
-        return _minor_circle_controllers(scenario, env, names, policy_dir)
-    model = reentry_pitch(scenario.nominal())
-    dmax = float(env.unwrapped.config.u_max[0])
-    t_range = (float(env.unwrapped.config.t0), float(model.t[-1]))
+        raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
+    from controllers.rl.files import CorruptFileError
+
+    ctx = BuildContext(scenario, env, Path(policy_dir))
     out: list[Controller] = []
     skipped: list[str] = []
     for name in names:
-        if name == "tv-lqr":
-            out.append(TVLQR(env))
-        elif name == "gms":
-            out.append(ScheduledFeedback(gms_schedule(model, DEFAULT_SPEC, 1), dmax, name="gms"))
-        elif name == "gms-order0":
-            out.append(ScheduledFeedback(gms_schedule(model, DEFAULT_SPEC, 0), dmax,
-                                         name="gms-order0"))
-        elif name == "frozen-8":
-            out.append(ScheduledFeedback(frozen_schedule(model, DEFAULT_SPEC, 8, "linear",
-                                                         t_range), dmax, name="frozen-8"))
-        elif name == "frozen-4-nearest":
-            out.append(ScheduledFeedback(frozen_schedule(model, DEFAULT_SPEC, 4, "nearest",
-                                                         t_range), dmax,
-                                         name="frozen-4-nearest"))
-        elif name == "open-loop":
-            out.append(ZeroControl())
-        else:
-            _add_learned(out, skipped, name, policy_dir / f"{name}_reentry_pitch",
-                         scenario, env)
+        entry = REGISTRY[name]
+        factory = entry.factory(ctx)
+        if factory is None:
+            skipped.append(f"{name}: no design for the {ctx.family} scenarios")
+            continue
+        try:
+            out.append(factory(ctx))
+        except FileNotFoundError as exc:
+            if not entry.learned:
+                raise
+            skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); "
+                           "only runs that pass the quality floor of "
+                           "tests/test_rl_policies.py are published "
+                           "(benchmarks/results/rl/results.md has every run)")
+        except CorruptFileError as exc:
+            if not entry.learned:
+                raise
+            skipped.append(f"{name}: {exc}")
     return out, skipped
 
 
-def _add_learned(out: list[Controller], skipped: list[str], name: str, path: Path,
-                 scenario: Scenario, env: Any) -> None:
-    """Append the saved policy in folder ``path``, or why it cannot be loaded to ``skipped``.
+def _learned(name: str) -> Any:
+    """The factory of the policy ``<policy_dir>/<name>_<family>/``, bound to the scenario.
 
-    A missing or corrupt file skips that controller (named), not the whole comparison. A
-    residual policy is bound to ``scenario``'s design.
+    A residual policy is bound to the scenario's design.
     """
-    from controllers.rl.files import CorruptFileError
-    from controllers.rl.protocol import load_actor
 
-    try:
-        actor = load_actor(path, name=name)
-        out.append(bound(actor, scenario, env))
-    except FileNotFoundError as exc:
-        skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); only "
-                       "runs that pass the quality floor of tests/test_rl_policies.py are "
-                       "published (benchmarks/results/rl/results.md has every run)")
-    except CorruptFileError as exc:
-        skipped.append(f"{name}: {exc}")
+    def build(ctx: BuildContext) -> Controller:
+        from controllers.rl.protocol import load_actor
+
+        actor = load_actor(ctx.policy_dir / f"{name}_{ctx.family}", name=name)
+        return bound(actor, ctx.scenario, ctx.env)
+
+    return build
+
+
+def _pitch(name: str, make: Any) -> Any:
+    """A re-entry factory: the schedule ``make(model, t_range)`` flown with elevon limits."""
+
+    def build(ctx: BuildContext) -> Controller:
+        config = ctx.env.unwrapped.config
+        t_range = (float(config.t0), float(ctx.pitch_model.t[-1]))
+        return ScheduledFeedback(make(ctx.pitch_model, t_range), float(config.u_max[0]),
+                                 name=name)
+
+    return build
+
+
+def _circle(name: str) -> Any:
+    """A minor-circle factory: the cached schedule of kind ``name`` on the surfaces only."""
+
+    def build(ctx: BuildContext) -> Controller:
+        sc = ctx.scenario
+        columns = [0] if sc.loop == "long" else [0, 1]
+        return MatrixScheduledFeedback(mc_schedule(sc.loop, sc.r_bar, sc.eps, name), ctx.env,
+                                       columns, name=name)
+
+    return build
 
 
 @cache
@@ -308,26 +329,6 @@ def mc_schedule(loop: str, r_bar: float, eps: float, kind: str) -> Any:
     return mc.frozen_schedule(ltv, loop, MC_SPEC, n, interp)  # type: ignore[arg-type]
 
 
-def _minor_circle_controllers(scenario: Scenario, env: Any, names: tuple[str, ...],
-                              policy_dir: Path) -> tuple[list[Controller], list[str]]:
-    assert scenario.loop is not None
-    columns = [0] if scenario.loop == "long" else [0, 1]  # the designs use the surfaces only
-    out: list[Controller] = []
-    skipped: list[str] = []
-    for name in names:
-        if name == "tv-lqr":
-            out.append(TVLQR(env))
-        elif name in ("gms", "gms-order0", "frozen-8", "frozen-4-nearest"):
-            sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, name)
-            out.append(MatrixScheduledFeedback(sched, env, columns, name=name))
-        elif name == "open-loop":
-            out.append(ZeroControl(int(env.action_space.shape[0])))
-        else:
-            _add_learned(out, skipped, name, policy_dir / f"{name}_minor_circle_{scenario.loop}",
-                         scenario, env)
-    return out, skipped
-
-
 def spec_function(scenario: Scenario) -> SpecCheck:
     """The scenario's specification check (for its clean runs).
 
@@ -342,3 +343,47 @@ def spec_function(scenario: Scenario) -> SpecCheck:
 
     sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0")
     return lambda rec: float(spec_deviation(sched, rec.t, rec.x, floor=MC_SPEC_FLOOR).deviation)
+
+
+def _register_builtin() -> None:
+    """The comparison's own controllers (README, "Controller comparison")."""
+    where = ("`controllers.design.pitch` for re-entry; `controllers.design.minor_circle`, "
+             "vector route, for the minor circle")
+    register("tv-lqr", Entry("backward Riccati recursion over the episode "
+                             "(`controllers.design.lqr`); knows each episode's randomised "
+                             "parameters (oracle)", lambda ctx: TVLQR(ctx.env),
+                             lambda ctx: TVLQR(ctx.env)))
+    register("gms", Entry(
+        "GMS-scheduled state feedback, first-order design: the modal envelopes decay at the "
+        f"specified rate ({where})",
+        _pitch("gms", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 1)), _circle("gms")))
+    register("gms-order0", Entry(
+        "the same, zeroth order (frozen targets placed continuously)",
+        _pitch("gms-order0", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 0)),
+        _circle("gms-order0")))
+    register("frozen-8", Entry(
+        "frozen-point pole placement at 8 points, gains interpolated linearly",
+        _pitch("frozen-8", lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 8, "linear", tr)),
+        _circle("frozen-8")))
+    register("frozen-4-nearest", Entry(
+        "frozen-point pole placement at 4 points, nearest-point gains",
+        _pitch("frozen-4-nearest",
+               lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 4, "nearest", tr)),
+        _circle("frozen-4-nearest")))
+    for algo in ("ppo", "sac", "td3"):
+        register(algo, Entry(
+            f"stable-baselines3 {algo.upper()} policy of the RL benchmark (seed 0 of its "
+            "sweep, `policies/<algo>_<family>/`)", _learned(algo), _learned(algo),
+            learned=True))
+    register("ppo-residual", Entry(
+        "`gms` plus a learned zero-offset PPO correction of its command "
+        "(`controllers.rl.residual`, seed 0 of the RL benchmark)",
+        _learned("ppo-residual"), _learned("ppo-residual"), learned=True))
+    register("open-loop", Entry(
+        "zero deflection", lambda ctx: ZeroControl(),
+        lambda ctx: ZeroControl(int(ctx.env.action_space.shape[0]))))
+
+
+_register_builtin()
+CONTROLLERS: tuple[str, ...] = tuple(REGISTRY)
+"""Every controller name :func:`build_controllers` knows (the registry's, at import)."""
