@@ -17,7 +17,7 @@ from typing import Any
 
 from controllers.compare.metrics import SpecCheck, pitch_spec_check
 from controllers.compare.registry import REGISTRY, BuildContext, Entry, register
-from controllers.design.minor_circle import ModeSpec
+from controllers.design.mode_spec import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
 from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
 from controllers.protocol import Controller, bound

@@ -127,6 +127,16 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
 
 from controllers.design.modal import ModalFamily, modal_family
+from controllers.design.mode_spec import (
+    GAUGE_STATES,
+    LOOPS,
+    PAIRS,
+    Loop,
+    ModeSpec,
+    open_loop,
+    slow_pair,
+    target_poles,
+)
 from controllers.design.placement import (
     acker,
     balance,
@@ -153,19 +163,10 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-Loop = Literal["long", "lat"]
 Sequence_ = Literal["aileron_first", "rudder_first"]
-Slow = Literal["auto", "placed", "open"]
 
-LOOPS: tuple[str, ...] = ("long", "lat")
-"""The two loops: ``"long"`` (elevon) and ``"lat"`` (aileron and rudder)."""
 LATERAL_SEQUENCES: tuple[str, ...] = ("aileron_first", "rudder_first")
 """Loop-at-a-time orders of the lateral design (module notes)."""
-PAIRS: dict[str, tuple[str, str]] = {"long": ("short_period", "phugoid"),
-                                     "lat": ("dutch_roll", "roll_spiral")}
-"""Names of the (fast, slow) pair of each loop."""
-GAUGE_STATES: dict[str, tuple[int, int]] = {"long": (1, 0), "lat": (0, 3)}
-"""Output state of the (fast, slow) pair's eigenvector gauge: alpha, u; beta, phi."""
 REFINE = 16
 """Fine-grid points per interval of the model's time grid."""
 N_ITERATIONS = 8
@@ -174,8 +175,6 @@ FIXED_POINT_TOL = 1e-3
 """The fixed point stops when its residual is below this fraction of the smallest sigma."""
 CONTROLLABILITY_TOL = 1e-3
 """Modal controllability below which a schedule warns (module notes)."""
-SLOW_DEFAULT: dict[str, str] = {"long": "open", "lat": "placed"}
-"""What ``ModeSpec(slow="auto")`` means per loop (module notes)."""
 
 
 class LTVLike(Protocol):
@@ -189,75 +188,6 @@ class LTVLike(Protocol):
     def matrices(self, t: ArrayLike, block: str = ...) -> tuple[FloatArray, FloatArray]:
         """``A(t), B(t)`` of a block (``"long"``: inputs ``[T, delta_e]``; ``"lat"``)."""
         ...
-
-
-@dataclass(frozen=True)
-class ModeSpec:
-    """Closed-loop specification of both pairs of a loop (module notes).
-
-    Parameters
-    ----------
-    zeta : float
-        Damping ratio of both target pairs (-), in (0, 1).
-    kappa : float
-        Fast-pair natural frequency as a multiple of the open-loop fast-pair frequency (-).
-    slow_floor : float
-        Floor of the slow-pair frequency as a fraction of the open-loop fast-pair frequency
-        (-), in (0, kappa).
-    r_max : float
-        Validity limit of the first-order correction (-), positive.
-    slow : {"auto", "placed", "open"}
-        The slow pair: ``"placed"`` at the targets (``slow_floor``), ``"open"`` left at its
-        open-loop frozen eigenvalues (only the fast pair is placed and specified);
-        ``"auto"``: ``"open"`` for ``"long"`` (the elevon cannot move ``theta`` where
-        ``cos(phi) ~ 0``, and the phugoid loop belongs to thrust, which is not used),
-        ``"placed"`` for ``"lat"`` (module notes).
-    """
-
-    zeta: float = 0.7
-    kappa: float = 2.0
-    slow_floor: float = 0.25
-    r_max: float = 0.25
-    slow: Slow = "auto"
-
-    def slow_mode(self, loop: str) -> str:
-        """The slow-pair choice (``"placed"`` or ``"open"``) for ``loop``."""
-        return SLOW_DEFAULT[loop] if self.slow == "auto" else self.slow
-
-    def __post_init__(self) -> None:
-        if self.slow not in ("auto", "placed", "open"):
-            raise ValueError(f"slow={self.slow!r}: use 'auto', 'placed' or 'open'")
-        for name in ("zeta", "kappa", "slow_floor", "r_max"):
-            v = getattr(self, name)
-            if not isinstance(v, int | float) or not np.isfinite(v):
-                raise ValueError(f"{name}={v!r} must be a finite number")
-        if not 0.0 < self.zeta < 1.0:
-            raise ValueError(f"zeta={self.zeta!r} must lie in (0, 1) (complex target pairs)")
-        if not self.kappa > 0:
-            raise ValueError(f"kappa={self.kappa!r} must be positive")
-        if not 0.0 < self.slow_floor < self.kappa:
-            raise ValueError(f"slow_floor={self.slow_floor!r} must lie in (0, kappa="
-                             f"{self.kappa!r}) so the slow target stays below the fast one")
-        if not self.r_max > 0:
-            raise ValueError(f"r_max={self.r_max!r} must be positive")
-
-    def frequencies(self, open_fast: ArrayLike, open_slow: ArrayLike) -> FloatArray:
-        """Target natural frequencies ``(..., 2)`` (rad/s) of the (fast, slow) pair.
-
-        Parameters
-        ----------
-        open_fast, open_slow : array_like
-            Open-loop pair frequencies ``sqrt(|lambda_a lambda_b|)`` (rad/s).
-        """
-        of = np.asarray(open_fast, dtype=float)
-        os_ = np.asarray(open_slow, dtype=float)
-        return np.stack([self.kappa * of, np.hypot(os_, self.slow_floor * of)], axis=-1)
-
-
-def _pair_poles(omega: FloatArray, zeta: float) -> ComplexArray:
-    """Poles ``(..., 4)`` [fast+, fast-, slow+, slow-] of pairs with frequencies ``omega``."""
-    s = omega * (-zeta + 1j * np.sqrt(1 - zeta**2))
-    return np.stack([s[..., 0], s[..., 0].conj(), s[..., 1], s[..., 1].conj()], axis=-1)
 
 
 def _place_loop(A: FloatArray, B: FloatArray, loop: str, poles: ComplexArray,
@@ -280,43 +210,10 @@ def _place_loop(A: FloatArray, B: FloatArray, loop: str, poles: ComplexArray,
     return K
 
 
-def _slow_pair(lam: ComplexArray) -> ComplexArray:
-    """Slow pair ``(n, 2)`` of modulus-sorted eigenvalues, continuous through a turning point.
-
-    Ordered (+imag, -imag) while complex, (larger, smaller) once real.
-    """
-    pair = lam[:, 2:4]
-    key = np.where(pair.imag != 0, -pair.imag, -pair.real)
-    return np.asarray(np.take_along_axis(pair, np.argsort(key, axis=1), axis=1), dtype=complex)
-
-
-def _targets(omega: FloatArray, zeta: float, open_slow: ComplexArray | None) -> ComplexArray:
-    """Target poles ``(n, 4)``: specified fast pair, then the slow pair (placed or open)."""
-    p = _pair_poles(omega, zeta)
-    if open_slow is not None:
-        p[:, 2:] = open_slow
-    return p
-
-
 def _fine_grid(t: FloatArray) -> FloatArray:
     tt = np.asarray(t, dtype=float)
     u = np.linspace(0.0, 1.0, REFINE + 1)[:-1]
     return np.append((tt[:-1, None] + np.diff(tt)[:, None] * u).ravel(), tt[-1])
-
-
-def _open_loop(A: FloatArray) -> tuple[ComplexArray, FloatArray, FloatArray, FloatArray,
-                                        FloatArray]:
-    """Open-loop eigenvalues (decreasing modulus), pair frequencies and discriminants.
-
-    Frequencies ``sqrt|p|`` and discriminants ``s^2 - 4 p`` of the (fast, slow) pairs.
-    """
-    raw = np.asarray(np.linalg.eigvals(A), dtype=complex)
-    lam = np.take_along_axis(raw, np.argsort(-np.abs(raw), axis=1), axis=1)
-    prod = (lam[:, 0::2] * lam[:, 1::2]).real
-    tr = (lam[:, 0::2] + lam[:, 1::2]).real
-    disc = tr**2 - 4 * prod
-    return (lam, np.sqrt(np.abs(prod[:, 0])), np.sqrt(np.abs(prod[:, 1])), disc[:, 0],
-            disc[:, 1])
 
 
 def _place(A: FloatArray, B: FloatArray, loop: str, slow: str, poles: ComplexArray,
@@ -352,11 +249,11 @@ class _Design:
 
     @property
     def open_slow(self) -> ComplexArray | None:
-        return _slow_pair(self.open_eigenvalues) if self.slow == "open" else None
+        return slow_pair(self.open_eigenvalues) if self.slow == "open" else None
 
     @property
     def poles(self) -> ComplexArray:
-        return _targets(self.omega, self.spec.zeta, self.open_slow)
+        return target_poles(self.omega, self.spec.zeta, self.open_slow)
 
     def place(self, poles: ComplexArray) -> FloatArray:
         return _place(self.A, self.B, self.loop, self.slow, poles, self.sequence,
@@ -372,8 +269,8 @@ class _Design:
         A, B = self.ltv.matrices(tt, self.loop)
         A = np.asarray(A, dtype=float)
         om = self.omega_at(tt)
-        lam = _open_loop(A)[0] if self.slow == "open" else None
-        return (_targets(om, self.spec.zeta, None if lam is None else _slow_pair(lam)), A,
+        lam = open_loop(A)[0] if self.slow == "open" else None
+        return (target_poles(om, self.spec.zeta, None if lam is None else slow_pair(lam)), A,
                 np.asarray(B, dtype=float), om)
 
     def gains0(self, t: ArrayLike) -> FloatArray:
@@ -422,7 +319,7 @@ def _design(ltv: LTVLike, loop: str, spec: ModeSpec | None, sequence: str) -> _D
     if A.shape != (t.size, 4, 4) or B.shape != (t.size, 4, 2):
         raise ValueError(f"block {loop!r} must give A (n, 4, 4) and B (n, 4, 2), got "
                          f"{A.shape} and {B.shape}")
-    lam, of, os_, df, ds = _open_loop(A)
+    lam, of, os_, df, ds = open_loop(A)
     names = PAIRS[loop]
     tps = tuple(sorted([(names[0], x) for x in locate_sign_changes(t, df).tolist()]
                        + [(names[1], x) for x in locate_sign_changes(t, ds).tolist()],
@@ -541,7 +438,7 @@ def _control_warnings(d: _Design, ctrl: FloatArray, max_gain: float) -> list[str
                    f"down to {ctrl[i, j]:.2g} at t = {d.t[i]:.4g} s, below "
                    f"{CONTROLLABILITY_TOL:g} on {_span(d.t, low)}): {what}")
     if d.slow == "open":
-        slow = _slow_pair(d.open_eigenvalues)
+        slow = slow_pair(d.open_eigenvalues)
         unstable = slow.real.max(axis=1) > 0
         if np.any(unstable):
             out.append(f"{PAIRS[d.loop][1]}: left open loop and unstable there (largest real "

@@ -38,60 +38,11 @@ damping of fixed-step RK4 (:func:`spurious_damping`).
 
 from __future__ import annotations
 
-from controllers.minor_circle_study.damping import (
-    rk4_fixed_step,
-    spurious_damping,
-)
-from controllers.minor_circle_study.model import (
-    DEFINITIONS,
-    EPSILONS,
-    MODES,
-    RADII,
-    WINDOW,
-    CircleModel,
-    build_circle,
-    clock_solution,
-    phase_decay,
-    turning_points,
-)
-from controllers.minor_circle_study.report import (
-    plot_study,
-    summary_markdown,
-)
-from controllers.minor_circle_study.responses import (
-    ModeResponse,
-    mode_response,
-    zero_crossing_offsets,
-    zero_crossings,
-)
-from controllers.minor_circle_study.study import (
-    MinorCircleStudy,
-    progress_identity,
-    run_study,
-    summary,
-)
+from controllers.minor_circle_study import damping, model, report, responses, study
+from controllers.minor_circle_study.damping import *  # noqa: F403
+from controllers.minor_circle_study.model import *  # noqa: F403
+from controllers.minor_circle_study.report import *  # noqa: F403
+from controllers.minor_circle_study.responses import *  # noqa: F403
+from controllers.minor_circle_study.study import *  # noqa: F403
 
-__all__ = [
-    "DEFINITIONS",
-    "EPSILONS",
-    "MODES",
-    "RADII",
-    "WINDOW",
-    "CircleModel",
-    "MinorCircleStudy",
-    "ModeResponse",
-    "build_circle",
-    "clock_solution",
-    "mode_response",
-    "phase_decay",
-    "plot_study",
-    "progress_identity",
-    "rk4_fixed_step",
-    "run_study",
-    "spurious_damping",
-    "summary",
-    "summary_markdown",
-    "turning_points",
-    "zero_crossing_offsets",
-    "zero_crossings",
-]
+__all__ = model.__all__ + responses.__all__ + damping.__all__ + study.__all__ + report.__all__
