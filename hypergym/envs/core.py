@@ -176,10 +176,9 @@ class LTVCore:
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
-        # diagonal quadratic costs as the scalar env's float kernels applied to the columns:
-        # the same operations, element by element, as einsum's loop on each row (so the same
-        # bits, where einsum_order_holds), in about half einsum's time for 2 to 8 diagonal
-        # weights (and more than its time for a full matrix)
+        # diagonal quadratic costs by diagonal_quadratic: einsum's products in einsum's order
+        # of addition (so the same bits, where einsum_order_holds), in two passes over the
+        # batch and a few column additions; a full matrix stays with einsum
         self._cost_q = _diagonal_form(spec.Q) if not self.pair else None
         self._cost_r = _diagonal_form(spec.R) if self.r_pair is None else None
         self._high = spec.obs_high[:n].astype(np.float64)
