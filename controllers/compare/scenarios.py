@@ -233,7 +233,7 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
     ValueError
         For a name the registry does not hold.
     """
-    names = names or CONTROLLERS
+    names = names or tuple(REGISTRY)
     unknown = sorted(set(names) - set(REGISTRY))
     if unknown:
         raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
