@@ -13,7 +13,8 @@ from controllers.design.pitch import (
     predicted_envelope,
     simulate_pitch_loop,
 )
-from hypergym.models import PitchModel
+from hypergym.models import PitchModel, reentry_pitch
+from hypergym.trajectories import shuttle_entry
 
 
 def _model(t, Z, Ma, Mq, Md):
@@ -123,3 +124,20 @@ def test_bad_specs():
         frozen_schedule(m, SPEC, 4, kind="spline")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="order"):
         gms_schedule(m, SPEC, 2)  # type: ignore[arg-type]
+
+
+def test_schedule_warnings_are_a_field_as_for_the_minor_circle():
+    from controllers.compare.runner import design_notes
+    from controllers.policies import ScheduledFeedback
+
+    # the 100x compressed entry: the first-order correction is not valid on part of it
+    m = reentry_pitch(shuttle_entry()).time_compressed(100.0)
+    s = gms_schedule(m, order=1)
+    assert s.warnings and "first-order correction not valid" in s.warnings[0]
+    assert "warnings" not in s.info and s.assumptions == ()
+    notes = design_notes(ScheduledFeedback(s, 0.35))
+    assert notes == {"warnings": list(s.warnings)}
+    # at the real speed the correction fails only at a kink of the nominal (0.6 %)
+    real = gms_schedule(reentry_pitch(shuttle_entry()), order=1)
+    assert real.info["first_order_fraction"] > s.info["first_order_fraction"]
+    assert "0.6 %" in real.warnings[0]

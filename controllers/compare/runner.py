@@ -64,9 +64,7 @@ def design_notes(controller: Controller) -> dict[str, list[str]]:
     sched = getattr(controller, "schedule", None)
     if sched is None:
         return {}
-    info = getattr(sched, "info", {}) or {}
-    warnings = list(getattr(sched, "warnings", None) or info.get("warnings", ()))
-    assumptions = list(getattr(sched, "assumptions", None) or ())
+    warnings, assumptions = list(sched.warnings), list(sched.assumptions)
     return {k: v for k, v in (("warnings", warnings), ("assumptions", assumptions)) if v}
 
 

@@ -129,12 +129,19 @@ class GainSchedule:
         ``gains(t) -> (..., 2)`` for times ``t`` (s).
     info : dict
         Design data (frozen points, order, spec).
+    warnings : tuple of str
+        Where the design is not valid (as :class:`~controllers.design.minor_circle.
+        MIMOGainSchedule` has them).
+    assumptions : tuple of str
+        What the design assumes.
     """
 
     name: str
     model: PitchModel
     gains: Callable[[ArrayLike], FloatArray]
     info: dict[str, Any] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+    assumptions: tuple[str, ...] = ()
 
     def __call__(self, t: ArrayLike) -> FloatArray:
         """Gains at times ``t`` (s)."""
@@ -212,8 +219,8 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
         (2 sigma), |c'/2| / Omega_d)`` with ``c = -Omega_d'/(2 Omega_d)``. Where ``r``
         exceeds ``r_max`` (fast variation: a kink of the nominal, a strongly compressed
         profile) the correction is tapered linearly to zero at ``2 r_max`` and the design
-        falls back to order 0 there; ``info["first_order_fraction"]`` and
-        ``info["warnings"]`` say where.
+        falls back to order 0 there; ``info["first_order_fraction"]`` and the schedule's
+        ``warnings`` say where.
     """
     spec = spec or PitchSpec()
     if order not in (0, 1):
@@ -245,7 +252,8 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
         w0 = om_d(tt) + w1**2 / 4 + weight * (sig(tt, 1) + d_corr / 2)
         return _place(model, tt, w1, w0, model.coefficient("Z", tt, 1))
 
-    info: dict[str, Any] = {"spec": spec, "order": order, "r_max": r_max, "warnings": ()}
+    info: dict[str, Any] = {"spec": spec, "order": order, "r_max": r_max}
+    warnings: tuple[str, ...] = ()
     if order == 1:
         _, _, weight = correction(tg)
         full = weight >= 1.0
@@ -253,11 +261,11 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
         info["first_order_fraction"] = frac
         if frac < 1.0:
             bad = tg[~full]
-            info["warnings"] = (
+            warnings = (
                 f"first-order correction not valid (r > {r_max}) on {100 * (1 - frac):.1f} % "
                 f"of the profile, between t = {bad.min():.4g} s and {bad.max():.4g} s: "
                 "tapered to the zeroth-order design there",)
-    return GainSchedule(f"gms-order{order}", model, gains, info)
+    return GainSchedule(f"gms-order{order}", model, gains, info, warnings)
 
 
 def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
