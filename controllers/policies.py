@@ -15,6 +15,11 @@ Observations are the environment's (the state perturbations first: ``d_alpha`` i
 ``d_q`` in deg/s for re-entry; angles in deg, rates in deg/s and speed in m/s for the minor
 circle, :func:`env_io` says which); actions are the normalised commands, clipped to
 ``[-1, 1]``.
+
+Every ``act`` takes one observation ``(n_obs,)`` at a time ``t`` or a batch ``(N, n_obs)`` at
+times ``(N,)``; each row of a batch is what the single call gives, bit for bit
+(``tests/test_policies.py``): the same elementwise operations, and for a matrix law numpy's
+stacked ``matmul``, which computes each item as the single product does.
 """
 
 from __future__ import annotations
@@ -61,15 +66,34 @@ class _SampledLaw:
         self._t0, self._h = float(t[0]), float((t[-1] - t[0]) / (n - 1))
         self.K = np.asarray(law(np.linspace(t[0], t[-1], n)), dtype=np.float64)
 
-    def __call__(self, t: float) -> NDArray[np.float64]:
-        s = min(max((t - self._t0) / self._h, 0.0), self.K.shape[0] - 1.000001)
-        i = int(s)
-        f = s - i
-        return np.asarray((1.0 - f) * self.K[i] + f * self.K[i + 1])
+    def __call__(self, t: Any) -> NDArray[np.float64]:
+        if np.ndim(t) == 0:
+            s = min(max((t - self._t0) / self._h, 0.0), self.K.shape[0] - 1.000001)
+            i = int(s)
+            f = s - i
+            return np.asarray((1.0 - f) * self.K[i] + f * self.K[i + 1])
+        tt = np.asarray(t, dtype=np.float64)
+        s_ = np.minimum(np.maximum((tt - self._t0) / self._h, 0.0), self.K.shape[0] - 1.000001)
+        i_ = s_.astype(np.intp)  # s >= 0: truncation is int()
+        f_ = (s_ - i_).reshape(-1, *([1] * (self.K.ndim - 1)))
+        return np.asarray((1.0 - f_) * self.K[i_] + f_ * self.K[i_ + 1])
 
 
 def _action(delta_e: float, delta_max: float) -> NDArray[np.float32]:
     return np.array([min(max(delta_e / delta_max, -1.0), 1.0)], dtype=np.float32)
+
+
+def _pitch_actions(K: NDArray[np.float64], obs: NDArray[Any], delta_max: float
+                   ) -> NDArray[np.float32]:
+    """:func:`_action` of ``-(k_alpha d_alpha + k_q d_q)`` for every row of a batch."""
+    o = np.asarray(obs, dtype=np.float64)
+    delta_e = -(K[:, 0] * o[:, 0] + K[:, 1] * o[:, 1]) * _DEG
+    return np.minimum(np.maximum(delta_e / delta_max, -1.0), 1.0).astype(np.float32)[:, None]
+
+
+def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``K_i x_i`` of every row (stacked matmul: each row as ``K_i @ x_i`` rounds)."""
+    return np.asarray(np.matmul(K, x[..., None])[..., 0])
 
 
 class ScheduledFeedback:
@@ -96,13 +120,15 @@ class ScheduledFeedback:
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the law is static."""
 
-    def gains(self, t: float) -> NDArray[np.float64]:
-        """Gains ``[k_alpha, k_q]`` at time ``t`` (s), linearly interpolated."""
+    def gains(self, t: Any) -> NDArray[np.float64]:
+        """Gains ``[k_alpha, k_q]`` at time ``t`` (s), linearly interpolated (or ``(N, 2)``)."""
         return self._law(t)
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised elevon command at observation ``obs`` and time ``t`` (s)."""
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Normalised elevon command at observation ``obs`` and time ``t`` (s), or a batch."""
         K = self.gains(t)
+        if np.ndim(obs) == 2:
+            return _pitch_actions(K, obs, self.delta_max)
         return _action(-(float(K[0]) * float(obs[0]) + float(K[1]) * float(obs[1])) * _DEG,
                        self.delta_max)
 
@@ -135,11 +161,20 @@ class TVLQR:
         self.solution = discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt,
                                        Q_f=cfg.Q * cfg.dt, t0=t0)
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised command at observation ``obs`` and time ``t`` (s)."""
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch.
+
+        A batch shares this episode's solution (rows of one episode, or of episodes with the
+        same parameters).
+        """
         if self.solution is None:
             raise RuntimeError("call reset() after the environment's reset before act()")
         K = self.solution.gain_at(t)
+        if np.ndim(obs) == 2:
+            if K.shape[1:] == (1, 2):
+                return _pitch_actions(K[:, 0], obs, float(self._u_max[0]))
+            x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * self._to_state
+            return np.clip(-_matrix_actions(K, x) / self._u_max, -1.0, 1.0).astype(np.float32)
         if K.shape == (1, 2):
             return _action(-(float(K[0, 0]) * float(obs[0]) + float(K[0, 1]) * float(obs[1]))
                            * _DEG, float(self._u_max[0]))
@@ -178,13 +213,18 @@ class MatrixScheduledFeedback:
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the law is static."""
 
-    def gains(self, t: float) -> NDArray[np.float64]:
-        """Gains ``K(t)`` (m_d, n) at time ``t`` (s), linearly interpolated."""
+    def gains(self, t: Any) -> NDArray[np.float64]:
+        """Gains ``K(t)`` (m_d, n) at time ``t`` (s), linearly interpolated (or ``(N, m_d, n)``)."""
         return self._law(t)
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised command at observation ``obs`` and time ``t`` (s)."""
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch."""
         K = self.gains(t)
+        if np.ndim(obs) == 2:
+            x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * self._to_state
+            rows = np.zeros((len(x), len(self._u_max)))
+            rows[:, self._cols] = -_matrix_actions(K, x) / self._u_max[self._cols]
+            return np.clip(rows, -1.0, 1.0).astype(np.float32)
         x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * self._to_state
         a = np.zeros(len(self._u_max))
         a[self._cols] = -(K @ x) / self._u_max[self._cols]
@@ -208,6 +248,8 @@ class ZeroControl:
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset."""
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Zero command."""
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Zero command (``(N, m)`` for a batch)."""
+        if np.ndim(obs) == 2:
+            return np.zeros((len(obs), self.n_actions), dtype=np.float32)
         return np.zeros(self.n_actions, dtype=np.float32)

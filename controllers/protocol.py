@@ -18,7 +18,7 @@ __all__ = ["Controller", "bound"]
 
 @runtime_checkable
 class Controller(Protocol):
-    """A feedback law ``u = act(obs, t)``.
+    """A feedback law ``u = act(obs, t)``, for one observation or a batch.
 
     ``reset(profile, seed)`` starts an episode along ``profile`` (an
     :class:`~hypergym.trajectories.EntryProfile` or another nominal); ``act(obs, t)`` maps an
@@ -32,8 +32,12 @@ class Controller(Protocol):
         """Start an episode along ``profile`` with randomness seeded by ``seed``."""
         ...
 
-    def act(self, obs: NDArray[np.floating[Any]], t: float) -> NDArray[np.float32]:
-        """Return the action for observation ``obs`` at time ``t`` (s)."""
+    def act(self, obs: NDArray[np.floating[Any]], t: Any) -> NDArray[np.float32]:
+        """Return the action for observation ``obs`` at time ``t`` (s).
+
+        ``obs`` of shape ``(n_obs,)`` with a float ``t`` gives ``(m,)``; a batch ``(N, n_obs)``
+        with times ``(N,)`` gives ``(N, m)``, each row what the single call would give.
+        """
         ...
 
 

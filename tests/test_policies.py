@@ -65,3 +65,36 @@ def test_zero_control_and_io_scales():
     np.testing.assert_allclose(to_state, np.pi / 180)
     np.testing.assert_allclose(u_max, np.radians([15.0, 20.0]))
     assert ZeroControl(2).act(np.zeros(8), 0.0).shape == (2,)
+
+
+@pytest.mark.parametrize("family", ["reentry", "long", "lat"])
+def test_a_batch_of_observations_acts_as_the_single_calls_bit_for_bit(family):
+    """Every registered controller: ``act`` on ``(N, n_obs)`` at times ``(N,)`` equals the
+    single calls stacked, bit for bit (the learned policies too: one row and many go through
+    the same numpy layers)."""
+    from controllers.compare import Scenario
+    from controllers.compare.scenarios import CONTROLLERS, build_controllers
+
+    sc = (Scenario("shuttle-x100", "shuttle", compression=100.0) if family == "reentry" else
+          Scenario(f"mc-{family}", "minor-circle", loop=family, r_bar=0.5, eps=1e-2))
+    env = sc.make_env()
+    base = env.unwrapped
+    t0, dt = float(base.config.t0), float(base.config.dt)
+    rng = np.random.default_rng(4)
+    ks = rng.integers(0, base.n_steps, size=64)
+    obs, times = [], []
+    for j, k in enumerate(ks):  # observations spread along the profile, some saturating
+        o, _ = env.reset(seed=int(j), options={"start": float(k * dt)})
+        obs.append(o * (1.0 if j % 4 else 40.0))
+        times.append(t0 + float(k) * dt)
+    obs_b, t_b = np.array(obs), np.array(times)
+    ctrls, skipped = build_controllers(sc, env, CONTROLLERS)
+    assert len(ctrls) + len(skipped) == len(CONTROLLERS)
+    for c in ctrls:
+        c.reset(seed=0)
+        single = np.array([c.act(o, t) for o, t in zip(obs, times, strict=True)])
+        batch = c.act(obs_b, t_b)
+        assert batch.shape == single.shape == (len(ks), env.action_space.shape[0]), c.name
+        assert batch.dtype == np.float32, c.name
+        np.testing.assert_array_equal(batch, single, err_msg=c.name, strict=True)
+    env.close()

@@ -64,15 +64,27 @@ class TVLQRSolution:
         h = np.diff(self.t)
         return float(h[0]) if np.allclose(h, h[0], rtol=1e-9, atol=0.0) else None
 
-    def gain_at(self, t: float) -> FloatArray:
-        """Gain of the step containing time ``t`` (s) (zero-order hold)."""
+    def gain_at(self, t: float | ArrayLike) -> FloatArray:
+        """Gain of the step containing time ``t`` (s) (zero-order hold).
+
+        A scalar ``t`` gives ``(m, n)``; an array of times ``(N,)`` gives ``(N, m, n)``, each
+        row what the scalar call gives.
+        """
         n = self.K.shape[0]
         h = self._uniform_step
-        if h is not None:
-            k = int((t - float(self.t[0])) / h + 1e-9)
+        if np.ndim(t) == 0:
+            tf = float(t)  # type: ignore[arg-type]
+            if h is not None:
+                k = int((tf - float(self.t[0])) / h + 1e-9)
+            else:
+                k = int(np.searchsorted(self.t, tf + 1e-9, side="right")) - 1
+            return self.K[min(max(k, 0), n - 1)]
+        tt = np.asarray(t, dtype=float)
+        if h is not None:  # truncation toward zero, as int() does
+            ks = np.trunc((tt - float(self.t[0])) / h + 1e-9).astype(np.intp)
         else:
-            k = int(np.searchsorted(self.t, t + 1e-9, side="right")) - 1
-        return self.K[min(max(k, 0), n - 1)]
+            ks = np.searchsorted(self.t, tt + 1e-9, side="right") - 1
+        return self.K[np.clip(ks, 0, n - 1)]
 
 
 def _check_weights(Q: ArrayLike, R: ArrayLike, n: int, m: int) -> tuple[FloatArray, FloatArray]:

@@ -132,6 +132,7 @@ class NumpyActor:
             a = np.tanh(a)
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised command at one raw observation ``obs`` (``t`` unused, s)."""
-        return self.actions(np.asarray(obs)[None])[0]
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Normalised command at one raw observation ``obs``, or at a batch (``t`` unused)."""
+        o = np.asarray(obs)
+        return self.actions(o) if o.ndim == 2 else self.actions(o[None])[0]

@@ -134,8 +134,11 @@ class ResidualActor:
             raise RuntimeError("bind() the residual actor to a scenario before flying it")
         self.base.reset(profile, seed)
 
-    def act(self, obs: NDArray[Any], t: float) -> NDArray[np.float32]:
-        """Normalised command: the design's plus the correction's, clipped to [-1, 1]."""
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        """Normalised command: the design's plus the correction's, clipped to [-1, 1].
+
+        One observation or a batch, as the design and the correction take them.
+        """
         if self.base is None:
             raise RuntimeError("bind() the residual actor to a scenario before flying it")
         return np.clip(self.base.act(obs, t) + self.residual.act(obs, t), -1.0,
