@@ -96,7 +96,27 @@ def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[n
     return np.asarray(np.matmul(K, x[..., None])[..., 0])
 
 
-class ScheduledFeedback:
+class _ScheduledLaw:
+    """What both scheduled feedbacks share: the schedule, sampled once, and no episode state."""
+
+    def __init__(self, schedule: Any, grid: NDArray[np.float64], resolution: float,
+                 name: str | None) -> None:
+        self.schedule = schedule
+        self.name = name or schedule.name
+        # the law sampled once on a fine grid and interpolated linearly: the gains vary on
+        # the profile's time scale (tens of seconds even at 100x compression), so 10 ms
+        # sampling changes them by less than 1e-6 relative
+        self._law = _SampledLaw(schedule, grid, resolution)
+
+    def reset(self, profile: Any = None, seed: int | None = None) -> None:
+        """Nothing to reset: the law is static."""
+
+    def gains(self, t: Any) -> NDArray[np.float64]:
+        """Gains ``K(t)`` at time ``t`` (s), linearly interpolated (``(N, ...)`` for ``(N,)``)."""
+        return self._law(t)
+
+
+class ScheduledFeedback(_ScheduledLaw):
     """State feedback with scheduled gains ``K(t)``.
 
     Parameters
@@ -109,20 +129,8 @@ class ScheduledFeedback:
 
     def __init__(self, schedule: GainSchedule, delta_max: float, resolution: float = 0.01,
                  name: str | None = None) -> None:
-        self.schedule = schedule
+        super().__init__(schedule, schedule.model.t, resolution, name)
         self.delta_max = float(delta_max)
-        self.name = name or schedule.name
-        # the law sampled once on a fine grid and interpolated linearly: the gains vary on
-        # the profile's time scale (tens of seconds even at 100x compression), so 10 ms
-        # sampling changes them by less than 1e-6 relative
-        self._law = _SampledLaw(schedule, schedule.model.t, resolution)
-
-    def reset(self, profile: Any = None, seed: int | None = None) -> None:
-        """Nothing to reset: the law is static."""
-
-    def gains(self, t: Any) -> NDArray[np.float64]:
-        """Gains ``[k_alpha, k_q]`` at time ``t`` (s), linearly interpolated (or ``(N, 2)``)."""
-        return self._law(t)
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
         """Normalised elevon command at observation ``obs`` and time ``t`` (s), or a batch."""
@@ -182,7 +190,7 @@ class TVLQR:
         return np.clip(-(K @ x) / self._u_max, -1.0, 1.0).astype(np.float32)
 
 
-class MatrixScheduledFeedback:
+class MatrixScheduledFeedback(_ScheduledLaw):
     """State feedback ``u = -K(t) x`` with a multi-input gain schedule.
 
     Parameters
@@ -201,21 +209,12 @@ class MatrixScheduledFeedback:
 
     def __init__(self, schedule: Any, env: Any, columns: Any, resolution: float = 0.01,
                  name: str | None = None) -> None:
-        self.schedule = schedule
-        self.name = name or schedule.name
+        super().__init__(schedule, np.asarray(schedule.t, dtype=float), resolution, name)
         self._to_state, self._u_max = env_io(env)
         self._cols = np.asarray(columns, dtype=np.intp)
-        self._law = _SampledLaw(schedule, np.asarray(schedule.t, dtype=float), resolution)
         if self._law.K.shape[1] != len(self._cols):
             raise ValueError(f"the schedule has {self._law.K.shape[1]} inputs but columns "
                              f"{self._cols.tolist()} name {len(self._cols)}")
-
-    def reset(self, profile: Any = None, seed: int | None = None) -> None:
-        """Nothing to reset: the law is static."""
-
-    def gains(self, t: Any) -> NDArray[np.float64]:
-        """Gains ``K(t)`` (m_d, n) at time ``t`` (s), linearly interpolated (or ``(N, m_d, n)``)."""
-        return self._law(t)
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
         """Normalised command at observation ``obs`` and time ``t`` (s), or a batch."""
