@@ -34,9 +34,10 @@ from typing import Any
 
 from controllers.protocol import Controller
 
-__all__ = ["REGISTRY", "BuildContext", "Entry", "register"]
+__all__ = ["REGISTRY", "BuildContext", "Entry", "Factory", "register"]
 
 Factory = Callable[["BuildContext"], Controller]
+"""A controller factory: the build context in, the controller out."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.compare.metrics import SpecCheck, pitch_spec_check
-from controllers.compare.registry import REGISTRY, BuildContext, Entry, register
+from controllers.compare.registry import REGISTRY, BuildContext, Entry, Factory, register
 from controllers.design.mode_spec import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
 from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
@@ -264,7 +264,7 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
     return out, skipped
 
 
-def _learned(name: str) -> Any:
+def _learned(name: str) -> Factory:
     """The factory of the policy ``<policy_dir>/<name>_<family>/``, bound to the scenario.
 
     A residual policy is bound to the scenario's design.
@@ -279,7 +279,7 @@ def _learned(name: str) -> Any:
     return build
 
 
-def _pitch(name: str, make: Any) -> Any:
+def _pitch(name: str, make: Callable[[Any, tuple[float, float]], Any]) -> Factory:
     """A re-entry factory: the schedule ``make(model, t_range)`` flown with elevon limits."""
 
     def build(ctx: BuildContext) -> Controller:
@@ -291,7 +291,7 @@ def _pitch(name: str, make: Any) -> Any:
     return build
 
 
-def _circle(name: str) -> Any:
+def _circle(name: str) -> Factory:
     """A minor-circle factory: the cached schedule of kind ``name`` on the surfaces only."""
 
     def build(ctx: BuildContext) -> Controller:
