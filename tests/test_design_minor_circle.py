@@ -14,7 +14,7 @@ from controllers.design.minor_circle import (
     gms_schedule,
     spec_deviation,
 )
-from controllers.design.modal import modal_family
+from controllers.gms.modal import modal_family
 from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.trajectories import minor_circle_profile
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers.gms import find_turning_points, label_modes, solve_linear, track_clocks
+from controllers.gms import find_turning_points, label_modes, solve_linear
 
 S = np.array([[1.0, 0.2, -0.1, 0.3], [0.1, 1.0, 0.25, -0.2], [-0.3, 0.1, 1.0, 0.15],
               [0.2, -0.25, 0.1, 1.0]])
@@ -67,18 +67,6 @@ def test_label_rules_and_fallbacks():
     assert "need 4 clocks" in label_modes(np.array([1j, -1j]), "lateral")[1]
     with pytest.raises(ValueError, match="system must be one of"):
         label_modes(np.array([1j, -1j]), "vertical")
-
-
-def test_tracking_follows_branches_not_lapack_order():
-    rng = np.random.default_rng(7)
-    t = np.linspace(0.0, 1.0, 201)
-    branches = np.stack([2.0 - 3.0 * t + 0.5j, 1j * (1 + t), -1j * (1 + t), -1.2 + 2.0 * t],
-                        axis=1)  # branches 0 and 3 pass through each other's real parts
-    shuffled = np.array([row[rng.permutation(4)] for row in branches])
-    perm = track_clocks(shuffled)
-    tracked = np.take_along_axis(shuffled, perm, axis=1)
-    order = np.argsort([-abs(b) for b in branches[0]], kind="stable")
-    np.testing.assert_array_equal(tracked, branches[:, order])
 
 
 def test_phugoid_turns_non_oscillatory():

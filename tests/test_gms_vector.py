@@ -77,8 +77,8 @@ def test_constant_matrix_equals_matrix_exponential():
 def test_eigensystem_identities_and_gauge():
     t = np.linspace(0.0, 50.0, 1001)
     a = slow_matrices(0.02 * t)
-    eig = eigensystem(a)
-    v, w, lam = eig.right, eig.left, eig.clocks
+    eig = eigensystem(t, a)
+    v, w, lam = eig.right, eig.left, eig.eigenvalues
     np.testing.assert_allclose(a @ v, v * lam[:, None, :], atol=1e-12)
     np.testing.assert_allclose(w @ v, np.broadcast_to(np.eye(4), v.shape), atol=1e-12)
     u = v[0] / np.linalg.norm(v[0], axis=0)

@@ -71,7 +71,7 @@ Schedules
 * :func:`gms_schedule`, order 0: the targets placed on the frozen ``A(t), B(t)`` at every
   time (the gains are analytic in the model's spline coefficients; evaluated on a fine grid,
   16 points per profile interval, and splined). Order 1: with the closed loop's modes
-  :math:`A_{cl} v_i = p_i v_i` (gauge of :mod:`controllers.design.modal`: the component in the
+  :math:`A_{cl} v_i = p_i v_i` (gauge of :mod:`controllers.gms.modal`: the component in the
   pair's output state is one; alpha and u for the short period and phugoid, beta and phi for
   the Dutch roll and roll/spiral), each modal envelope grows at
   :math:`\operatorname{Re} p_i - \operatorname{Re}(w_i^T v_i')`. The placed real parts are
@@ -82,7 +82,7 @@ Schedules
   residual grows (at most :data:`N_ITERATIONS` evaluations). Only specified pairs are
   corrected: an ``"open"`` slow pair, which passes through its open-loop turning point, has
   no specified rate and keeps its open-loop eigenvalues. Where the validity ratio of a
-  specified pair (:meth:`~controllers.design.modal.ModalFamily.block_validity`, the open pair
+  specified pair (:meth:`~controllers.gms.modal.ModalFamily.block_validity`, the open pair
   taken as one block, so its turning point does not count) exceeds ``r_max``, its shift is
   tapered linearly to zero at ``2 r_max`` (order 0 there).
 * :func:`frozen_schedule`: the order-0 design at ``n_points`` frozen times, gains
@@ -126,7 +126,6 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline, interp1d
 
-from controllers.design.modal import ModalFamily, modal_family
 from controllers.design.mode_spec import (
     GAUGE_STATES,
     LOOPS,
@@ -145,6 +144,7 @@ from controllers.design.placement import (
     modal_place,
     pair_coefficients,
 )
+from controllers.gms.modal import ModalFamily, modal_family
 from controllers.gms.turning_points import locate_sign_changes
 
 __all__ = [

@@ -22,7 +22,7 @@ from controllers.gms.clock import (
 )
 from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
 from controllers.gms.higher_order import GMSLinearSolution, solve_linear
-from controllers.gms.modes import TurningPoint, find_turning_points, label_modes, track_clocks
+from controllers.gms.modes import TurningPoint, find_turning_points, label_modes
 from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
 from controllers.gms.sensitivity import (
     GMSSensitivity,
@@ -35,6 +35,7 @@ from controllers.gms.stability import (
     amplitude_criterion,
     steep_entry_stability,
 )
+from controllers.gms.tracking import track_branches
 from controllers.gms.transfer import GMSTransferFunction, dominant_tf, series_frequency_response
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 from controllers.gms.vector import eigensystem
@@ -72,6 +73,6 @@ __all__ = [
     "solve_linear",
     "solve_second_order",
     "steep_entry_stability",
-    "track_clocks",
+    "track_branches",
     "validity",
 ]

@@ -28,7 +28,7 @@ sampled coefficients (:func:`derivative`, second-order differences, error :math:
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -43,6 +43,7 @@ __all__ = [
     "derivative",
     "discriminant",
     "gms_slow_factor",
+    "grid_derivative",
     "liouville_invariant",
     "second_derivative",
 ]
@@ -116,6 +117,29 @@ def derivative(y: FloatArray, x: FloatArray, edge_order: Literal[1, 2] = 2) -> F
         ``edge_order=2``, the ends).
     """
     return np.asarray(np.gradient(y, x, edge_order=edge_order))
+
+
+def grid_derivative(y: NDArray[Any], t: FloatArray) -> NDArray[Any]:
+    """Derivative along axis 0 of real or complex samples (:func:`derivative` per entry).
+
+    Parameters
+    ----------
+    y : ndarray, shape (N, ...)
+        Samples on the grid.
+    t : ndarray, shape (N,)
+        Grid.
+
+    Returns
+    -------
+    ndarray
+        Same shape and kind as ``y``, error :math:`O(h^2)`.
+    """
+    flat = np.asarray(y).reshape(t.size, -1).T
+    if np.iscomplexobj(flat):
+        out = np.array([derivative(r.real, t) + 1j * derivative(r.imag, t) for r in flat])
+    else:
+        out = np.array([derivative(r, t) for r in flat])
+    return np.asarray(out.T.reshape(np.shape(y)))
 
 
 def second_derivative(y: FloatArray, x: FloatArray) -> FloatArray:

@@ -9,7 +9,7 @@ python-control order polynomials,
     P(k; t) = \sum_{i=0}^{n} w_i(t)\, k^i .
 
 The clocks :math:`k_j(t)` are the roots of :math:`P`, tracked continuously
-(:func:`controllers.gms.modes.track_clocks`). Substituting :math:`y = A\, e^{\int k}` gives
+(:func:`controllers.gms.tracking.track_branches`). Substituting :math:`y = A\, e^{\int k}` gives
 :math:`P(k) A + [P'(k) A' + \tfrac12 P''(k) k' A] + O(\epsilon^2) = 0` (:math:`' = d/dt`
 on :math:`A, k`; :math:`P' = \partial P/\partial k`); the bracket vanishes for
 
@@ -59,15 +59,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controllers.gms.clock import ComplexArray, FloatArray, derivative
+from controllers.gms.modal import hold_after
 from controllers.gms.modes import (
     System,
     TurningPoint,
     find_turning_points,
     label_modes,
-    track_clocks,
     validity_masks,
 )
 from controllers.gms.second_order import _grid, _positive, _real_finite, _sample
+from controllers.gms.tracking import track_branches
 from controllers.gms.turning_points import first_sign_change
 from controllers.gms.vector import (
     GAUGES,
@@ -75,7 +76,6 @@ from controllers.gms.vector import (
     ModalExpansion,
     cumulative_complex_integral,
     eigensystem,
-    hold_after,
     vector_expansion,
 )
 
@@ -243,7 +243,7 @@ def _polynomial_clocks(w: FloatArray) -> ComplexArray:
     comp[:, 0, :] = -(w[1:] / w[0]).T
     comp[:, np.arange(1, n), np.arange(n - 1)] = 1.0
     raw = np.asarray(np.linalg.eigvals(comp), dtype=complex)
-    return np.asarray(np.take_along_axis(raw, track_clocks(raw), axis=1))
+    return np.asarray(np.take_along_axis(raw, track_branches(raw), axis=1))
 
 
 def _fit_basis(k0: ComplexArray, dlog_amp0: ComplexArray | None,
@@ -405,8 +405,8 @@ def solve_linear(
         mats = _matrices(A, tg)
         n = mats.shape[1]
         y0 = _initial_state(x0, n, "the state at t[0]")
-        eig = eigensystem(mats)
-        k = eig.clocks
+        eig = eigensystem(tg, mats)
+        k = eig.eigenvalues
     labels, label_note = label_modes(k[0], system)
     tps = find_turning_points(tg, k, labels, coalescence_tol=coalescence_tol)
     domain = _domains(tps, n, tg.size)

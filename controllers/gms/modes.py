@@ -2,10 +2,10 @@ r"""Clock sets of order-n and vector GMS: tracking, mode labels, turning points,
 
 The clocks of :math:`\sum_i w_i(t) y^{(i)} = 0` (roots of :math:`P(k; t) = \sum_i w_i k^i`)
 or of :math:`x' = A(t) x` (eigenvalues :math:`\lambda_j(t)`) are found pointwise in an
-arbitrary order (LAPACK's). :func:`track_clocks` turns them into continuous branches
-:math:`k_j(t)`, :func:`label_modes` names the branches from their values at ``t[0]``
-(short period, phugoid, Dutch roll, roll, spiral) and :func:`find_turning_points` locates where
-two branches meet.
+arbitrary order (LAPACK's). :func:`controllers.gms.tracking.track_branches` turns them into
+continuous branches :math:`k_j(t)`, :func:`label_modes` names the branches from their values
+at ``t[0]`` (short period, phugoid, Dutch roll, roll, spiral) and :func:`find_turning_points`
+locates where two branches meet.
 
 Turning points of a real system. For two clocks :math:`k_j, k_l` the *pair discriminant*
 
@@ -34,18 +34,16 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linear_sum_assignment
 
 from controllers.gms.clock import ComplexArray, FloatArray
+from controllers.gms.tracking import conjugate_partners
 from controllers.gms.turning_points import locate_sign_changes
 
 __all__ = [
     "SYSTEMS",
     "TurningPoint",
     "find_turning_points",
-    "initial_order",
     "label_modes",
-    "track_clocks",
     "validity_masks",
 ]
 
@@ -83,71 +81,17 @@ class TurningPoint:
     index: int
 
 
-def initial_order(k0: ComplexArray) -> NDArray[np.intp]:
-    """Deterministic order of the clocks at the first grid point.
-
-    Parameters
-    ----------
-    k0 : ndarray of complex, shape (n,)
-        Clocks in any order.
-
-    Returns
-    -------
-    ndarray of int
-        Permutation sorting by decreasing modulus, then decreasing imaginary part (a conjugate
-        pair is adjacent, the member with positive imaginary part first).
-    """
-    scale = float(np.max(np.abs(k0))) or 1.0
-    mod = np.round(np.abs(k0) / scale, 12)
-    return np.lexsort((-k0.imag, -mod))
-
-
-def track_clocks(values: ComplexArray) -> NDArray[np.intp]:
-    r"""Continuous branches through pointwise, unordered clocks.
-
-    Parameters
-    ----------
-    values : ndarray of complex, shape (N, n)
-        Row ``i`` holds the ``n`` clocks at ``t[i]`` in any order.
-
-    Returns
-    -------
-    ndarray of int, shape (N, n)
-        ``perm`` with ``values[i, perm[i, j]]`` the branch ``k_j(t_i)``. Row 0 is
-        :func:`initial_order`; each later row is the assignment minimising
-        :math:`\sum_j |k_j(t_{i-1}) - \text{value}|` (Hungarian method,
-        ``scipy.optimize.linear_sum_assignment``). It is right while a clock moves less than
-        half its distance to the others per grid cell; the validity mask's cell criterion
-        checks that.
-    """
-    n_t, n = values.shape
-    perm = np.empty((n_t, n), dtype=np.intp)
-    perm[0] = initial_order(values[0])
-    for i in range(1, n_t):
-        prev = values[i - 1, perm[i - 1]]
-        cost = np.abs(prev[:, None] - values[i][None, :])
-        _, cols = linear_sum_assignment(cost)
-        perm[i] = cols
-    return perm
-
-
 def _units(k0: ComplexArray) -> list[tuple[int, ...]]:
-    """Conjugate pairs and real singletons of the clocks at ``t[0]``."""
+    """Conjugate pairs (matched to ``_PAIR_TOL``) and real singletons of the clocks at ``t[0]``."""
     scale = float(np.max(np.abs(k0))) or 1.0
-    tol = _PAIR_TOL * scale
-    left = list(range(k0.size))
+    partner = conjugate_partners(k0, _PAIR_TOL)
     units: list[tuple[int, ...]] = []
-    while left:
-        j = left.pop(0)
-        if abs(k0[j].imag) <= tol:
+    for j in range(k0.size):
+        m = int(partner[j])
+        if m == j or abs(k0[m] - np.conj(k0[j])) > _PAIR_TOL * scale:
             units.append((j,))
-            continue
-        d = [abs(k0[m] - np.conj(k0[j])) for m in left]
-        m = int(np.argmin(d)) if d else -1
-        if m >= 0 and d[m] <= tol:
-            units.append((j, left.pop(m)))
-        else:
-            units.append((j,))
+        elif j < m:
+            units.append((j, m))
     return units
 
 
@@ -283,7 +227,7 @@ def find_turning_points(
     t : ndarray, shape (N,)
         Strictly increasing grid.
     clocks : ndarray of complex, shape (N, n)
-        Continuous branches (:func:`track_clocks`).
+        Continuous branches (:func:`controllers.gms.tracking.track_branches`).
     labels : tuple of str
         Mode label of each clock.
     coalescence_tol : float, optional

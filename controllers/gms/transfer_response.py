@@ -68,10 +68,10 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from controllers.gms.clock import ComplexArray, FloatArray
 from controllers.gms.forced import _phi_functions
+from controllers.gms.tracking import initial_order, track_branches
 
 __all__ = [
     "Coefficients",
@@ -167,22 +167,6 @@ def pole_rates(lam: np.ndarray, den: np.ndarray, den_rate: np.ndarray) -> Comple
         return np.asarray(np.where(pt == 0.0, 0.0, -pt / pp))
 
 
-def _assign(roots: ComplexArray, pred: ComplexArray) -> ComplexArray:
-    """Reorder each row of ``roots`` (``(M, n)``) to be nearest to ``pred`` in total distance.
-
-    Nearest-root assignment, vectorised; rows where it is not a permutation are solved with
-    ``scipy.optimize.linear_sum_assignment``.
-    """
-    cost = np.abs(roots[:, None, :] - pred[:, :, None])  # (M, n_pred, n_root)
-    choice = np.argmin(cost, axis=2)
-    srt = np.sort(choice, axis=1)
-    clash = np.flatnonzero(np.any(srt[:, 1:] == srt[:, :-1], axis=1))
-    for m in clash:
-        _, col = linear_sum_assignment(cost[m])
-        choice[m] = col
-    return np.take_along_axis(roots, choice, axis=1)
-
-
 def track_poles(times: FloatArray, den: np.ndarray, den_rate: np.ndarray,
                 prediction: ComplexArray | None = None) -> ComplexArray:
     r"""Frozen poles followed continuously along ``times``, shape ``(n, M)``.
@@ -198,17 +182,13 @@ def track_poles(times: FloatArray, den: np.ndarray, den_rate: np.ndarray,
     if n == 0 or m == 0:
         return roots.T.copy()
     if prediction is not None:
-        return _assign(roots, np.asarray(prediction).T).T.copy()
-    out = np.empty_like(roots)
-    out[0] = np.sort_complex(roots[0])
-    rate = pole_rates(out[:1], den[:, :1], den_rate[:, :1])[0]
-    rate = np.where(np.isfinite(rate), rate, 0.0)
-    for k in range(1, m):
-        dt = times[k] - times[k - 1]
-        if k >= 2:
-            rate = (out[k - 1] - out[k - 2]) / (times[k - 1] - times[k - 2])
-        out[k] = _assign(roots[k : k + 1], (out[k - 1] + rate * dt)[None, :])[0]
-    return out.T.copy()
+        perm = track_branches(roots, reference=np.asarray(prediction).T)
+    else:
+        first = roots[:1, initial_order(roots[0], "real")]
+        rate = pole_rates(first, den[:, :1], den_rate[:, :1])[0]
+        perm = track_branches(roots, times, predictor="linear", order="real",
+                              first_rate=np.where(np.isfinite(rate), rate, 0.0))
+    return np.take_along_axis(roots, perm, axis=1).T.copy()
 
 
 def phase_variable_inputs(coef: Coefficients, order: int) -> np.ndarray:

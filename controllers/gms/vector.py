@@ -42,23 +42,19 @@ matrix would not be).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linear_sum_assignment
 
-from controllers.gms.clock import ComplexArray, FloatArray, cumulative_integral, derivative
-from controllers.gms.modes import track_clocks
+from controllers.gms.clock import ComplexArray, FloatArray, cumulative_integral, grid_derivative
+from controllers.gms.modal import ModalFamily, modal_family
 
 __all__ = [
-    "Eigensystem",
     "Gauge",
     "ModalExpansion",
     "cumulative_complex_integral",
     "eigensystem",
-    "grid_derivative",
-    "hold_after",
     "vector_expansion",
 ]
 
@@ -66,28 +62,6 @@ Gauge = Literal["reference", "transport"]
 GAUGES: tuple[str, ...] = ("reference", "transport")
 GAUGE_MIN = 0.1
 r"""Smallest :math:`|u_j^H \hat v_j|` (cosine to the initial direction) still claimed valid."""
-
-
-@dataclass(frozen=True)
-class Eigensystem:
-    r"""Tracked eigenvalues and gauge-fixed eigenvectors on a grid.
-
-    Attributes
-    ----------
-    clocks : ndarray of complex, shape (N, n)
-        Eigenvalues on continuous branches.
-    right : ndarray of complex, shape (N, n, n)
-        ``right[i, :, j]`` is :math:`v_j(t_i)` in the reference gauge.
-    left : ndarray of complex, shape (N, n, n)
-        ``left[i, j, :]`` is :math:`w_j(t_i)`, with :math:`w_j^T v_j = 1`.
-    alignment : ndarray, shape (N, n)
-        :math:`|u_j^H \hat v_j|`, the cosine between :math:`v_j(t)` and :math:`v_j(t_0)`.
-    """
-
-    clocks: ComplexArray
-    right: ComplexArray
-    left: ComplexArray
-    alignment: FloatArray
 
 
 @dataclass(frozen=True)
@@ -124,29 +98,6 @@ class ModalExpansion:
     notes: list[str]
 
 
-def grid_derivative(y: NDArray[Any], t: FloatArray) -> NDArray[Any]:
-    """Derivative along axis 0 of real or complex samples (:func:`clock.derivative` per entry).
-
-    Parameters
-    ----------
-    y : ndarray, shape (N, ...)
-        Samples on ``t``.
-    t : ndarray, shape (N,)
-        Grid.
-
-    Returns
-    -------
-    ndarray
-        Same shape and kind as ``y``, error :math:`O(h^2)`.
-    """
-    flat = np.asarray(y).reshape(t.size, -1).T
-    if np.iscomplexobj(flat):
-        out = np.array([derivative(r.real, t) + 1j * derivative(r.imag, t) for r in flat])
-    else:
-        out = np.array([derivative(r, t) for r in flat])
-    return np.asarray(out.T.reshape(np.shape(y)))
-
-
 def cumulative_complex_integral(y: ComplexArray, t: FloatArray) -> ComplexArray:
     r"""Cumulative Simpson integral along axis 0 of complex samples of shape (N, n).
 
@@ -168,77 +119,32 @@ def cumulative_complex_integral(y: ComplexArray, t: FloatArray) -> ComplexArray:
     return np.asarray((re + 1j * im).T)
 
 
-def hold_after(y: NDArray[Any], domain: NDArray[np.intp]) -> NDArray[Any]:
-    """Copy of ``y`` (shape (N, n, ...)) with column ``j`` frozen from node ``domain[j]`` on.
+def eigensystem(t: FloatArray, A: FloatArray) -> ModalFamily:
+    """The vector solution's modes of ``A(t)`` (module docstring).
 
-    Past a clock's turning point its samples are meaningless (and may be infinite); holding the
-    last good value keeps the grid integrals and differences of the nodes before it finite.
-
-    Parameters
-    ----------
-    y : ndarray, shape (N, n, ...)
-        Samples, clock index on axis 1.
-    domain : ndarray of int, shape (n,)
-        First bad node of each clock (``N`` if none).
-
-    Returns
-    -------
-    ndarray
-        The held copy.
-    """
-    out = np.array(y, copy=True)
-    for j, d in enumerate(domain):
-        if 0 < d < out.shape[0]:
-            out[d:, j] = out[d - 1, j]
-    return out
-
-
-def _match(target: ComplexArray, values: ComplexArray) -> NDArray[np.intp]:
-    """Per-node assignment of ``values`` to ``target`` (both (N, n)) by nearest value."""
-    perm = np.empty(target.shape, dtype=np.intp)
-    for i in range(target.shape[0]):
-        _, perm[i] = linear_sum_assignment(np.abs(target[i][:, None] - values[i][None, :]))
-    return perm
-
-
-def eigensystem(A: FloatArray) -> Eigensystem:
-    """Tracked eigenvalues, reference-gauge right and normalised left eigenvectors of ``A(t)``.
+    :func:`controllers.gms.modal.modal_family` with the reference gauge, left eigenvectors
+    from :math:`A^T`, differenced derivatives and tracking by the previous value.
 
     Parameters
     ----------
+    t : ndarray, shape (N,)
+        Grid.
     A : ndarray, shape (N, n, n)
         Real system matrices on the grid.
 
     Returns
     -------
-    Eigensystem
-        See the module docstring for the gauge.
+    ModalFamily
     """
-    lam_raw, v_raw = np.linalg.eig(A)
-    perm = track_clocks(lam_raw)
-    lam = np.take_along_axis(lam_raw, perm, axis=1)
-    v = np.take_along_axis(v_raw, perm[:, None, :], axis=2)  # unit columns (LAPACK)
-    u = v[0].copy()
-    for j in range(u.shape[1]):
-        big = u[int(np.argmax(np.abs(u[:, j]))), j]
-        u[:, j] *= abs(big) / big
-        u[:, j] /= np.linalg.norm(u[:, j])
-    s = np.einsum("rj,irj->ij", u.conj(), v)
-    alignment = np.abs(s)
-    right = v / np.where(s == 0.0, np.nan, s)[:, None, :]
-    mu, wt_raw = np.linalg.eig(np.swapaxes(A, 1, 2))
-    wt = np.take_along_axis(wt_raw, _match(lam, mu)[:, None, :], axis=2)  # columns = w_j
-    norm = np.einsum("irj,irj->ij", wt, right)
-    left = np.swapaxes(wt / np.where(norm == 0.0, np.nan, norm)[:, None, :], 1, 2)
-    return Eigensystem(clocks=lam, right=np.asarray(right, dtype=complex),
-                       left=np.asarray(left, dtype=complex), alignment=alignment)
+    return modal_family(t, A, gauge="reference", left="transpose", derivative="differences",
+                        predictor="previous", pairs=False)
 
 
 def vector_expansion(
     t: FloatArray,
     A: FloatArray,
     x0: FloatArray,
-    eig: Eigensystem,
+    eig: ModalFamily,
     domain: NDArray[np.intp],
     gauge: Gauge = "reference",
 ) -> ModalExpansion:
@@ -252,8 +158,8 @@ def vector_expansion(
         System matrices.
     x0 : ndarray, shape (n,)
         :math:`x(t_0)`.
-    eig : Eigensystem
-        From :func:`eigensystem`.
+    eig : ModalFamily
+        From :func:`eigensystem` (reference gauge, differenced derivatives).
     domain : ndarray of int, shape (n,)
         First node past each clock's first turning point (``N`` if none).
     gauge : {"reference", "transport"}
@@ -268,12 +174,13 @@ def vector_expansion(
         (\|v_j\| \delta_j))`, :math:`\delta_j = \min_{l \ne j} |\lambda_j - \lambda_l|`: the
         relative size of the neglected couplings (for two clocks it is the scalar one).
     """
-    n_t, n = eig.clocks.shape
-    lam = hold_after(eig.clocks, domain)
-    right = hold_after(np.swapaxes(eig.right, 1, 2), domain)  # (N, j, r)
-    left = hold_after(eig.left, domain)  # (N, j, r)
-    d_right = grid_derivative(right, t)
-    alpha = np.einsum("ijr,ijr->ij", left, d_right)  # w_j^T v_j'
+    n_t, n = eig.eigenvalues.shape
+    held = eig.held(domain)
+    lam = held.eigenvalues
+    right = np.swapaxes(held.right, 1, 2)  # (N, j, r)
+    left = held.left  # (N, j, r)
+    d_right = np.swapaxes(held.d_right, 1, 2)
+    alpha = held.correction  # w_j^T v_j'
     log_slow = -cumulative_complex_integral(alpha, t)
     phase = cumulative_complex_integral(lam, t)
     c0 = left[0] @ x0.astype(complex)

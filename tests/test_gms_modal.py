@@ -1,11 +1,11 @@
-"""Tests of controllers.design.modal against exact and independent answers."""
+"""Tests of controllers.gms.modal against exact and independent answers."""
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import cumulative_trapezoid, solve_ivp
 from scipy.linalg import expm
 
-from controllers.design.modal import modal_family, pair_separation, track_eigenvalues
+from controllers.gms.modal import modal_family
 
 
 def _rot(th):
@@ -127,25 +127,6 @@ def test_gms_envelope_error_shrinks_with_slowness():
     assert r2 < r1
 
 
-def test_tracking_keeps_conjugate_pairs_through_a_split():
-    # pair -0.1 +- j(1 - t) turning into two real roots after t = 1, plus a real mode
-    t = np.linspace(0.0, 2.0, 81)
-    lam = []
-    for ti in t:
-        d = 1.0 - ti
-        pair = [-0.1 + 1j * d, -0.1 - 1j * d] if d > 0 else [-0.1 + d, -0.1 - d]
-        vals = np.array([*pair, -3.0 + 0j])
-        lam.append(vals[np.random.default_rng(int(ti * 100)).permutation(3)])
-    lam = np.array(lam)
-    perm = track_eigenvalues(lam)
-    tracked = np.take_along_axis(lam, perm, axis=1)
-    assert np.allclose(tracked[:, 0], -3.0)
-    early = t < 1.0
-    assert np.allclose(tracked[early, 1], np.conj(tracked[early, 2]))
-    sep = pair_separation(tracked)
-    assert np.argmin(sep[:, 1]) == np.argmin(np.abs(t - 1.0))
-
-
 def _turning_family(t):
     """A fast real mode and a slow pair turning from complex to real at t = 1 (a Jordan
     block there), mixed by a slowly turning similarity."""
@@ -181,3 +162,30 @@ def test_block_validity_through_a_turning_point_of_the_block():
     block /= np.abs(fam.eigenvalues[:, :1] - fam.eigenvalues[:, 1:]).min(axis=1)
     own = np.abs(fam.correction[:, 0]) / fam.separation[:, 0]
     assert np.allclose(r[far], np.maximum(own, block)[far], rtol=1e-4)
+
+
+def test_slow_correction_is_gauge_covariant():
+    # v -> g v changes c by g'/g, so the transported vector exp(-int c) v is the same in every
+    # gauge up to its value at t0: the component and the reference gauge must agree on it.
+    t = np.linspace(0.0, 20.0, 801)
+    R = _rot(0.6 * np.sin(0.05 * t))
+    A = R @ np.diag([-1.0, -0.2]) @ np.swapaxes(R, 1, 2)
+    transported = []
+    for gauge in ("component", "reference"):
+        fam = modal_family(t, A, output=[0, 1], gauge=gauge)
+        factor = np.exp(-cumulative_trapezoid(fam.correction, t, axis=0, initial=0.0))
+        vec = fam.right * factor[:, None, :]
+        transported.append(vec / vec[:1, [0, 1], [0, 1]][:, None, :])  # v_i(t0) = e_i
+    # trapezoid error h^2 T max|c''| / 12 ~ 6e-4 * 20 * 2e-4 / 12 ~ 2e-7 on c ~ 0.02 /s
+    assert np.all(np.isfinite(transported))
+    np.testing.assert_allclose(transported[0], transported[1], rtol=0, atol=1e-6)
+    assert fam.gauge == "reference" and np.all(fam.output == -1)
+    np.testing.assert_allclose(fam.alignment[0], 1.0, atol=1e-15)
+
+
+def test_unknown_modal_option_is_named():
+    t = np.linspace(0.0, 1.0, 5)
+    A = np.broadcast_to(np.diag([-1.0, -2.0]), (5, 2, 2))
+    for kw, bad in (("gauge", "unit"), ("left", "pinv"), ("derivative", "fd")):
+        with pytest.raises(ValueError, match=f"{kw}='{bad}' must be one of"):
+            modal_family(t, A, **{kw: bad})

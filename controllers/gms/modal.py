@@ -1,4 +1,4 @@
-r"""Modal decomposition of a slowly varying matrix family and its first-order GMS correction.
+r"""Modal toolkit: tracked, gauge-fixed modes and their first-order GMS slow correction.
 
 For the linear time-varying system :math:`x' = A(t)\,x` with frozen modes
 
@@ -26,26 +26,36 @@ with the *slow correction* :math:`c_i = w_i^T v_i'`. The neglected coupling
 two eigenvalues approach (a turning point).
 
 Gauge. An eigenvector is fixed only up to a factor :math:`g_i(t)`, and :math:`c_i` changes by
-:math:`g_i'/g_i` with it: the envelope rate refers to a chosen normalisation. Here each
-eigenvector is scaled so that its component in a chosen *output* state :math:`k_i` is one,
+:math:`g_i'/g_i` with it: the envelope rate refers to a chosen normalisation (the product
+:math:`c_i v_i` of the first-order solution does not). Two gauges are offered, by the
+``gauge`` argument of :func:`modal_family`:
 
-.. math::
+- ``"component"`` (the designs' gauge): each eigenvector is scaled so that its component in a
+  chosen *output* state :math:`k_i` is one, :math:`(v_i)_{k_i} = 1`, so :math:`z_i` is the
+  mode's contribution to that output (for a complex pair the output contribution is
+  :math:`2\operatorname{Re} z_i`, with envelope :math:`2|z_i|`). The conjugate member of a pair
+  uses the same output, so :math:`v_{\bar\imath} = \bar v_i`. By default :math:`k_i` is the
+  largest component of :math:`|v_i(t_0)|`, optionally in scaled states. It fails where that
+  component passes through zero (:attr:`ModalFamily.gauge_size` reports :math:`1/\|v_i\|`,
+  which then tends to zero).
+- ``"reference"`` (the vector GMS solution's gauge, R 9.2): :math:`u_i^H v_i(t) = 1` with
+  :math:`u_i = v_i(t_0)`, :math:`\|v_i(t_0)\| = 1` and its largest component real and positive
+  (so a real eigenvector stays real and a conjugate pair stays conjugate). It fails only if
+  :math:`v_i` turns through 90 degrees from its initial direction
+  (:attr:`ModalFamily.alignment` is the cosine :math:`|u_i^H \hat v_i|`).
 
-    (v_i)_{k_i} = 1 ,
+Left eigenvectors are the rows of :math:`V^{-1}` (``left="inverse"``), or the eigenvectors of
+:math:`A^T` matched to the tracked eigenvalues and each normalised by :math:`w_i^T v_i = 1` on
+its own (``left="transpose"``): then a simple eigenvalue's pair stays accurate while two
+*other* eigenvalues coalesce, where the inverse would not be.
 
-so :math:`z_i` is the mode's contribution to that output (for a complex pair the output
-contribution is :math:`2\operatorname{Re} z_i`, with envelope :math:`2|z_i|`). The
-conjugate member of a pair uses the same output, so :math:`v_{\bar\imath} = \bar v_i`. By
-default :math:`k_i` is the largest component of :math:`|v_i(t_0)|`, optionally in scaled
-states. The gauge fails where that component of the eigenvector passes through zero
-(:attr:`ModalFamily.gauge_size` reports :math:`1/\|v_i\|`, which then tends to zero).
-
-Tracking. Eigenvalues are put on continuous branches by matching each grid point to the
-previous one (linearly extrapolated) with the Hungarian method
-(``scipy.optimize.linear_sum_assignment``), or to given reference values at every point;
-a complex conjugate pair is kept on two partner branches (:attr:`ModalFamily.partner`).
-The derivative :math:`v_i'` is that of the cubic spline (not-a-knot) through the gauge-fixed
-eigenvectors, so the grid must resolve the family's variation.
+Tracking. Eigenvalues are put on continuous branches by
+:func:`controllers.gms.tracking.track_branches` (linearly extrapolated prediction, conjugate
+pairs kept on partner branches, :attr:`ModalFamily.partner`), or matched to given reference
+values at every point. The derivative :math:`v_i'` is that of the cubic spline (not-a-knot)
+through the gauge-fixed eigenvectors (``derivative="spline"``), or second-order differences on
+the grid (``"differences"``, :func:`controllers.gms.clock.derivative`), so the grid must resolve
+the family's variation.
 
 Validity. The separation :math:`\delta_i = \min_{j \ne i} |\lambda_i - \lambda_j|` and
 
@@ -77,119 +87,69 @@ finite through the group's turning point.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
-from scipy.optimize import linear_sum_assignment
+
+from controllers.gms.clock import grid_derivative
+from controllers.gms.gauges import component_gauge, reference_gauge, transpose_left
+from controllers.gms.tracking import (
+    Predictor,
+    conjugate_partners,
+    pair_separation,
+    track_branches,
+)
 
 __all__ = [
+    "DERIVATIVES",
+    "GAUGES",
+    "LEFT_VECTORS",
     "ModalFamily",
+    "hold_after",
     "modal_family",
-    "pair_separation",
-    "track_eigenvalues",
 ]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 IntArray = NDArray[np.intp]
 
-_REAL_TOL = 1e-10
-"""Relative size of an imaginary part below which an eigenvalue counts as real."""
+
+Gauge = Literal["component", "reference"]
+GAUGES: tuple[str, ...] = ("component", "reference")
+LeftVectors = Literal["inverse", "transpose"]
+LEFT_VECTORS: tuple[str, ...] = ("inverse", "transpose")
+Derivative = Literal["spline", "differences"]
+DERIVATIVES: tuple[str, ...] = ("spline", "differences")
 
 
-def _initial_order(lam: ComplexArray) -> IntArray:
-    """Decreasing modulus, the member with positive imaginary part first in a pair."""
-    scale = float(np.max(np.abs(lam))) or 1.0
-    return np.lexsort((-lam.imag, -np.round(np.abs(lam) / scale, 10)))
+def hold_after(y: NDArray[Any], domain: NDArray[np.intp]) -> NDArray[Any]:
+    """Copy of ``y`` (shape (N, n, ...)) with column ``j`` frozen from node ``domain[j]`` on.
 
-
-def _partners(lam: ComplexArray) -> IntArray:
-    """Conjugate partner of each eigenvalue of one real matrix (itself if real)."""
-    n = lam.size
-    scale = float(np.max(np.abs(lam))) or 1.0
-    partner = np.arange(n)
-    cplx = np.abs(lam.imag) > _REAL_TOL * scale
-    free = set(np.nonzero(cplx)[0].tolist())
-    for i in np.nonzero(cplx & (lam.imag > 0))[0]:
-        cand = [j for j in free if lam[j].imag < 0]
-        j = min(cand, key=lambda j: abs(lam[j] - np.conj(lam[i])))
-        partner[i], partner[j] = j, i
-        free.discard(int(i))
-        free.discard(j)
-    return partner
-
-
-def track_eigenvalues(lam: ComplexArray, reference: ComplexArray | None = None) -> IntArray:
-    r"""Permutations putting pointwise eigenvalues on continuous branches.
+    Past a clock's turning point its samples are meaningless (and may be infinite); holding the
+    last good value keeps the grid integrals and differences of the nodes before it finite.
 
     Parameters
     ----------
-    lam : ndarray of complex, shape (n_t, k)
-        Eigenvalues (1/s) at each grid point, in any order.
-    reference : ndarray of complex, shape (n_t, k), optional
-        Values to match at every point (e.g. the placed closed-loop poles). Default: match
-        each point to the previous one extrapolated linearly, the first point ordered by
-        decreasing modulus (positive imaginary part first within a pair).
+    y : ndarray, shape (N, n, ...)
+        Samples, clock index on axis 1.
+    domain : ndarray of int, shape (n,)
+        First bad node of each clock (``N`` if none).
 
     Returns
     -------
-    ndarray of int, shape (n_t, k)
-        ``perm`` with ``lam[i, perm[i, j]]`` on branch ``j``. If branch ``j`` holds a complex
-        value whose conjugate partner was on branch ``l`` at the previous point, the
-        conjugate is kept on ``l`` (pairs stay together; after a split into two real roots
-        both stay on the pair's branches).
+    ndarray
+        The held copy.
     """
-    lam = np.asarray(lam, dtype=complex)
-    n_t, k = lam.shape
-    perm = np.empty((n_t, k), dtype=np.intp)
-    if reference is not None:
-        ref = np.asarray(reference, dtype=complex)
-        for i in range(n_t):
-            perm[i] = linear_sum_assignment(np.abs(ref[i][:, None] - lam[i][None, :]))[1]
-        return perm
-    perm[0] = _initial_order(lam[0])
-    pair = _partners(lam[0, perm[0]])
-    for i in range(1, n_t):
-        prev = lam[i - 1, perm[i - 1]]
-        pred = prev if i == 1 else 2 * prev - lam[i - 2, perm[i - 2]]
-        cols = linear_sum_assignment(np.abs(pred[:, None] - lam[i][None, :]))[1]
-        cur = lam[i, cols]
-        p_now = _partners(cur)
-        for j in range(k):
-            m = pair[j]
-            if m != j and p_now[j] != j and p_now[j] != m:
-                # the conjugate of branch j sits on a third branch: swap it onto the partner
-                c = int(p_now[j])
-                cols[[m, c]] = cols[[c, m]]
-                cur = lam[i, cols]
-                p_now = _partners(cur)
-        pair = np.where(p_now != np.arange(k), p_now, pair)
-        perm[i] = cols
-    return perm
-
-
-def pair_separation(lam: ComplexArray) -> FloatArray:
-    r"""Modal separation :math:`\delta_i = \min_{j \ne i} |\lambda_i - \lambda_j|`.
-
-    Parameters
-    ----------
-    lam : ndarray of complex, shape (..., k)
-        Eigenvalues (1/s).
-
-    Returns
-    -------
-    ndarray, shape (..., k)
-        Separation of each eigenvalue from its nearest neighbour (1/s); ``inf`` if ``k = 1``.
-    """
-    lam = np.asarray(lam, dtype=complex)
-    gap = np.abs(lam[..., :, None] - lam[..., None, :])
-    k = lam.shape[-1]
-    gap[..., np.arange(k), np.arange(k)] = np.inf
-    return np.asarray(gap.min(axis=-1), dtype=float)
+    out = np.array(y, copy=True)
+    for j, d in enumerate(domain):
+        if 0 < d < out.shape[0]:
+            out[d:, j] = out[d - 1, j]
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -203,13 +163,19 @@ class ModalFamily:
     eigenvalues : ndarray of complex, shape (n_t, k)
         :math:`\lambda_i(t)` on continuous branches (1/s).
     right : ndarray of complex, shape (n_t, k, k)
-        ``right[n, :, i]`` is :math:`v_i(t_n)` with :math:`(v_i)_{k_i} = 1`.
+        ``right[n, :, i]`` is :math:`v_i(t_n)` in the family's gauge.
     left : ndarray of complex, shape (n_t, k, k)
-        ``left[n, i, :]`` is :math:`w_i(t_n)`, the rows of :math:`V^{-1}`.
+        ``left[n, i, :]`` is :math:`w_i(t_n)`, with :math:`w_i^T v_i = 1`.
     output : ndarray of int, shape (k,)
-        Gauge state :math:`k_i` of each mode.
+        Gauge state :math:`k_i` of each mode (component gauge; ``-1`` in the reference gauge).
     partner : ndarray of int, shape (k,)
         Conjugate partner branch of each mode at ``t[0]`` (itself for a real mode).
+    alignment : ndarray, shape (n_t, k)
+        :math:`|u_i^H \hat v_i|`, the cosine between :math:`v_i(t)` and :math:`v_i(t_0)` (-).
+    gauge : {"component", "reference"}
+        The eigenvectors' normalisation.
+    derivative : {"spline", "differences"}
+        How :attr:`d_right` and :attr:`d_left` are taken.
     """
 
     t: FloatArray
@@ -218,23 +184,51 @@ class ModalFamily:
     left: ComplexArray
     output: IntArray
     partner: IntArray
+    alignment: FloatArray
+    gauge: Gauge = "component"
+    derivative: Derivative = "spline"
+
+    def _rate(self, y: ComplexArray) -> ComplexArray:
+        if self.derivative == "differences":
+            return np.asarray(grid_derivative(y, self.t), dtype=complex)
+        if self.t.size < 4:
+            raise ValueError(f"the spline derivative needs at least 4 times, got {self.t.size}")
+        return np.asarray(CubicSpline(self.t, y, axis=0)(self.t, 1), dtype=complex)
 
     @cached_property
     def d_right(self) -> ComplexArray:
-        """Time derivative of :attr:`right` (1/s), from a cubic spline in ``t``."""
-        if self.t.size < 4:
-            raise ValueError(f"the spline derivative needs at least 4 times, got {self.t.size}")
-        return np.asarray(CubicSpline(self.t, self.right, axis=0)(self.t, 1), dtype=complex)
+        """Time derivative of :attr:`right` (1/s), by the family's :attr:`derivative` rule."""
+        return self._rate(self.right)
+
+    def held(self, domain: NDArray[np.intp]) -> ModalFamily:
+        """The family with mode ``j`` frozen from node ``domain[j]`` on (:func:`hold_after`).
+
+        Parameters
+        ----------
+        domain : ndarray of int, shape (k,)
+            First node past each mode's first turning point (``n_t`` if none).
+
+        Returns
+        -------
+        ModalFamily
+            Derivatives and corrections are recomputed from the held samples.
+        """
+        right = np.swapaxes(hold_after(np.swapaxes(self.right, 1, 2), domain), 1, 2)
+        return replace(self, eigenvalues=hold_after(self.eigenvalues, domain), right=right,
+                       left=hold_after(self.left, domain))
 
     @cached_property
     def couplings(self) -> ComplexArray:
         r""":math:`C_{ij} = w_i^T v_j'` (1/s), shape (n_t, k, k); diagonal: :attr:`correction`."""
         return np.asarray(self.left @ self.d_right, dtype=complex)
 
-    @property
+    @cached_property
     def correction(self) -> ComplexArray:
-        r"""Slow correction :math:`c_i = w_i^T v_i'` (1/s), shape (n_t, k)."""
-        return np.asarray(np.diagonal(self.couplings, axis1=1, axis2=2), dtype=complex)
+        r"""Slow correction :math:`c_i = w_i^T v_i'` (1/s) in the family's gauge, shape (n_t, k).
+
+        The first-order slow factor of mode ``i`` is :math:`\exp(-\int c_i\,dt)`.
+        """
+        return np.asarray(np.einsum("nir,nri->ni", self.left, self.d_right), dtype=complex)
 
     @property
     def envelope_rate(self) -> FloatArray:
@@ -261,10 +255,8 @@ class ModalFamily:
 
     @cached_property
     def d_left(self) -> ComplexArray:
-        """Time derivative of :attr:`left` (1/s), from a cubic spline in ``t``."""
-        if self.t.size < 4:
-            raise ValueError(f"the spline derivative needs at least 4 times, got {self.t.size}")
-        return np.asarray(CubicSpline(self.t, self.left, axis=0)(self.t, 1), dtype=complex)
+        """Time derivative of :attr:`left` (1/s), by the family's :attr:`derivative` rule."""
+        return self._rate(self.left)
 
     def block_validity(self, resolved: Sequence[int]) -> FloatArray:
         r"""Validity ratio of the ``resolved`` modes with the others taken as one block.
@@ -360,7 +352,10 @@ def _check_family(t: ArrayLike, A: ArrayLike) -> tuple[FloatArray, FloatArray]:
 
 def modal_family(t: ArrayLike, A: ArrayLike, output: int | Sequence[int] | None = None,
                  reference: ArrayLike | None = None,
-                 state_scale: ArrayLike | None = None) -> ModalFamily:
+                 state_scale: ArrayLike | None = None, *,
+                 gauge: Gauge = "component", left: LeftVectors = "inverse",
+                 derivative: Derivative = "spline", predictor: Predictor = "linear",
+                 pairs: bool = True) -> ModalFamily:
     """Track and gauge-fix the modes of ``A(t)`` on a grid (see the module notes).
 
     Parameters
@@ -370,13 +365,23 @@ def modal_family(t: ArrayLike, A: ArrayLike, output: int | Sequence[int] | None 
     A : array_like, shape (n_t, k, k)
         Real matrices (1/s) on ``t``.
     output : int or sequence of int, optional
-        Gauge state of every mode (one int) or of each branch (``k`` ints, in branch order).
-        Default: per mode the largest component of ``|v_i(t_0)| / state_scale``.
+        Component gauge: gauge state of every mode (one int) or of each branch (``k`` ints, in
+        branch order). Default: per mode the largest component of ``|v_i(t_0)| / state_scale``.
     reference : array_like of complex, shape (n_t, k), optional
         Eigenvalues to match at every time (branch ``i`` = nearest to ``reference[:, i]``);
-        default continuous tracking (:func:`track_eigenvalues`).
+        default continuous tracking (:func:`controllers.gms.tracking.track_branches`).
     state_scale : array_like, shape (k,), optional
-        Typical size of each state, used only for the default gauge choice.
+        Typical size of each state, used only for the default component-gauge choice.
+    gauge : {"component", "reference"}
+        Eigenvector normalisation (module notes).
+    left : {"inverse", "transpose"}
+        How the left eigenvectors are found (module notes).
+    derivative : {"spline", "differences"}
+        How eigenvector derivatives are taken.
+    predictor : {"previous", "linear"}
+        Tracking prediction (:func:`~controllers.gms.tracking.track_branches`).
+    pairs : bool
+        Keep conjugate pairs on partner branches while tracking.
 
     Returns
     -------
@@ -385,8 +390,12 @@ def modal_family(t: ArrayLike, A: ArrayLike, output: int | Sequence[int] | None 
     Raises
     ------
     ValueError
-        For bad shapes, a bad gauge state or a gauge component that is zero.
+        For bad shapes, an unknown option, a bad gauge state or a gauge component that is zero.
     """
+    for name, value, allowed in (("gauge", gauge, GAUGES), ("left", left, LEFT_VECTORS),
+                                 ("derivative", derivative, DERIVATIVES)):
+        if value not in allowed:
+            raise ValueError(f"{name}={value!r} must be one of {allowed}")
     tt, AA = _check_family(t, A)
     n_t, k = AA.shape[0], AA.shape[1]
     lam_raw, v_raw = np.linalg.eig(AA)
@@ -395,26 +404,18 @@ def modal_family(t: ArrayLike, A: ArrayLike, output: int | Sequence[int] | None 
         ref = np.asarray(reference, dtype=complex)
         if ref.shape != (n_t, k):
             raise ValueError(f"reference has shape {ref.shape}, expected {(n_t, k)}")
-    perm = track_eigenvalues(lam_raw, ref)
-    lam = np.take_along_axis(lam_raw, perm, axis=1)
-    V = np.take_along_axis(v_raw.astype(complex), perm[:, None, :], axis=2)
-    if output is None:
-        scale = np.ones(k) if state_scale is None else np.asarray(state_scale, dtype=float)
-        if scale.shape != (k,) or not np.all(scale > 0):
-            raise ValueError(f"state_scale must hold {k} positive sizes, got {scale!r}")
-        out = np.argmax(np.abs(V[0]) / scale[:, None], axis=0).astype(np.intp)
+    perm = track_branches(lam_raw, tt, predictor=predictor, reference=ref, pairs=pairs)
+    lam = np.asarray(np.take_along_axis(lam_raw, perm, axis=1), dtype=complex)
+    V = np.take_along_axis(v_raw.astype(complex), perm[:, None, :], axis=2)  # unit columns
+    if gauge == "reference":
+        out = np.full(k, -1, dtype=np.intp)
+        V = reference_gauge(V)
     else:
-        out = np.broadcast_to(np.asarray(output, dtype=np.intp), (k,)).copy()
-        if np.any((out < 0) | (out >= k)):
-            raise ValueError(f"output={output!r}: gauge states must lie in 0..{k - 1}")
-    partner = _partners(lam[0])
-    out = np.where(partner < np.arange(k), out[partner], out)  # a pair shares its gauge state
-    comp = V[:, out, np.arange(k)]
-    if np.any(np.abs(comp) == 0):
-        n, i = np.argwhere(np.abs(comp) == 0)[0]
-        raise ValueError(f"mode {i} has no component in its gauge state {out[i]} at t={tt[n]}")
-    V = V / comp[:, None, :]
-    W = np.linalg.inv(V)
-    return ModalFamily(t=tt, eigenvalues=np.asarray(lam, dtype=complex),
-                       right=np.asarray(V, dtype=complex), left=np.asarray(W, dtype=complex),
-                       output=out, partner=partner)
+        V, out = component_gauge(tt, V, lam[0], output, state_scale)
+    W = np.linalg.inv(V) if left == "inverse" else transpose_left(AA, lam, V)
+    unit = V / np.linalg.norm(V, axis=1, keepdims=True)
+    alignment = np.abs(np.einsum("rj,irj->ij", unit[0].conj(), unit))
+    return ModalFamily(t=tt, eigenvalues=lam, right=np.asarray(V, dtype=complex),
+                       left=np.asarray(W, dtype=complex), output=out,
+                       partner=conjugate_partners(lam[0]), alignment=alignment,
+                       gauge=gauge, derivative=derivative)
