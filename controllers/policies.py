@@ -1,15 +1,12 @@
-"""Controllers that act in the re-entry pitch environment, all behind :class:`Controller`.
+"""Controllers that act in the hypergym environments, all behind :class:`Controller`.
 
-* :class:`ScheduledFeedback`: a gain law ``K(t)`` of :mod:`controllers.design.pitch`
-  (GMS-scheduled or frozen-scheduled), ``delta_e = -K(t) [d_alpha, d_q]``.
+* :class:`ScheduledFeedback`: a :class:`~controllers.design.schedule.GainSchedule` of any
+  design (re-entry pitch or minor circle, GMS- or frozen-scheduled), ``u = -K(t) x``.
 * :class:`TVLQR`: the finite-horizon time-varying LQR on the environment's own exact
   discrete model and weights (:func:`controllers.design.discrete_tvlqr`), the optimum of the
   environment's cost on its linear model, recomputed at every reset (so it knows the episode's
   randomised parameters: an oracle lower bound).
 * :class:`ZeroControl`: the open loop.
-
-* :class:`MatrixScheduledFeedback`: a multi-state, multi-input gain law ``K(t)`` of
-  :mod:`controllers.design.minor_circle` for the minor-circle environments.
 
 Observations are the environment's (the state perturbations first: ``d_alpha`` in deg,
 ``d_q`` in deg/s for re-entry; angles in deg, rates in deg/s and speed in m/s for the minor
@@ -31,10 +28,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr
-from controllers.design.pitch import GainSchedule
+from controllers.design.schedule import GainSchedule
 
-__all__ = ["TVLQR", "MatrixScheduledFeedback", "ScheduledFeedback", "ZeroControl", "env_io",
-           "state_from_obs"]
+__all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "env_io", "state_from_obs"]
 
 _DEG = math.pi / 180.0
 
@@ -96,49 +92,78 @@ def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[n
     return np.asarray(np.matmul(K, x[..., None])[..., 0])
 
 
-class _ScheduledLaw:
-    """What both scheduled feedbacks share: the schedule, sampled once, and no episode state."""
+def _feedback(K: NDArray[np.float64], obs: NDArray[Any], to_state: NDArray[np.float64],
+              u_max: NDArray[np.float64], cols: NDArray[np.intp]) -> NDArray[np.float32]:
+    """Normalised, clipped ``u = -K x`` on the action columns ``cols`` (others zero).
 
-    def __init__(self, schedule: Any, grid: NDArray[np.float64], resolution: float,
-                 name: str | None) -> None:
+    One observation ``(n_obs,)`` with ``K`` of shape ``(m, n)``, or a batch ``(N, n_obs)`` with
+    ``(N, m, n)``. A re-entry pitch law (``(1, 2)``: d_alpha, d_q in deg and deg/s) is computed
+    as the scalar sum ``-(k_alpha d_alpha + k_q d_q)`` in rad.
+    """
+    if np.ndim(obs) == 2:
+        if K.shape[1:] == (1, 2):
+            return _pitch_actions(K[:, 0], obs, float(u_max[0]))
+        x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * to_state
+        rows = np.zeros((len(x), len(u_max)))
+        rows[:, cols] = -_matrix_actions(K, x) / u_max[cols]
+        return np.clip(rows, -1.0, 1.0).astype(np.float32)
+    if K.shape == (1, 2):
+        return _action(-(float(K[0, 0]) * float(obs[0]) + float(K[0, 1]) * float(obs[1])) * _DEG,
+                       float(u_max[0]))
+    x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * to_state
+    a = np.zeros(len(u_max))
+    a[cols] = -(K @ x) / u_max[cols]
+    return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+
+class ScheduledFeedback:
+    """State feedback ``u = -K(t) x`` with a designed gain schedule.
+
+    Parameters
+    ----------
+    schedule : GainSchedule
+        Gain law along the nominal (time in s of the environment's profile), ``K(t)`` of shape
+        ``(m, n)`` in SI, sampled over its :attr:`~GainSchedule.interval`.
+    env : gymnasium.Env
+        The environment it acts in (for the observation and action scaling, :func:`env_io`).
+    columns : sequence of int, optional
+        Action index of each of the ``m`` design inputs (the others are held at zero, e.g.
+        the thrust of a design that uses the elevon only); default the first ``m``.
+    resolution : float
+        Sampling of the law (s); it is interpolated linearly in between.
+    name : str, optional
+        Name in reports; default the schedule's.
+    """
+
+    def __init__(self, schedule: GainSchedule, env: Any, columns: Any = None,
+                 resolution: float = 0.01, name: str | None = None) -> None:
         self.schedule = schedule
         self.name = name or schedule.name
+        grid = np.asarray(schedule.interval, dtype=float)
         # the law sampled once on a fine grid and interpolated linearly: the gains vary on
         # the profile's time scale (tens of seconds even at 100x compression), so 10 ms
         # sampling changes them by less than 1e-6 relative
         self._law = _SampledLaw(schedule, grid, resolution)
+        self._to_state, self._u_max = env_io(env)
+        m = self._law.K.shape[1]
+        self._cols = np.arange(m) if columns is None else np.asarray(columns, dtype=np.intp)
+        if m != len(self._cols):
+            raise ValueError(f"the schedule has {m} inputs but columns "
+                             f"{self._cols.tolist()} name {len(self._cols)}")
+        if np.any((self._cols < 0) | (self._cols >= len(self._u_max))):
+            raise ValueError(f"columns {self._cols.tolist()} must lie in "
+                             f"0..{len(self._u_max) - 1} (the environment's actions)")
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the law is static."""
 
     def gains(self, t: Any) -> NDArray[np.float64]:
-        """Gains ``K(t)`` at time ``t`` (s), linearly interpolated (``(N, ...)`` for ``(N,)``)."""
+        """Gains ``K(t)`` at time ``t`` (s), linearly interpolated (``(N, m, n)`` for ``(N,)``)."""
         return self._law(t)
 
-
-class ScheduledFeedback(_ScheduledLaw):
-    """State feedback with scheduled gains ``K(t)``.
-
-    Parameters
-    ----------
-    schedule : GainSchedule
-        Gain law along the nominal (time in s of the environment's profile).
-    delta_max : float
-        Elevon deflection of a unit action (rad).
-    """
-
-    def __init__(self, schedule: GainSchedule, delta_max: float, resolution: float = 0.01,
-                 name: str | None = None) -> None:
-        super().__init__(schedule, schedule.model.t, resolution, name)
-        self.delta_max = float(delta_max)
-
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
-        """Normalised elevon command at observation ``obs`` and time ``t`` (s), or a batch."""
-        K = self.gains(t)
-        if np.ndim(obs) == 2:
-            return _pitch_actions(K, obs, self.delta_max)
-        return _action(-(float(K[0]) * float(obs[0]) + float(K[1]) * float(obs[1])) * _DEG,
-                       self.delta_max)
+        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch."""
+        return _feedback(self.gains(t), obs, self._to_state, self._u_max, self._cols)
 
 
 class TVLQR:
@@ -178,56 +203,7 @@ class TVLQR:
         if self.solution is None:
             raise RuntimeError("call reset() after the environment's reset before act()")
         K = self.solution.gain_at(t)
-        if np.ndim(obs) == 2:
-            if K.shape[1:] == (1, 2):
-                return _pitch_actions(K[:, 0], obs, float(self._u_max[0]))
-            x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * self._to_state
-            return np.clip(-_matrix_actions(K, x) / self._u_max, -1.0, 1.0).astype(np.float32)
-        if K.shape == (1, 2):
-            return _action(-(float(K[0, 0]) * float(obs[0]) + float(K[0, 1]) * float(obs[1]))
-                           * _DEG, float(self._u_max[0]))
-        x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * self._to_state
-        return np.clip(-(K @ x) / self._u_max, -1.0, 1.0).astype(np.float32)
-
-
-class MatrixScheduledFeedback(_ScheduledLaw):
-    """State feedback ``u = -K(t) x`` with a multi-input gain schedule.
-
-    Parameters
-    ----------
-    schedule : callable
-        ``schedule(t) -> K`` of shape ``t.shape + (m_d, n)`` (SI) with attributes ``name`` and
-        ``t`` (its time grid, s), e.g. a schedule of :mod:`controllers.design.minor_circle`.
-    env : gymnasium.Env
-        The minor-circle environment it acts in (for the observation and action scaling).
-    columns : sequence of int
-        Action index of each of the ``m_d`` design inputs (the others are held at zero, e.g.
-        the thrust of a design that uses the elevon only).
-    resolution : float
-        Sampling of the law (s); it is interpolated linearly in between.
-    """
-
-    def __init__(self, schedule: Any, env: Any, columns: Any, resolution: float = 0.01,
-                 name: str | None = None) -> None:
-        super().__init__(schedule, np.asarray(schedule.t, dtype=float), resolution, name)
-        self._to_state, self._u_max = env_io(env)
-        self._cols = np.asarray(columns, dtype=np.intp)
-        if self._law.K.shape[1] != len(self._cols):
-            raise ValueError(f"the schedule has {self._law.K.shape[1]} inputs but columns "
-                             f"{self._cols.tolist()} name {len(self._cols)}")
-
-    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
-        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch."""
-        K = self.gains(t)
-        if np.ndim(obs) == 2:
-            x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * self._to_state
-            rows = np.zeros((len(x), len(self._u_max)))
-            rows[:, self._cols] = -_matrix_actions(K, x) / self._u_max[self._cols]
-            return np.clip(rows, -1.0, 1.0).astype(np.float32)
-        x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * self._to_state
-        a = np.zeros(len(self._u_max))
-        a[self._cols] = -(K @ x) / self._u_max[self._cols]
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        return _feedback(K, obs, self._to_state, self._u_max, np.arange(len(self._u_max)))
 
 
 class ZeroControl:

@@ -12,8 +12,8 @@ from controllers.design.minor_circle import (
     ModeSpec,
     frozen_schedule,
     gms_schedule,
-    spec_deviation,
 )
+from controllers.design.spec_deviation import spec_deviation
 from controllers.gms.modal import modal_family
 from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.trajectories import minor_circle_profile
@@ -68,7 +68,7 @@ def test_frozen_poles_equal_targets(ltv3, loop):
     s0 = gms_schedule(ltv3, loop, order=0)
     t = np.linspace(0.0, ltv3.t[-1], 23)  # through cos(phi) = 0 near 46 s for "long"
     ev = _closed_loop_eigs(ltv3, loop, s0(t), t)
-    tg = s0.targets(t)
+    tg = s0.design.targets(t)
     order = np.argsort(-np.abs(ev), axis=1)
     ev_fast = np.sort_complex(np.take_along_axis(ev, order[:, :2], axis=1))
     # the fast pair at the specification; the gain spline between fine-grid points adds O(h^4)
@@ -76,7 +76,7 @@ def test_frozen_poles_equal_targets(ltv3, loop):
     A, _ = ltv3.matrices(t, loop)
     if loop == "long":
         # the phugoid stays at the open-loop eigenvalues (an independent eigvals of A)
-        assert s0.info["slow"] == "open" and np.all(np.isnan(s0.sigma(t)[:, 1]))
+        assert s0.info["slow"] == "open" and np.all(np.isnan(s0.design.sigma(t)[:, 1]))
         ref = _slow_coeffs(np.linalg.eigvals(A))
     else:
         # the roll/spiral pair at the specification, from an independent eigvals of A: damping
@@ -105,7 +105,7 @@ def test_frozen_poles_equal_targets(ltv3, loop):
     small = s1.info["validity"] < 0.1
     assert np.all(small[:, 0]) and np.isnan(s1.info["predicted_rate"][:, 1]).all() == (
         loop == "long")
-    assert np.allclose(s1.info["predicted_rate"][small], -s1.sigma(d.t)[small], rtol=1e-2)
+    assert np.allclose(s1.info["predicted_rate"][small], -s1.design.sigma(d.t)[small], rtol=1e-2)
 
 
 @pytest.mark.parametrize("loop", ["long", "lat"])
@@ -116,7 +116,7 @@ def test_lti_plant_all_designs_equal_plain_state_feedback(ltv3, loop):
     g1 = gms_schedule(plant, loop, order=1)
     fr = frozen_schedule(plant, loop, n_points=5)
     t = np.linspace(0.0, 50.0, 7)
-    poles = g0.targets(t[:1])[0]
+    poles = g0.design.targets(t[:1])[0]
     if loop == "long":
         # the short period at the targets, the phugoid kept at the open-loop eigenvalues
         lam = np.linalg.eigvals(A[0])
@@ -144,9 +144,9 @@ def test_frozen_schedule_equals_order0_at_design_points(ltv3, interpolation):
     fr = frozen_schedule(ltv3, "lat", n_points=8, interpolation=interpolation)
     g0 = gms_schedule(ltv3, "lat", order=0)
     pts = fr.info["points"]
-    assert np.allclose(fr(pts), g0.reference_gains(pts), rtol=1e-12, atol=1e-14)
+    assert np.allclose(fr(pts), g0.design.reference_gains(pts), rtol=1e-12, atol=1e-14)
     # spline of the fine-grid order-0 gains against a direct placement: O(h^4)
-    assert np.allclose(g0(pts), g0.reference_gains(pts), rtol=1e-6, atol=1e-8)
+    assert np.allclose(g0(pts), g0.design.reference_gains(pts), rtol=1e-6, atol=1e-8)
     assert fr(pts).shape == (8, 2, 4)
 
 
@@ -157,10 +157,11 @@ def _episode(ltv, schedule, loop, pair, t0=0.0):
     d = g0.design
     ts = np.array([t0])
     A, B = ltv.matrices(ts, loop)
-    fam = modal_family(ts, A - B[:, :, INPUTS[loop]] @ g0(ts), reference=g0.targets(ts))
+    fam = modal_family(ts, A - B[:, :, INPUTS[loop]] @ g0(ts), reference=g0.design.targets(ts))
     x0 = np.real(fam.right[0][:, 2 * pair])
     tg = d.t[d.t >= t0]
-    reached = cumulative_trapezoid(g0.sigma(tg)[:, pair], tg, initial=0.0) > np.log(1e3) + 0.5
+    decay = cumulative_trapezoid(d.sigma(tg)[:, pair], tg, initial=0.0)
+    reached = decay > np.log(1e3) + 0.5
     assert reached.any()  # the specified envelope reaches 1e-3 within the profile
     t_end = float(tg[np.argmax(reached)])
 
@@ -232,7 +233,7 @@ def test_lateral_open_slow_pair(ltv3):
     s = gms_schedule(ltv3, "lat", ModeSpec(slow="open"), order=1)
     assert np.all(s.K[:, 0] == 0)  # the rudder alone places the Dutch roll
     t = np.linspace(0.0, 50.0, 6)
-    ev = _closed_loop_eigs(ltv3, "lat", s.reference_gains(t), t)
+    ev = _closed_loop_eigs(ltv3, "lat", s.design.reference_gains(t), t)
     A, _ = ltv3.matrices(t, "lat")
     assert np.allclose(_slow_coeffs(ev), _slow_coeffs(np.linalg.eigvals(A)), rtol=1e-8)
     assert np.isnan(s.info["validity"][:, 1]).all()
@@ -295,5 +296,5 @@ def test_rudder_first_alternative(ltv3):
     r = gms_schedule(ltv3, "lat", order=0, sequence="rudder_first")
     t = np.linspace(0, 50, 6)
     assert np.allclose(np.sort_complex(_closed_loop_eigs(ltv3, "lat", r(t), t)),
-                       np.sort_complex(r.targets(t)), rtol=1e-8)
+                       np.sort_complex(r.design.targets(t)), rtol=1e-8)
     assert np.abs(a.K).max() < 0.7 * np.abs(r.K).max()

@@ -3,9 +3,11 @@ scheduling), the GMS envelope prediction against simulation, and frozen vs GMS u
 variation."""
 
 import control
+import gymnasium as gym
 import numpy as np
 import pytest
 
+import hypergym  # noqa: F401
 from controllers.design.pitch import (
     PitchSpec,
     frozen_schedule,
@@ -44,7 +46,8 @@ def test_lti_designs_equal_pole_placement():
     target = np.roots([1, 2 * SPEC.zeta * wn, wn**2])
     K_ref = control.place(A, B, target)
     for sched in (frozen_schedule(m, SPEC, 5), gms_schedule(m, SPEC, 0), gms_schedule(m, SPEC, 1)):
-        np.testing.assert_allclose(sched(np.array([0.0, 50.0])), np.vstack([K_ref, K_ref]),
+        assert sched(np.array([0.0, 50.0])).shape == (2, 1, 2)  # (t, m, n)
+        np.testing.assert_allclose(sched(np.array([0.0, 50.0]))[:, 0], np.vstack([K_ref, K_ref]),
                                    rtol=1e-10, err_msg=sched.name)
 
 
@@ -60,7 +63,7 @@ def test_frozen_poles_at_design_points():
 
 def test_frozen_linear_interpolation_equals_python_control_gainsched():
     m = _varying(0.01)
-    sched = frozen_schedule(m, SPEC, 5, kind="linear")
+    sched = frozen_schedule(m, SPEC, 5, interpolation="linear")
     pts, gains = sched.info["points"], sched.info["point_gains"]
     sys = control.ss(m.A(0.0), m.B(0.0), np.eye(2), np.zeros((2, 1)))
     # python-control schedules on controller inputs: use xd[0] = t and feed x + xd, so
@@ -120,8 +123,10 @@ def test_bad_specs():
     m = _varying(0.01)
     with pytest.raises(ValueError, match="n_points"):
         frozen_schedule(m, SPEC, 0)
-    with pytest.raises(ValueError, match="kind"):
-        frozen_schedule(m, SPEC, 4, kind="spline")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="interpolation='spline'"):
+        frozen_schedule(m, SPEC, 4, interpolation="spline")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="cubic interpolation needs n_points >= 4, got 3"):
+        frozen_schedule(m, SPEC, 3, interpolation="cubic")
     with pytest.raises(ValueError, match="order"):
         gms_schedule(m, SPEC, 2)  # type: ignore[arg-type]
 
@@ -135,7 +140,8 @@ def test_schedule_warnings_are_a_field_as_for_the_minor_circle():
     s = gms_schedule(m, order=1)
     assert s.warnings and "first-order correction not valid" in s.warnings[0]
     assert "warnings" not in s.info and s.assumptions == ()
-    notes = design_notes(ScheduledFeedback(s, 0.35))
+    env = gym.make("hypergym/ReentryPitch-v0", disable_env_checker=True)  # for its scaling
+    notes = design_notes(ScheduledFeedback(s, env))
     assert notes == {"warnings": list(s.warnings)}
     # at the real speed the correction fails only at a kink of the nominal (0.6 %)
     real = gms_schedule(reentry_pitch(shuttle_entry()), order=1)

@@ -7,27 +7,21 @@ import numpy as np
 import pytest
 
 import hypergym  # noqa: F401
-from controllers.policies import TVLQR, MatrixScheduledFeedback, ZeroControl, env_io
+from controllers.design.schedule import GainSchedule
+from controllers.policies import TVLQR, ScheduledFeedback, ZeroControl, env_io
 
 LAT = "hypergym/MinorCircleLateral-v0"
 
 
-class _Constant:
-    """A constant schedule: K(t) = K."""
-
-    name = "constant"
-
-    def __init__(self, K, t):
-        self.K, self.t = np.asarray(K), np.asarray(t)
-
-    def __call__(self, t):
-        return np.broadcast_to(self.K, (*np.shape(t), *self.K.shape)).copy()
+def _constant(K, t):
+    """A constant schedule K(t) = K on the interval t (s)."""
+    return GainSchedule("constant", np.asarray(t, float), np.stack([K] * len(t)), "linear")
 
 
 def test_constant_schedule_is_plain_state_feedback():
     env = gym.make(LAT, disable_env_checker=True)
     K = np.array([[0.1, 0.2, -0.3, 0.4], [-0.2, 0.05, 0.3, 0.1]])
-    ctrl = MatrixScheduledFeedback(_Constant(K, [0.0, 10.0]), env, [0, 1])
+    ctrl = ScheduledFeedback(_constant(K, [0.0, 10.0]), env, [0, 1])
     obs, info = env.reset(seed=0)
     for _ in range(20):
         a = ctrl.act(obs, 0.0)
@@ -36,7 +30,9 @@ def test_constant_schedule_is_plain_state_feedback():
         np.testing.assert_allclose(info_next["controls"], u_expected, rtol=1e-6, atol=1e-12)
         info = info_next
     with pytest.raises(ValueError, match="inputs"):
-        MatrixScheduledFeedback(_Constant(K, [0.0, 10.0]), env, [0])
+        ScheduledFeedback(_constant(K, [0.0, 10.0]), env, [0])
+    with pytest.raises(ValueError, match=r"columns \[0, 3\] must lie in 0..1"):
+        ScheduledFeedback(_constant(K, [0.0, 10.0]), env, [0, 3])
 
 
 def test_tvlqr_cost_equals_its_predicted_optimum():

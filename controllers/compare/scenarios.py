@@ -19,7 +19,7 @@ from controllers.compare.metrics import SpecCheck, pitch_spec_check
 from controllers.compare.registry import REGISTRY, BuildContext, Entry, Factory, register
 from controllers.design.mode_spec import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
-from controllers.policies import TVLQR, MatrixScheduledFeedback, ScheduledFeedback, ZeroControl
+from controllers.policies import TVLQR, ScheduledFeedback, ZeroControl
 from controllers.protocol import Controller, bound
 from hypergym.models import reentry_pitch
 from hypergym.trajectories import EntryProfile
@@ -285,8 +285,7 @@ def _pitch(name: str, make: Callable[[Any, tuple[float, float]], Any]) -> Factor
     def build(ctx: BuildContext) -> Controller:
         config = ctx.env.unwrapped.config
         t_range = (float(config.t0), float(ctx.pitch_model.t[-1]))
-        return ScheduledFeedback(make(ctx.pitch_model, t_range), float(config.u_max[0]),
-                                 name=name)
+        return ScheduledFeedback(make(ctx.pitch_model, t_range), ctx.env, name=name)
 
     return build
 
@@ -296,9 +295,8 @@ def _circle(name: str) -> Factory:
 
     def build(ctx: BuildContext) -> Controller:
         sc = ctx.scenario
-        columns = [0] if sc.loop == "long" else [0, 1]
-        return MatrixScheduledFeedback(mc_schedule(sc.loop, sc.r_bar, sc.eps, name), ctx.env,
-                                       columns, name=name)
+        return ScheduledFeedback(mc_schedule(sc.loop, sc.r_bar, sc.eps, name), ctx.env,
+                                 name=name)
 
     return build
 
@@ -335,11 +333,11 @@ def spec_function(scenario: Scenario) -> SpecCheck:
     Re-entry: the angle-of-attack envelope of :data:`DEFAULT_SPEC`
     (:func:`~controllers.compare.metrics.pitch_spec_check`). Minor circle: the modal envelopes
     of the specified pairs of :data:`MC_SPEC`, in the basis of the specified (order-0) closed
-    loop (:func:`controllers.design.minor_circle.spec_deviation`).
+    loop (:func:`controllers.design.spec_deviation.spec_deviation`).
     """
     if scenario.loop is None:
         return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
-    from controllers.design.minor_circle import spec_deviation
+    from controllers.design.spec_deviation import spec_deviation
 
     sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0")
     return lambda rec: float(spec_deviation(sched, rec.t, rec.x, floor=MC_SPEC_FLOOR).deviation)

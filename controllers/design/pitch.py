@@ -54,19 +54,19 @@ saturation) against which it is checked.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicSpline, interp1d
+from scipy.interpolate import CubicSpline
 
+from controllers.design.schedule import FROZEN_INTERPOLATIONS, GainSchedule, check_interpolation
 from controllers.gms.clock import cumulative_trapezoid_integral, liouville_invariant
 from hypergym.models import PitchModel
 from hypergym.models.discretize import zoh
 
 __all__ = [
-    "GainSchedule",
     "PitchSpec",
     "frozen_schedule",
     "gms_schedule",
@@ -115,39 +115,6 @@ class PitchSpec:
         return self.zeta * self.omega_n(model, t)
 
 
-@dataclass(frozen=True, eq=False)
-class GainSchedule:
-    """A gain law ``K(t) = [k_alpha, k_q]`` (rad/rad, rad/(rad/s)) along a pitch model.
-
-    Attributes
-    ----------
-    name : str
-        Design name for reports.
-    model : PitchModel
-        The plant the gains were designed on.
-    gains : callable
-        ``gains(t) -> (..., 2)`` for times ``t`` (s).
-    info : dict
-        Design data (frozen points, order, spec).
-    warnings : tuple of str
-        Where the design is not valid (as :class:`~controllers.design.minor_circle.
-        MIMOGainSchedule` has them).
-    assumptions : tuple of str
-        What the design assumes.
-    """
-
-    name: str
-    model: PitchModel
-    gains: Callable[[ArrayLike], FloatArray]
-    info: dict[str, Any] = field(default_factory=dict)
-    warnings: tuple[str, ...] = ()
-    assumptions: tuple[str, ...] = ()
-
-    def __call__(self, t: ArrayLike) -> FloatArray:
-        """Gains at times ``t`` (s)."""
-        return self.gains(t)
-
-
 def _place(model: PitchModel, t: FloatArray, omega1: FloatArray, omega0: FloatArray,
            z_dot: FloatArray) -> FloatArray:
     """Gains giving the closed-loop coefficients ``omega1, omega0`` (``z_dot`` = Z')."""
@@ -159,7 +126,7 @@ def _place(model: PitchModel, t: FloatArray, omega1: FloatArray, omega0: FloatAr
 
 
 def frozen_schedule(model: PitchModel, spec: PitchSpec | None = None, n_points: int = 8,
-                    kind: Literal["linear", "nearest", "cubic"] = "linear",
+                    interpolation: Literal["linear", "nearest", "cubic"] = "linear",
                     t_range: tuple[float, float] | None = None) -> GainSchedule:
     """Frozen-point pole placement at ``n_points`` times, gains interpolated between them.
 
@@ -171,33 +138,29 @@ def frozen_schedule(model: PitchModel, spec: PitchSpec | None = None, n_points: 
         Specification (default :class:`PitchSpec`).
     n_points : int
         Number of frozen design points, uniformly spaced in time over ``t_range``.
-    kind : {"linear", "nearest", "cubic"}
+    interpolation : {"linear", "nearest", "cubic"}
         Interpolation of the gains between the points (held constant outside).
     t_range : (float, float), optional
         Interval (s) of the design points; default the whole model.
+
+    Returns
+    -------
+    GainSchedule
+        ``K`` of shape ``(n_points, 1, 2)``, ``info`` with ``points``, ``point_gains``
+        (``(n_points, 2)``), ``spec`` and ``interpolation``.
     """
     spec = spec or PitchSpec()
     if int(n_points) != n_points or n_points < 1:
         raise ValueError(f"n_points={n_points!r} must be a positive integer")
-    if kind not in ("linear", "nearest", "cubic"):
-        raise ValueError(f"kind={kind!r}: use 'linear', 'nearest' or 'cubic'")
-    if kind == "cubic" and n_points < 4:
-        raise ValueError(f"cubic interpolation needs n_points >= 4, got {n_points}")
+    check_interpolation(interpolation, int(n_points), FROZEN_INTERPOLATIONS)
     t0, t1 = t_range or (float(model.t[0]), float(model.t[-1]))
     pts = np.linspace(t0, t1, int(n_points)) if n_points > 1 else np.array([(t0 + t1) / 2])
     wn = spec.omega_n(model, pts)
     K = _place(model, pts, 2 * spec.zeta * wn, wn**2, np.zeros_like(pts))  # frozen: no Z'
-    if n_points == 1:
-        def gains(t: ArrayLike) -> FloatArray:
-            return np.broadcast_to(K[0], (*np.shape(t), 2)).copy()
-    else:
-        f = interp1d(pts, K, axis=0, kind=kind, bounds_error=False, fill_value=(K[0], K[-1]),
-                     assume_sorted=True)
-
-        def gains(t: ArrayLike) -> FloatArray:
-            return np.asarray(f(np.asarray(t, dtype=float)))
-    return GainSchedule(f"frozen-{n_points}-{kind}", model, gains,
-                        {"points": pts, "point_gains": K, "spec": spec, "kind": kind})
+    return GainSchedule(f"frozen-{n_points}-{interpolation}", pts, K[:, None, :],
+                        interpolation, info={"points": pts, "point_gains": K, "spec": spec,
+                                             "interpolation": interpolation},
+                        model=model, span=(float(model.t[0]), float(model.t[-1])))
 
 
 def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
@@ -246,11 +209,11 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
         tt = np.asarray(t, dtype=float)
         if order == 0:
             return _place(model, tt, 2 * sig(tt), om_d(tt) / (1 - spec.zeta**2),
-                          model.coefficient("Z", tt, 1))
+                          model.coefficient("Z", tt, 1))[..., None, :]
         corr, d_corr, weight = correction(tt)
         w1 = 2 * sig(tt) + weight * corr
         w0 = om_d(tt) + w1**2 / 4 + weight * (sig(tt, 1) + d_corr / 2)
-        return _place(model, tt, w1, w0, model.coefficient("Z", tt, 1))
+        return _place(model, tt, w1, w0, model.coefficient("Z", tt, 1))[..., None, :]
 
     info: dict[str, Any] = {"spec": spec, "order": order, "r_max": r_max}
     warnings: tuple[str, ...] = ()
@@ -265,7 +228,8 @@ def gms_schedule(model: PitchModel, spec: PitchSpec | None = None,
                 f"first-order correction not valid (r > {r_max}) on {100 * (1 - frac):.1f} % "
                 f"of the profile, between t = {bad.min():.4g} s and {bad.max():.4g} s: "
                 "tapered to the zeroth-order design there",)
-    return GainSchedule(f"gms-order{order}", model, gains, info, warnings)
+    return GainSchedule(f"gms-order{order}", tg, gains(tg), "spline", warnings, info=info,
+                        model=model, law=gains)
 
 
 def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
@@ -282,8 +246,8 @@ def predicted_envelope(schedule: GainSchedule, t: ArrayLike) -> FloatArray:
     tt = np.asarray(t, dtype=float)
     c = schedule.model.coefficient
     K = schedule(tt)
-    m_q = c("M_q", tt) - c("M_delta", tt) * K[..., 1]
-    m_a = c("M_alpha", tt) - c("M_delta", tt) * K[..., 0]
+    m_q = c("M_q", tt) - c("M_delta", tt) * K[..., 0, 1]
+    m_a = c("M_alpha", tt) - c("M_delta", tt) * K[..., 0, 0]
     w1 = c("Z", tt) - m_q
     w0 = c("Z", tt, 1) - m_a - m_q * c("Z", tt)
     Om = liouville_invariant(tt, w1, w0)
@@ -305,7 +269,8 @@ def simulate_pitch_loop(model: PitchModel, gains: Callable[[ArrayLike], FloatArr
     model : PitchModel
         Plant (``A(t), B(t)`` at each step's midpoint).
     gains : callable or None
-        ``K(t) -> (2,)``; None for the open loop.
+        ``K(t) -> (..., 1, 2)`` or ``(..., 2)`` (a :class:`GainSchedule`); None for the open
+        loop.
     x0 : array_like
         Initial ``[d_alpha (rad), d_q (rad/s)]`` at ``model.t[0]``.
     dt : float
@@ -327,7 +292,7 @@ def simulate_pitch_loop(model: PitchModel, gains: Callable[[ArrayLike], FloatArr
     mid = ts[:-1] + dt / 2
     Phi, Gam = zoh(model.A(mid), model.B(mid), dt)
     Gam = Gam[:, :, 0]
-    K = np.asarray(gains(ts[:-1])) if gains is not None else np.zeros((n, 2))
+    K = np.asarray(gains(ts[:-1])).reshape(n, 2) if gains is not None else np.zeros((n, 2))
     x: FloatArray = np.zeros((n + 1, 2))
     u: FloatArray = np.zeros(n)
     x[0] = np.asarray(x0, dtype=float)

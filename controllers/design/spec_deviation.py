@@ -1,0 +1,106 @@
+r"""How far a flown minor-circle episode's modal envelopes are from the specification.
+
+The measure of the module notes of :mod:`controllers.design.minor_circle`: the flown states
+are split into the modal amplitudes of the specified order-0 closed loop (component gauge of
+:mod:`controllers.gms.modal`), and each specified pair's envelope is compared with
+:math:`\exp(-\int \sigma_i\,dt)` while that stays above a floor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import cumulative_trapezoid
+
+from controllers.design.loop_design import LoopDesign, loop_inputs
+from controllers.design.mode_spec import GAUGE_STATES, PAIRS
+from controllers.design.placement import balance
+from controllers.design.schedule import GainSchedule
+from controllers.gms.modal import modal_family
+
+__all__ = ["SpecDeviation", "spec_deviation"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SpecDeviation:
+    """Result of :func:`spec_deviation`.
+
+    Parameters
+    ----------
+    deviation : float
+        Largest per-pair deviation (-), NaN if no pair was measured.
+    per_pair : dict of str to float
+        ``d_i`` per pair name (NaN for a skipped pair and for an unspecified, ``"open"``
+        slow pair).
+    achieved, specified : ndarray, shape (n, 2)
+        ``|z_i(t)|/|z_i(t_0)|`` and ``exp(-int sigma_i)`` per pair.
+    initial_size : ndarray, shape (2,)
+        Initial contribution of each pair to the balanced state.
+    """
+
+    deviation: float
+    per_pair: dict[str, float]
+    achieved: FloatArray
+    specified: FloatArray
+    initial_size: FloatArray
+
+
+def spec_deviation(schedule: GainSchedule, t: ArrayLike, x: ArrayLike,
+                   floor: float = 1e-3, min_fraction: float = 0.05) -> SpecDeviation:
+    """Modal-envelope deviation of a flown episode from the specification (module notes).
+
+    Parameters
+    ----------
+    schedule : GainSchedule
+        The design (its specification and order-0 closed loop define the modes; only its
+        specified pairs are measured).
+    t : array_like, shape (n,)
+        Increasing times (s) within the model.
+    x : array_like, shape (n, 4)
+        SI states of the loop at ``t``.
+    floor : float
+        Lowest specified envelope still compared (-).
+    min_fraction : float
+        A pair whose initial size is below this fraction of the other pair's is skipped.
+
+    Returns
+    -------
+    SpecDeviation
+    """
+    tt = np.asarray(t, dtype=float)
+    xx = np.asarray(x, dtype=float)
+    if tt.ndim != 1 or tt.size < 2 or not np.all(np.diff(tt) > 0):
+        raise ValueError("t must be strictly increasing with at least 2 times")
+    if xx.shape != (tt.size, 4):
+        raise ValueError(f"x has shape {xx.shape}, expected {(tt.size, 4)}")
+    if not 0 < floor < 1:
+        raise ValueError(f"floor={floor!r} must lie in (0, 1)")
+    d = schedule.design
+    if not isinstance(d, LoopDesign):
+        raise ValueError(f"schedule {schedule.name!r} carries no minor-circle design data")
+    A, B = d.ltv.matrices(tt, d.loop)
+    K0 = d.reference_gains(tt)
+    Acl = np.asarray(A) - np.einsum("nim,nmj->nij", np.asarray(B)[:, :, loop_inputs(d.loop)], K0)
+    fast, slow = GAUGE_STATES[d.loop]
+    fam = modal_family(tt, Acl, output=[fast, fast, slow, slow],
+                       reference=d.targets(tt))
+    z = fam.amplitudes(xx)[:, [0, 2]]
+    s0 = 1.0 / balance(Acl[:1])[0]
+    size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None], axis=0)
+    spec = np.exp(-cumulative_trapezoid(d.sigma(tt), tt, axis=0, initial=0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ach = np.abs(z) / np.abs(z[0])
+    per: dict[str, float] = {}
+    for j, name in enumerate(PAIRS[d.loop]):
+        if j not in d.specified or size[j] < min_fraction * size[1 - j] or size[j] == 0:
+            per[name] = float("nan")
+            continue
+        w = spec[:, j] > floor
+        per[name] = float(np.max(np.abs(np.log(ach[w, j] / spec[w, j]))))
+    vals = [v for v in per.values() if np.isfinite(v)]
+    return SpecDeviation(max(vals) if vals else float("nan"), per, np.asarray(ach),
+                         np.asarray(spec), np.asarray(size))
