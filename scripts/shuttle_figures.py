@@ -15,7 +15,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from controllers.reproduction import plot_shuttle_study, shuttle_gms_study
+from controllers.reproduction import shuttle_gms_study
+from controllers.reproduction_figures import plot_shuttle_study
 from hypergym.models import reentry_pitch
 from hypergym.reporting import format_table
 from hypergym.trajectories import betts_max_crossrange, shuttle_entry

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from controllers.reproduction import plot_shuttle_study, shuttle_gms_study, slow_start
+from controllers.reproduction import shuttle_gms_study, slow_start
+from controllers.reproduction_figures import plot_shuttle_study
 from hypergym.models import reentry_pitch
 from hypergym.trajectories import shuttle_entry
 

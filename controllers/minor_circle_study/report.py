@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from controllers.figures import pyplot, save_figure
 from controllers.minor_circle_study.model import MODES, _mode_clock
 from controllers.minor_circle_study.study import MinorCircleStudy
 
@@ -70,22 +71,6 @@ def summary_markdown(summ: dict[str, Any]) -> str:
     return "\n".join(parts) + "\n"
 
 
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: Any, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    _pyplot().close(fig)
-    return path
-
-
 def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
     """Draw the figures (PNG) into ``out_dir``; returns the files written.
 
@@ -94,7 +79,7 @@ def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
     (responses of the three circles, accumulated phase and decay) and
     ``spurious_damping.png``.
     """
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     radii, eps_all = study.settings["radii"], study.settings["epsilons"]
@@ -132,7 +117,7 @@ def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
     fig.suptitle("Clocks against s (quasi-steady trims; solid/dashed: the two eps, which "
                  "coincide); dotted: turning points (past one, the 'roll-spiral' and "
                  "'phugoid' pairs are two real clocks)", fontsize=10)
-    files.append(_save(fig, out / "clocks.png"))
+    files.append(save_figure(fig, out / "clocks.png"))
 
     for e in eps_all:
         for mode in MODES:
@@ -163,7 +148,7 @@ def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
             ax[-1, 1].set_xlabel("t* (airseconds)")
             fig.suptitle(f"{mode}, eps={e:g}, cosine-like start along the eigenvector",
                          fontsize=10)
-            files.append(_save(fig, out / f"response_{mode.replace(' ', '_')}_eps{e:g}.png"))
+            files.append(save_figure(fig, out / f"response_{mode.replace(' ', '_')}_eps{e:g}.png"))
 
     e = max(eps_all)
     fig, ax = plt.subplots(2, 3, figsize=(16, 7), squeeze=False)
@@ -189,7 +174,7 @@ def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
             a.legend(fontsize=8)
             a.set_xlabel("t* (airseconds)")
     fig.suptitle(f"Effect of the circle radius (eps={e:g})", fontsize=10)
-    files.append(_save(fig, out / "radius_effect.png"))
+    files.append(save_figure(fig, out / "radius_effect.png"))
 
     sp = study.spurious
     runs = [r for r in sp.get("runs", []) if r["steps_per_period"] < 20]
@@ -207,5 +192,5 @@ def plot_study(study: MinorCircleStudy, out_dir: str | Path) -> list[Path]:
         ax[-1, 0].set_xlabel("t* (airseconds)")
         fig.suptitle(f"Spurious numerical damping: {sp['mode']}, r_bar={sp['r_bar']}, "
                      f"eps={sp['eps']:g}", fontsize=10)
-        files.append(_save(fig, out / "spurious_damping.png"))
+        files.append(save_figure(fig, out / "spurious_damping.png"))
     return files
