@@ -20,6 +20,9 @@ RULES = [
     ("hypergym", ("controllers",)),
     ("controllers", ("hypergym.envs.core", "hypergym.envs.spec", "hypergym.envs.ltv_env",
                      "hypergym.envs.ltv_vector")),
+    ("controllers/gms", ("hypergym", "controllers.design", "controllers.compare",
+                         "controllers.policies", "controllers.rl")),
+    ("controllers/design", ("controllers.compare", "controllers.policies", "controllers.rl")),
 ]
 """(folder, module prefixes that no module below it may import)."""
 
