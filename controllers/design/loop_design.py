@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Literal, Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from controllers.design.mode_spec import (
@@ -32,6 +32,7 @@ from controllers.design.placement import (
     modal_place,
     pair_coefficients,
 )
+from controllers.gms.clock import ComplexArray, FloatArray
 from controllers.gms.modal import ModalFamily, modal_family
 from controllers.gms.turning_points import locate_sign_changes
 
@@ -44,8 +45,6 @@ __all__ = [
     "loop_inputs",
 ]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
 Sequence_ = Literal["aileron_first", "rudder_first"]
 
 LATERAL_SEQUENCES: tuple[str, ...] = ("aileron_first", "rudder_first")

@@ -28,12 +28,13 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
+
+from controllers.gms.clock import FloatArray
 
 __all__ = ["TVLQRSolution", "continuous_tvlqr", "discrete_tvlqr"]
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

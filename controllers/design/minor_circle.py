@@ -133,6 +133,7 @@ from controllers.design.loop_design import (
 from controllers.design.mode_spec import LOOPS, PAIRS, Loop, ModeSpec, slow_pair
 from controllers.design.placement import modal_controllability
 from controllers.design.schedule import FROZEN_INTERPOLATIONS, GainSchedule, check_interpolation
+from controllers.gms.clock import FloatArray
 from controllers.gms.modal import ModalFamily
 
 __all__ = [
@@ -145,8 +146,6 @@ __all__ = [
     "gms_schedule",
 ]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
 N_ITERATIONS = 8
 """Most correction evaluations of the first-order fixed point (module notes)."""
 FIXED_POINT_TOL = 1e-3

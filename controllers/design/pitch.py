@@ -58,11 +58,11 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from controllers.design.schedule import FROZEN_INTERPOLATIONS, GainSchedule, check_interpolation
-from controllers.gms.clock import cumulative_trapezoid_integral, liouville_invariant
+from controllers.gms.clock import FloatArray, cumulative_trapezoid_integral, liouville_invariant
 from hypergym.models import PitchModel
 from hypergym.models.discretize import zoh
 
@@ -74,7 +74,6 @@ __all__ = [
     "simulate_pitch_loop",
 ]
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

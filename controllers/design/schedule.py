@@ -13,8 +13,10 @@ from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline, interp1d
+
+from controllers.gms.clock import FloatArray
 
 __all__ = [
     "FROZEN_INTERPOLATIONS",
@@ -24,7 +26,6 @@ __all__ = [
     "check_interpolation",
 ]
 
-FloatArray = NDArray[np.float64]
 Interpolation = Literal["spline", "linear", "nearest", "cubic"]
 INTERPOLATIONS: tuple[str, ...] = ("spline", "linear", "nearest", "cubic")
 FROZEN_INTERPOLATIONS: tuple[str, ...] = ("linear", "nearest", "cubic")

@@ -11,18 +11,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.integrate import cumulative_trapezoid
 
 from controllers.design.loop_design import LoopDesign, loop_inputs
 from controllers.design.mode_spec import GAUGE_STATES, PAIRS
 from controllers.design.placement import balance
 from controllers.design.schedule import GainSchedule
+from controllers.gms.clock import FloatArray
 from controllers.gms.modal import modal_family
 
 __all__ = ["SpecDeviation", "spec_deviation"]
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -37,6 +37,7 @@ from scipy.integrate import cumulative_simpson, cumulative_trapezoid
 __all__ = [
     "ComplexArray",
     "FloatArray",
+    "IntArray",
     "clock",
     "cumulative_integral",
     "cumulative_trapezoid_integral",
@@ -52,6 +53,8 @@ FloatArray = NDArray[np.float64]
 """A real array sampled on the grid."""
 ComplexArray = NDArray[np.complex128]
 """A complex array sampled on the grid."""
+IntArray = NDArray[np.intp]
+"""Indices (branch permutations, grid nodes)."""
 
 
 def cumulative_integral(y: FloatArray, x: FloatArray) -> FloatArray:

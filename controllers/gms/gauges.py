@@ -9,14 +9,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from controllers.gms.clock import ComplexArray, FloatArray
+from controllers.gms.clock import ComplexArray, FloatArray, IntArray
 from controllers.gms.tracking import conjugate_partners, track_branches
 
 __all__ = ["component_gauge", "reference_gauge", "transpose_left"]
 
-IntArray = NDArray[np.intp]
 
 
 def reference_gauge(V: ComplexArray) -> ComplexArray:

@@ -96,7 +96,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
 
-from controllers.gms.clock import grid_derivative
+from controllers.gms.clock import ComplexArray, FloatArray, IntArray, grid_derivative
 from controllers.gms.gauges import component_gauge, reference_gauge, transpose_left
 from controllers.gms.tracking import (
     Predictor,
@@ -114,9 +114,6 @@ __all__ = [
     "modal_family",
 ]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
-IntArray = NDArray[np.intp]
 
 
 Gauge = Literal["component", "reference"]

@@ -42,6 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from controllers.gms.clock import FloatArray
+
 __all__ = [
     "AmplitudeCriterion",
     "SteepEntryStability",
@@ -49,7 +51,6 @@ __all__ = [
     "steep_entry_stability",
 ]
 
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

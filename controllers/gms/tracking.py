@@ -25,10 +25,10 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
-from controllers.gms.clock import ComplexArray, FloatArray
+from controllers.gms.clock import ComplexArray, FloatArray, IntArray
 
 __all__ = [
     "INITIAL_ORDERS",
@@ -47,7 +47,6 @@ PREDICTORS: tuple[str, ...] = ("previous", "linear")
 REAL_TOL = 1e-10
 """Relative size of an imaginary part below which an eigenvalue counts as real."""
 
-IntArray = NDArray[np.intp]
 
 
 def initial_order(values: ComplexArray, order: InitialOrder = "modulus") -> IntArray:
