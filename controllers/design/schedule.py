@@ -52,8 +52,8 @@ def check_interpolation(interpolation: str, n_points: int,
     """
     if interpolation not in allowed:
         raise ValueError(f"interpolation={interpolation!r}: use one of {allowed}")
-    if interpolation in ("cubic", "spline") and 1 < n_points < 4:
-        raise ValueError(f"{interpolation} interpolation needs n_points >= 4, got {n_points}")
+    if interpolation == "cubic" and 1 < n_points < 4:  # scipy's interp1d: 4 points at least
+        raise ValueError(f"cubic interpolation needs n_points >= 4, got {n_points}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,9 +104,16 @@ class GainSchedule:
     span: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
+        if self.t.ndim != 1 or self.t.size < 1 or not np.all(np.isfinite(self.t)):
+            raise ValueError(f"t must be a 1-D array of finite times, got {self.t!r}")
+        if self.t.size > 1 and not np.all(np.diff(self.t) > 0):
+            raise ValueError(f"t must be strictly increasing, got {self.t!r}")
         if self.K.ndim != 3 or self.K.shape[0] != self.t.shape[0]:
             raise ValueError(f"K must have shape (n_t, m, n) with n_t = {self.t.shape[0]}, "
                              f"got {self.K.shape}")
+        if not np.all(np.isfinite(self.K)):
+            i = int(np.argwhere(~np.isfinite(self.K))[0][0])
+            raise ValueError(f"K is not finite at t = {float(self.t[i])!r} s (row {i})")
         check_interpolation(self.interpolation, self.t.size)
 
     @property

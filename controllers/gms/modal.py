@@ -114,8 +114,6 @@ __all__ = [
     "modal_family",
 ]
 
-
-
 Gauge = Literal["component", "reference"]
 GAUGES: tuple[str, ...] = ("component", "reference")
 LeftVectors = Literal["inverse", "transpose"]
