@@ -47,7 +47,7 @@ def main() -> dict[str, Any]:
     for loop in ("long", "lat"):
         s0 = gms_schedule(ltv, loop, order=0)  # type: ignore[arg-type]
         t = np.asarray(s0.t)
-        poles = s0.targets(t)
+        poles = s0.design.targets(t)
         base = time_call(lambda loop=loop, t=t, poles=poles: pointwise_place(ltv, loop, t,
                                                                              poles))
         gms = time_call(lambda loop=loop: gms_schedule(ltv, loop, order=1))  # type: ignore[arg-type]
