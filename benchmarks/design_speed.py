@@ -25,6 +25,7 @@ import numpy as np
 from _timing import time_call, write_results
 
 from controllers.design.minor_circle import frozen_schedule, gms_schedule
+from controllers.design.mode_spec import Loop
 from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.trajectories import cached_profile
 
@@ -44,18 +45,26 @@ def main() -> dict[str, Any]:
     """Time every build, print the table and write the JSON results."""
     ltv = minor_circle_ltv(cached_profile(0.5, 1e-4, None))
     results: dict[str, Any] = {"r_bar": 0.5, "eps": 1e-4, "control": control.__version__}
-    for loop in ("long", "lat"):
-        s0 = gms_schedule(ltv, loop, order=0)  # type: ignore[arg-type]
+    loops: tuple[Loop, ...] = ("long", "lat")
+    for loop in loops:
+        s0 = gms_schedule(ltv, loop, order=0)
         t = np.asarray(s0.t)
         poles = s0.design.targets(t)
-        base = time_call(lambda loop=loop, t=t, poles=poles: pointwise_place(ltv, loop, t,
-                                                                             poles))
-        gms = time_call(lambda loop=loop: gms_schedule(ltv, loop, order=1))  # type: ignore[arg-type]
-        frozen = time_call(lambda loop=loop: frozen_schedule(ltv, loop, n_points=8))  # type: ignore[arg-type]
+
+        def place(loop: Loop = loop, t: Any = t, poles: Any = poles) -> Any:
+            return pointwise_place(ltv, loop, t, poles)
+
+        def gms(loop: Loop = loop) -> Any:
+            return gms_schedule(ltv, loop, order=1)
+
+        def frozen(loop: Loop = loop) -> Any:
+            return frozen_schedule(ltv, loop, n_points=8)
+
+        base, gms_t, frozen_t = time_call(place), time_call(gms), time_call(frozen)
         results[loop] = {"grid_points": int(t.size), "pointwise_place_s": base.median,
-                         "gms_order1_s": gms.median, "frozen8_s": frozen.median,
-                         "gms_over_place": gms.median / base.median,
-                         "frozen_over_place": frozen.median / base.median}
+                         "gms_order1_s": gms_t.median, "frozen8_s": frozen_t.median,
+                         "gms_over_place": gms_t.median / base.median,
+                         "frozen_over_place": frozen_t.median / base.median}
         r = results[loop]
         print(f"{loop}: {t.size} grid points; GMS order 1 {r['gms_order1_s'] * 1e3:.0f} ms "
               f"({r['gms_over_place']:.2f}x pointwise place), frozen-8 "

@@ -101,7 +101,7 @@ RICCATI_EPS = tuple(10.0**-k for k in range(2, 13))
 PYOSCODE_RTOLS = tuple(10.0**-k for k in range(2, 11))
 PYOSCODE_GRIDS = (1, 10, 100)
 PEER_FAMILIES = ("DOP853", "LSODA", "riccati", "riccati*", "pyoscode")
-_RICCATI_EVOLVE = importlib.import_module("riccati.evolve")
+_RICCATI_EVOLVE: Any = importlib.import_module("riccati.evolve")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -820,8 +820,8 @@ def plot_results(results: dict[str, Any], path: Path) -> None:
         labels = [r["label"] for r in bessel[0]["table"]]
         for j, lab in enumerate(labels):
             rows = [next(r for r in c["table"] if r["label"] == lab) for c in bessel]
-            t = [r["time_s"] if r["time_s"] else np.nan for r in rows]
-            ax.plot(cyc, t, marker=markers[j % len(markers)], color=_COLORS[rows[0]["family"]],
+            times = [r["time_s"] if r["time_s"] else np.nan for r in rows]
+            ax.plot(cyc, times, marker=markers[j % len(markers)], color=_COLORS[rows[0]["family"]],
                     lw=2.5 if rows[0]["family"] == "GMS" else 1.0, label=lab)
         best = [c["equal_accuracy"]["best"]["time_s"] if c["equal_accuracy"]["best"] else np.nan
                 for c in bessel]

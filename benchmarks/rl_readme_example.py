@@ -50,6 +50,7 @@ def main() -> dict[str, Any]:
 
     import hypergym  # noqa: F401
     from controllers.policies import ZeroControl
+    from controllers.protocol import Controller
     from controllers.rl import NumpyActor, ZeroOffsetPPOPolicy, evaluate, family, training_env
 
     torch.set_num_threads(1)
@@ -69,8 +70,9 @@ def main() -> dict[str, Any]:
               device="cpu").learn(100_000)
     out["new_train_s"] = time.perf_counter() - t0
 
-    ctrls = {"old": _Predict(old), "new": NumpyActor(new, venv.normalizer, "new"),
-             "open-loop": ZeroControl()}
+    ctrls: dict[str, Controller] = {
+        "old": _Predict(old), "new": NumpyActor(new, venv.normalizer, "new"),
+        "open-loop": ZeroControl()}
     for name, ctrl in ctrls.items():
         ev = evaluate(ctrl, scenarios, seeds)
         out[name] = {"median_ratio": float(np.median(ev.ratio)),

@@ -75,7 +75,9 @@ def raw(venv: VecEnv, n_steps: int) -> float:
     """Env steps per second of random-action steps (SB3 autoresets included)."""
     venv.reset()
     rng = np.random.default_rng(SEED)
-    m = venv.action_space.shape[0]
+    shape = venv.action_space.shape
+    assert shape is not None
+    m = shape[0]
     actions = rng.uniform(-1.0, 1.0, size=(n_steps, venv.num_envs, m)).astype(np.float32)
     t0 = time.perf_counter()
     for a in actions:
