@@ -6,10 +6,11 @@ The figure functions themselves live with the reports they illustrate
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from pathlib import Path
 from typing import Any
+
+from controllers.files import atomic_write_bytes
 
 __all__ = ["pyplot", "save_figure"]
 
@@ -42,13 +43,9 @@ def save_figure(fig: Any, path: Path, dpi: int = 100) -> Path:
         ``path``.
     """
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
+    buf = io.BytesIO()
     try:
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
+        fig.savefig(buf, dpi=dpi, format=path.suffix.lstrip(".") or None)
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         pyplot().close(fig)
-    return path
+    return atomic_write_bytes(path, buf.getvalue())

@@ -60,7 +60,7 @@ def test_a_truncated_policy_is_named(sweep, tmp_path):
     bad.mkdir()
     (bad / "run.json").write_bytes((src / "run.json").read_bytes())
     (bad / "policy.zip").write_bytes((src / "policy.zip").read_bytes()[:200])
-    from controllers.rl.files import CorruptFileError
+    from controllers.files import CorruptFileError
 
     with pytest.raises(CorruptFileError, match="policy.zip"):
         load_actor(bad)

@@ -35,8 +35,8 @@ from numpy.typing import NDArray
 from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
-__all__ = ["SPEC_BAND", "EpisodeRecord", "SpecCheck", "aggregate", "episode_metrics",
-           "pitch_spec_check"]
+__all__ = ["EPISODE_KEYS", "SPEC_BAND", "EpisodeRecord", "SpecCheck", "aggregate",
+           "episode_metrics", "episode_problem", "pitch_spec_check"]
 
 FloatArray = NDArray[np.float64]
 SPEC_BAND = math.log(1.25)
@@ -137,6 +137,46 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         "spec_deviation": dev,
         "spec_violation": None if dev is None else bool(not dev <= SPEC_BAND),
     }
+
+
+EPISODE_KEYS: tuple[str, ...] = ("cost", "ise_deg2s", "peak_error_deg", "effort_deg2s",
+                                  "saturation_s", "diverged", "spec_deviation", "spec_violation")
+"""The keys of :func:`episode_metrics`, which a cached episode must hold."""
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def episode_problem(m: Any) -> str | None:
+    """Why ``m`` is not the metrics of one episode (:func:`episode_metrics`), or None.
+
+    Parameters
+    ----------
+    m : object
+        What a cache file held.
+
+    Returns
+    -------
+    str or None
+        The first problem found: not an object, a missing key, a metric that is not a number,
+        ``diverged`` not a boolean, a specification field of the wrong kind.
+    """
+    if not isinstance(m, dict):
+        return f"a JSON {type(m).__name__}, not an object"
+    missing = [k for k in EPISODE_KEYS if k not in m]
+    if missing:
+        return f"missing {missing}"
+    for key in EPISODE_KEYS[:5]:
+        if not _is_number(m[key]):
+            return f"{key} = {m[key]!r} is not a number"
+    if not isinstance(m["diverged"], bool):
+        return f"diverged = {m['diverged']!r} is not true or false"
+    if m["spec_deviation"] is not None and not _is_number(m["spec_deviation"]):
+        return f"spec_deviation = {m['spec_deviation']!r} is neither a number nor null"
+    if m["spec_violation"] is not None and not isinstance(m["spec_violation"], bool):
+        return f"spec_violation = {m['spec_violation']!r} is neither true, false nor null"
+    return None
 
 
 def _stats(values: Sequence[float]) -> dict[str, float]:

@@ -13,7 +13,7 @@ How to add a controller
    ``act(obs, t)`` returning the environment's normalised action, and a ``name`` equal to the
    registry key (the episode cache and the report key on it).
 3. A learned controller's factory loads its files and raises ``FileNotFoundError`` or
-   :class:`~controllers.rl.files.CorruptFileError` when they are missing or damaged: the
+   :class:`~controllers.files.CorruptFileError` when they are missing or damaged: the
    comparison then skips it, naming the reason, and flies the others. Give it
    ``learned=True`` and a ``fingerprint`` attribute (a hash of its files), so that a
    republished policy is flown again instead of being read from the cache.

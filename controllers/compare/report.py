@@ -13,6 +13,9 @@ import math
 from pathlib import Path
 from typing import Any
 
+from controllers.figures import pyplot, save_figure
+from controllers.files import atomic_write_bytes
+
 __all__ = ["sweep_groups", "write_report"]
 
 _ERROR = {None: "d_alpha", "long": "d_alpha", "lat": "d_beta"}
@@ -137,12 +140,9 @@ def _sweep_table(results: dict[str, Any], names: list[str], var: str) -> list[st
 
 
 def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path) -> list[str]:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
     import numpy as np
 
+    plt = pyplot()
     files = []
     ctrls = [c for c in _controllers(results, main) if c != "open-loop"]
     vals = np.array([[(results["scenarios"][s]["controllers"].get(c, {}).get(
@@ -159,9 +159,7 @@ def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path
     ax.set_yticks(range(len(ctrls)), ctrls, fontsize=8)
     fig.colorbar(im, ax=ax, label="log10(cost / time-varying LQR), mean")
     ax.set_title("cost relative to the time-varying LQR")
-    fig.tight_layout()
-    fig.savefig(out / "cost_ratio.png", dpi=100)
-    plt.close(fig)
+    save_figure(fig, out / "cost_ratio.png", dpi=100)
     files.append("cost_ratio.png")
 
     groups = sweep_groups(results, sweep)
@@ -190,9 +188,7 @@ def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path
                 ax_.set_title(title, fontsize=9)
                 ax_.grid(alpha=0.3)
             row[1].legend(fontsize=6)
-        fig.tight_layout()
-        fig.savefig(out / "eps_sweep.png", dpi=90)
-        plt.close(fig)
+        save_figure(fig, out / "eps_sweep.png", dpi=90)
         files.append("eps_sweep.png")
     return files
 
@@ -243,7 +239,9 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
                   "Each cell: mean cost / LQR, mean specification deviation "
                   "|ln(achieved/spec)| (band ln 1.25 = 0.22), violations (and divergences).",
                   "", *_sweep_table(results, names, var), ""]
-    noted = [(sc, results["scenarios"][sc].get("design_notes") or {}) for sc in main + sweep]
+    # a scenario that is a main one and a sweep point is noted once
+    noted = [(sc, results["scenarios"][sc].get("design_notes") or {})
+             for sc in dict.fromkeys(main + sweep)]
     noted = [(sc, n) for sc, n in noted if n]
     if noted:
         lines += ["## Design notes (warnings and stated assumptions of the scheduled designs)",
@@ -258,6 +256,4 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
         lines += ["## Skipped", ""] + [f"- {s}" for s in results["skipped"]] + [""]
     figs = _plots(results, main, sweep, out)
     lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figs] + [""]
-    path = out / "report.md"
-    path.write_text("\n".join(lines))
-    return path
+    return atomic_write_bytes(out / "report.md", "\n".join(lines).encode())

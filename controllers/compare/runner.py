@@ -5,21 +5,35 @@ as soon as it finishes; a rerun with the same ``DIR`` loads them instead of flyi
 episode again, so an interrupted ``hypergym compare --all`` resumes where it stopped. A learned
 policy's episodes carry its file's fingerprint, so a policy republished under the same name is
 flown again rather than read back.
+
+Crash safety: every file (episode, ``results.json``) is written atomically
+(:mod:`controllers.files`), so a run killed mid-write leaves the old file or the new one. A
+cache entry that is unreadable anyway (truncated by something else, empty, ``{}``, a metric of
+the wrong kind) is named in a :class:`CorruptEpisodeWarning` and in
+``results["meta"]["recovered"]``, and the episode is flown again. An ``out`` that is a file or
+cannot be written is refused before any episode is flown.
 Episodes with the same seed see the same initial state, parameter draws and disturbances
 whatever the controller.
 """
 
 from __future__ import annotations
 
-import json
+import tempfile
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from controllers.compare.metrics import EpisodeRecord, aggregate, episode_metrics
+from controllers.compare.metrics import (
+    EpisodeRecord,
+    aggregate,
+    episode_metrics,
+    episode_problem,
+)
+from controllers.compare.registry import REGISTRY
 from controllers.compare.scenarios import (
     CONTROLLERS,
     DEFAULT_SPEC,
@@ -27,9 +41,15 @@ from controllers.compare.scenarios import (
     build_controllers,
     spec_function,
 )
+from controllers.files import CorruptFileError, atomic_write_json, read_json
 from controllers.protocol import Controller
 
-__all__ = ["design_notes", "fly_episode", "run_comparison"]
+__all__ = ["CorruptEpisodeWarning", "check_output", "design_notes", "fly_episode",
+           "run_comparison"]
+
+
+class CorruptEpisodeWarning(RuntimeWarning):
+    """A cached episode could not be read and is flown again (the message names the file)."""
 
 
 def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
@@ -72,6 +92,54 @@ def _cache_path(out: Path, scenario: str, controller: str, seed: int) -> Path:
     return out / "episodes" / scenario / controller / f"{seed}.json"
 
 
+def check_output(out: str | Path) -> Path:
+    """The output folder, created, after checking that files can be written into it.
+
+    Parameters
+    ----------
+    out : str or Path
+        Folder for the episode cache, ``results.json`` and ``report.md``.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ValueError
+        If ``out`` (or a parent) is a file, or the folder cannot be created or written.
+    """
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"output {str(path)!r} is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except (FileExistsError, NotADirectoryError) as exc:
+        raise ValueError(f"output {str(path)!r} cannot be a folder: {exc}") from None
+    except OSError as exc:
+        raise ValueError(f"output {str(path)!r} is not writable: {exc}") from None
+    return path
+
+
+def _cached(path: Path, mark: str | None, recovered: list[str]) -> dict[str, Any] | None:
+    """The cached metrics at ``path``, or None to fly the episode (missing, stale, corrupt)."""
+    if not path.exists():
+        return None
+    try:
+        m = read_json(path)
+        problem = episode_problem(m)
+        if problem is not None:
+            raise CorruptFileError(path, problem)
+    except CorruptFileError as exc:
+        recovered.append(f"{exc.path}: {exc.reason}")
+        warnings.warn(f"{exc.path} is corrupt ({exc.reason}); flying that episode again",
+                      CorruptEpisodeWarning, stacklevel=3)
+        return None
+    return m if m.get("fingerprint") == mark else None
+
+
 def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: int,
                    controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
                    progress: bool = True) -> dict[str, Any]:
@@ -101,8 +169,12 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
 
     if int(episodes) != episodes or episodes < 1:
         raise ValueError(f"episodes={episodes!r} must be a positive integer")
-    out = Path(out)
+    unknown = sorted(set(controllers) - set(REGISTRY))
+    if unknown:
+        raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
+    out = check_output(out)
     seeds = list(range(seed0, seed0 + int(episodes)))
+    recovered: list[str] = []
     unique: dict[str, Scenario] = {}
     for sc in scenarios:  # a scenario listed twice (a sweep point that is a main scenario)
         if unique.setdefault(sc.name, sc) != sc:  # flies once; two different ones clash
@@ -131,14 +203,13 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                     # a learned policy's episodes are cached with its file's fingerprint: a
                     # republished policy of the same name is flown again, not read back
                     mark = getattr(ctrl, "fingerprint", None)
-                    m = json.loads(path.read_text()) if path.exists() else None
-                    if m is None or m.get("fingerprint") != mark:
+                    m = _cached(path, mark, recovered)
+                    if m is None:
                         rec = fly_episode(env, ctrl, seed)
                         m = episode_metrics(rec, check, error_index)
                         if mark is not None:
                             m["fingerprint"] = mark
-                        path.parent.mkdir(parents=True, exist_ok=True)
-                        path.write_text(json.dumps(m))
+                        atomic_write_json(path, m)
                     per[ctrl.name][seed] = m
                     bar.update(1)
             lqr = per.get("tv-lqr")
@@ -150,6 +221,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                 "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
             env.close()
     results["meta"]["wall_time_s"] = time.perf_counter() - t_start
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(results, indent=2, default=float))
+    if recovered:
+        results["meta"]["recovered"] = recovered
+    atomic_write_json(out / "results.json", results)
     return results

@@ -237,7 +237,7 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
     unknown = sorted(set(names) - set(REGISTRY))
     if unknown:
         raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
-    from controllers.rl.files import CorruptFileError
+    from controllers.files import CorruptFileError
 
     ctx = BuildContext(scenario, env, Path(policy_dir))
     out: list[Controller] = []

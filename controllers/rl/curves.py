@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from controllers.rl.files import atomic_write_bytes
+from controllers.files import atomic_write_bytes
 from controllers.rl.stats import _CHUNK_ELEMENTS, _check_confidence, _check_count, _quantile
 
 __all__ = ["CurveBand", "learning_curve_band", "plot_learning_curves"]

@@ -19,9 +19,9 @@ from numpy.typing import NDArray
 
 from controllers.compare.runner import fly_episode
 from controllers.compare.scenarios import Scenario
+from controllers.files import CorruptFileError, atomic_write_json, read_json
 from controllers.policies import TVLQR
 from controllers.protocol import Controller, bound
-from controllers.rl.files import CorruptFileError, atomic_write_json, read_json
 
 __all__ = ["EVAL_SEEDS", "Evaluation", "evaluate", "tvlqr_costs", "zero_state_actions"]
 

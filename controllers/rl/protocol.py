@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from controllers.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.evaluate import EVAL_SEEDS, Evaluation, evaluate, zero_state_actions
-from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES, Normalizer, family
 
 __all__ = [

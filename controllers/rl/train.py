@@ -25,9 +25,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from controllers.files import atomic_write_bytes, atomic_write_json
 from controllers.rl.actor import NumpyActor
 from controllers.rl.evaluate import evaluate
-from controllers.rl.files import atomic_write_bytes, atomic_write_json
 from controllers.rl.tasks import Family, Normalizer, family
 
 __all__ = ["ALGORITHMS", "CURVE_SEEDS", "HYPERPARAMS", "RESIDUAL", "hyperparameters",

@@ -31,7 +31,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
+from controllers.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.train import hyperparameters, sb3_algorithm, train_run
 
 __all__ = ["CAP", "STARTUP_TRIALS", "TRIAL_FRACTION", "TUNE_SEED", "report", "sample",

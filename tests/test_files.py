@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from controllers.rl.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
+from controllers.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 
 
 def test_atomic_write_replaces_and_leaves_no_temporary(tmp_path):

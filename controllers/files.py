@@ -1,8 +1,9 @@
-"""Crash-safe files of the RL protocol: atomic writes, and reads that name a corrupt file.
+"""Crash-safe files: atomic writes, and reads that name a corrupt file.
 
-A run of the sweep can be killed at any moment (a session ends every running command). Every
-file is therefore written to a temporary file in its folder, flushed to disk and moved over
-its name with ``os.replace``: a reader sees the old file or the new one, never part of one.
+A run of the RL sweep or of the comparison can be killed at any moment (a session ends every
+running command). Every file is therefore written to a temporary file in its folder, flushed
+to disk and moved over its name with ``os.replace``: a reader sees the old file or the new
+one, never part of one.
 A file that is unreadable anyway (written by something else, or damaged) raises
 :class:`CorruptFileError` naming it, so that a resume can set it aside and redo that run.
 """
@@ -25,6 +26,7 @@ class CorruptFileError(ValueError):
     def __init__(self, path: Path, reason: str) -> None:
         super().__init__(f"{path} is corrupt ({reason}); delete it or move it aside to redo it")
         self.path = path
+        self.reason = reason
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
@@ -62,9 +64,10 @@ def read_json(path: str | os.PathLike[str], keys: tuple[str, ...] = ()) -> Any:
         If it is not valid JSON, not an object, or lacks one of ``keys`` (named).
     """
     p = Path(path)
-    text = p.read_text()
     try:
-        data = json.loads(text)
+        data = json.loads(p.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise CorruptFileError(p, f"not UTF-8 text: {exc}") from None
     except json.JSONDecodeError as exc:
         raise CorruptFileError(p, f"not valid JSON: {exc}") from None
     if not isinstance(data, dict):
