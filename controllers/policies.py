@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
@@ -171,10 +172,12 @@ class TVLQR:
 
     Parameters
     ----------
-    env : gymnasium.Env
-        A re-entry pitch or minor-circle environment (possibly wrapped); its
-        ``transitions()``, ``config.Q``, ``config.R``, ``config.dt`` and its start time are
-        used.
+    env : gymnasium.Env or gymnasium.vector.VectorEnv
+        A re-entry pitch or minor-circle environment (possibly wrapped), or its native vector
+        env; its ``transitions()``, ``config.Q``, ``config.R``, ``config.dt`` and its start
+        time are used. With a vector env, :meth:`reset` solves every sub-environment's episode
+        and :meth:`act` takes the batch of all sub-environments, row ``i`` acting with
+        sub-environment ``i``'s gains.
     """
 
     name = "tv-lqr"
@@ -182,27 +185,52 @@ class TVLQR:
     def __init__(self, env: Any) -> None:
         self.env = env.unwrapped
         self.solution: TVLQRSolution | None = None
+        self.solutions: list[TVLQRSolution] = []
+        self._gains: NDArray[np.float64] | None = None
         self._to_state, self._u_max = env_io(env)
+        self._vector = isinstance(self.env, gym.vector.VectorEnv)
+
+    def _solve(self, Phi: NDArray[np.float64], Gamma: NDArray[np.float64]) -> TVLQRSolution:
+        cfg = self.env.config
+        m = len(self._u_max)
+        # the environment charges x_{k+1}, k = 0..N-1: terminal weight Q dt, and x_0 is fixed
+        return discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt, Q_f=cfg.Q * cfg.dt,
+                              t0=float(cfg.t0))
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
-        """Recompute the gains for the environment's current episode (call after its reset)."""
-        cfg = self.env.config
-        Phi, Gamma = self.env.transitions()
-        m = len(self._u_max)
-        t0 = float(cfg.t0)
-        # the environment charges x_{k+1}, k = 0..N-1: terminal weight Q dt, and x_0 is fixed
-        self.solution = discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt,
-                                       Q_f=cfg.Q * cfg.dt, t0=t0)
+        """Recompute the gains for the environment's current episode(s) (after its reset)."""
+        if not self._vector:
+            self.solution = self._solve(*self.env.transitions())
+            return
+        # sub-environments with the same scale factors have the same model: solved once
+        by_scales: dict[tuple[float, ...], TVLQRSolution] = {}
+        self.solutions = []
+        for i in range(self.env.num_envs):
+            key = tuple(self.env.scales[i].tolist())
+            if key not in by_scales:
+                by_scales[key] = self._solve(*self.env.transitions(i))
+            self.solutions.append(by_scales[key])
+        self.solution = self.solutions[0]
+        self._gains = np.stack([s.K for s in self.solutions])
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
         """Normalised command at observation ``obs`` and time ``t`` (s), or a batch.
 
         A batch shares this episode's solution (rows of one episode, or of episodes with the
-        same parameters).
+        same parameters); with a vector env, the batch is its sub-environments, each with its
+        own solution.
         """
         if self.solution is None:
             raise RuntimeError("call reset() after the environment's reset before act()")
-        K = self.solution.gain_at(t)
+        if self._gains is None:
+            K = self.solution.gain_at(t)
+        else:
+            if np.ndim(obs) != 2 or len(obs) != len(self._gains):
+                raise ValueError(f"a TV-LQR on a vector env of {len(self._gains)} acts on its "
+                                 f"whole batch, got observations of shape {np.shape(obs)}")
+            # every sub-environment's solution has the same time grid: one index per row
+            rows = np.arange(len(self._gains))
+            K = self._gains[rows, self.solution.step_index(t)]
         return _feedback(K, obs, self._to_state, self._u_max, np.arange(len(self._u_max)))
 
 

@@ -79,10 +79,24 @@ def test_resume_flies_nothing_again(results, monkeypatch):
         raise AssertionError("an episode was flown again")
 
     monkeypatch.setattr(runner, "fly_episode", fail)
+    monkeypatch.setattr(runner, "fly_batch", fail)
     again = run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
     # (compared as JSON text: the NaN of "no spec on disturbed runs" is not equal to itself)
     dump = json.dumps
     assert dump(again["scenarios"], sort_keys=True) == dump(r["scenarios"], sort_keys=True)
+
+
+def test_the_batched_runner_equals_the_per_episode_runner_bit_for_bit(results, tmp_path):
+    """Every scenario kind (re-entry and both loops, clean and disturbed), every designed
+    controller: the per-episode runner's results, as JSON text, are the batched runner's."""
+    _, batched = results
+    serial = run_comparison(FAST, tmp_path, episodes=3, controllers=CTRLS, progress=False,
+                            batch=False)
+    dump = json.dumps
+    assert dump(serial["scenarios"], sort_keys=True) == dump(batched["scenarios"],
+                                                             sort_keys=True)
+    for f in (tmp_path / "episodes").rglob("*.json"):  # and so is every cached episode
+        assert f.read_text() == (results[0] / f.relative_to(tmp_path)).read_text()
 
 
 def test_report(results):
@@ -187,13 +201,13 @@ def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, m
 
     monkeypatch.setitem(REGISTRY, "ppo", dataclasses.replace(real, minor_circle=build))
     flown: list[int] = []
-    real_fly = runner.fly_episode
+    real_fly = runner.fly_batch
 
-    def counting(env, ctrl, seed):
-        flown.append(seed)
-        return real_fly(env, ctrl, seed)
+    def counting(env, ctrl, seeds):
+        flown.extend(seeds)
+        return real_fly(env, ctrl, seeds)
 
-    monkeypatch.setattr(runner, "fly_episode", counting)
+    monkeypatch.setattr(runner, "fly_batch", counting)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     assert flown == [0]  # the same file: read back

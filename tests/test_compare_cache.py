@@ -49,14 +49,14 @@ def test_a_corrupt_episode_is_named_and_flown_again(clean, tmp_path, content, re
     good = entry.read_bytes()
     entry.write_bytes(good[: len(good) // 2] if content is None else content)
     flown = []
-    real = runner.fly_episode
+    real = runner.fly_batch
 
-    def counted(env, ctrl, seed):
-        flown.append((ctrl.name, seed))
-        return real(env, ctrl, seed)
+    def counted(env, ctrl, seeds):
+        flown.append((ctrl.name, list(seeds)))
+        return real(env, ctrl, seeds)
 
     mp = pytest.MonkeyPatch()
-    mp.setattr(runner, "fly_episode", counted)
+    mp.setattr(runner, "fly_batch", counted)
     try:
         with pytest.warns(CorruptEpisodeWarning, match=str(entry)) as rec:
             again = run_comparison(SC, out, episodes=EPISODES, controllers=CTRLS,
@@ -64,7 +64,7 @@ def test_a_corrupt_episode_is_named_and_flown_again(clean, tmp_path, content, re
     finally:
         mp.undo()
     assert reason in str(rec[0].message)
-    assert flown == [("gms", 1)]  # only the corrupt episode
+    assert flown == [("gms", [0, 1])]  # only the batch of the corrupt episode
     assert _dump(again) == _dump(expected)
     assert json.loads(entry.read_text()) == json.loads(good)  # rewritten whole
     (note,) = again["meta"]["recovered"]
@@ -104,6 +104,7 @@ def test_an_unusable_output_is_refused_before_any_episode(tmp_path, monkeypatch,
         raise AssertionError("an episode was flown")
 
     monkeypatch.setattr(runner, "fly_episode", fail)
+    monkeypatch.setattr(runner, "fly_batch", fail)
     a_file = tmp_path / "results.txt"
     a_file.write_text("not a folder")
     with pytest.raises(ValueError, match=r"output '.*results.txt' is a file, not a folder"):

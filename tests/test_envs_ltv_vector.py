@@ -198,3 +198,20 @@ def test_reset_subenvs_restarts_the_frames_of_those_it_resets():
     envs.step(np.zeros((2, 2), dtype=np.float32))
     frames = envs.render()
     assert len(frames) == 2 and all(f.dtype == np.uint8 for f in frames)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_transitions_of_a_sub_environment_are_its_scalar_envs(env_id):
+    """Randomised: each sub-environment's discrete model is the scalar env's with its seed."""
+    kw = kwargs(env_id, randomize=True)
+    kw.pop("max_episode_steps", None)
+    venv = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point",
+                        max_episode_steps=None, **kw)
+    venv.reset(seed=[4, 9, 4])
+    env = gym.make(env_id, max_episode_steps=None, disable_env_checker=True, **kw)
+    for i, seed in enumerate([4, 9, 4]):
+        env.reset(seed=seed)
+        for a, b in zip(venv.unwrapped.transitions(i), env.unwrapped.transitions(), strict=True):
+            np.testing.assert_array_equal(a, b)
+    phi = [venv.unwrapped.transitions(i)[0] for i in range(3)]
+    assert np.array_equal(phi[0], phi[2]) and not np.array_equal(phi[0], phi[1])

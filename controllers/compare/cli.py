@@ -34,7 +34,7 @@ def _run(args: argparse.Namespace) -> int:
             raise ValueError(f"--only {args.only!r} matches no scenario")
     episodes = args.episodes if args.episodes is not None else (20 if args.all else 5)
     results = run_comparison(main + sweep, args.output, episodes=episodes, controllers=names,
-                             progress=not args.quiet)
+                             progress=not args.quiet, batch=not args.per_episode)
     path = write_report(results, args.output, [s.name for s in main], [s.name for s in sweep])
     print(path.read_text().split("## Figures")[0])
     print(f"report: {path}\nresults: {args.output}/results.json")
@@ -61,4 +61,8 @@ def register(sub: Any) -> None:
                    help="comma-separated shell patterns of scenario names, e.g. 'mc-lat-*' "
                         "(default: every scenario of the run)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--per-episode", action="store_true",
+                   help="fly one episode at a time through the scalar env instead of each "
+                        "controller's seeds as one batch through the vector env (the same "
+                        "results, bit for bit; slower)")
     p.set_defaults(func=_run)

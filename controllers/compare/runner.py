@@ -1,10 +1,14 @@
 """Run the comparison: every controller on every scenario over Monte Carlo seeds, resumable.
 
-Each episode's metrics are written to ``DIR/episodes/<scenario>/<controller>/<seed>.json``
-as soon as it finishes; a rerun with the same ``DIR`` loads them instead of flying the
-episode again, so an interrupted ``hypergym compare --all`` resumes where it stopped. A learned
-policy's episodes carry its file's fingerprint, so a policy republished under the same name is
-flown again rather than read back.
+Each (scenario, controller) flies its seeds as one batch through the scenario's native vector
+env (:mod:`controllers.compare.batch`; ``batch=False`` flies one episode at a time through the
+scalar env, with the same results bit for bit). Each episode's metrics are written to
+``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its batch finishes; a rerun
+with the same ``DIR`` loads them instead of flying the episode again, so an interrupted
+``hypergym compare --all`` resumes where it stopped. A learned policy's episodes carry its
+file's fingerprint, so a policy republished under the same name is flown again rather than
+read back. Episodes with the same seed see the same initial state, parameter draws and
+disturbances whatever the controller.
 
 Crash safety: every file (episode, ``results.json``) is written atomically
 (:mod:`controllers.files`), so a run killed mid-write leaves the old file or the new one. A
@@ -12,8 +16,6 @@ cache entry that is unreadable anyway (truncated by something else, empty, ``{}`
 the wrong kind) is named in a :class:`CorruptEpisodeWarning` and in
 ``results["meta"]["recovered"]``, and the episode is flown again. An ``out`` that is a file or
 cannot be written is refused before any episode is flown.
-Episodes with the same seed see the same initial state, parameter draws and disturbances
-whatever the controller.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from controllers.compare.batch import fly_batch
 from controllers.compare.metrics import (
     EpisodeRecord,
     aggregate,
@@ -142,7 +145,7 @@ def _cached(path: Path, mark: str | None, recovered: list[str]) -> dict[str, Any
 
 def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: int,
                    controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
-                   progress: bool = True) -> dict[str, Any]:
+                   progress: bool = True, batch: bool = True) -> dict[str, Any]:
     """Run (or resume) the comparison and return the results dictionary.
 
     Parameters
@@ -159,6 +162,11 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
         First seed.
     progress : bool
         Show a progress bar.
+    batch : bool
+        Fly each (scenario, controller)'s seeds as one batch through the scenario's native
+        vector env (:func:`~controllers.compare.batch.fly_batch`; every seed is flown when one
+        of them is missing from the cache), or one episode at a time through its scalar env
+        (``False``). Both give the same results bit for bit.
 
     Returns
     -------
@@ -188,7 +196,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
     t_start = time.perf_counter()
     with tqdm(total=total, desc="episodes", unit="ep", disable=not progress) as bar:
         for sc in scenarios:
-            env = sc.make_env()
+            env = sc.make_vec_env(len(seeds)) if batch else sc.make_env()
             ctrls, skipped = build_controllers(sc, env, tuple(controllers))
             results["skipped"] += [f"{sc.name}: {s}" for s in skipped]
             bar.update(len(skipped) * len(seeds))
@@ -196,22 +204,30 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
             per: dict[str, dict[int, dict[str, Any]]] = {}
             for ctrl in ctrls:
-                per[ctrl.name] = {}
+                bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
+                # a learned policy's episodes are cached with its file's fingerprint: a
+                # republished policy of the same name is flown again, not read back
+                mark = getattr(ctrl, "fingerprint", None)
+                paths = {seed: _cache_path(out, sc.name, ctrl.name, seed) for seed in seeds}
+                cached = {seed: _cached(paths[seed], mark, recovered) for seed in seeds}
+                missing = [seed for seed in seeds if cached[seed] is None]
+                records: dict[int, EpisodeRecord] = {}
+                if missing and batch:
+                    records = dict(zip(seeds, fly_batch(env, ctrl, seeds), strict=True))
                 for seed in seeds:
-                    bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
-                    path = _cache_path(out, sc.name, ctrl.name, seed)
-                    # a learned policy's episodes are cached with its file's fingerprint: a
-                    # republished policy of the same name is flown again, not read back
-                    mark = getattr(ctrl, "fingerprint", None)
-                    m = _cached(path, mark, recovered)
+                    m = cached[seed]
                     if m is None:
-                        rec = fly_episode(env, ctrl, seed)
+                        rec = records[seed] if batch else fly_episode(env, ctrl, seed)
                         m = episode_metrics(rec, check, error_index)
                         if mark is not None:
                             m["fingerprint"] = mark
-                        atomic_write_json(path, m)
-                    per[ctrl.name][seed] = m
-                    bar.update(1)
+                        atomic_write_json(paths[seed], m)
+                    cached[seed] = m
+                    if not batch:
+                        bar.update(1)
+                if batch:
+                    bar.update(len(seeds))
+                per[ctrl.name] = {seed: m for seed, m in cached.items() if m is not None}
             lqr = per.get("tv-lqr")
             notes = {c.name: design_notes(c) for c in ctrls if design_notes(c)}
             results["scenarios"][sc.name] = {

@@ -160,8 +160,27 @@ class Scenario:
 
         import hypergym  # noqa: F401
 
-        return gym.make(self.env_id, profile=self.nominal(), max_episode_steps=None,
-                        disable_env_checker=True, **self.env_kwargs)
+        env = gym.make(self.env_id, profile=self.nominal(), disable_env_checker=True,
+                       **self.env_kwargs)
+        # gym.make applies the registered limit (the Shuttle entry's 11,100 steps) even when
+        # given max_episode_steps=None; a longer nominal (Betts' entry, 21,779 steps) would be
+        # cut short, so the comparison takes the wrapper off
+        return env.env if isinstance(env, gym.wrappers.TimeLimit) else env
+
+    def make_vec_env(self, num_envs: int) -> Any:
+        """The scenario's native vector environment of ``num_envs`` sub-environments.
+
+        Sub-environment ``i`` of ``reset(seed=seeds)`` flies what :meth:`make_env` flies with
+        ``reset(seed=seeds[i])``, bit for bit (:mod:`hypergym.envs.ltv_vector`).
+        """
+        import gymnasium as gym
+
+        import hypergym  # noqa: F401
+
+        return gym.make_vec(self.env_id, num_envs=num_envs,
+                            vectorization_mode="vector_entry_point", profile=self.nominal(),
+                            max_episode_steps=None,
+                            **self.env_kwargs)
 
 
 MC_CIRCLES = (1.0, 0.5, 0.1)
@@ -379,7 +398,7 @@ def _register_builtin() -> None:
         _learned("ppo-residual"), _learned("ppo-residual"), learned=True))
     register("open-loop", Entry(
         "zero deflection", lambda ctx: ZeroControl(),
-        lambda ctx: ZeroControl(int(ctx.env.action_space.shape[0]))))
+        lambda ctx: ZeroControl(int(ctx.env.unwrapped.config.n_actions))))
 
 
 _register_builtin()

@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -65,11 +66,10 @@ class TVLQRSolution:
         h = np.diff(self.t)
         return float(h[0]) if np.allclose(h, h[0], rtol=1e-9, atol=0.0) else None
 
-    def gain_at(self, t: float | ArrayLike) -> FloatArray:
-        """Gain of the step containing time ``t`` (s) (zero-order hold).
+    def step_index(self, t: float | ArrayLike) -> Any:
+        """Index of the step containing time ``t`` (s): an int, or ``(N,)`` ints for ``(N,)``.
 
-        A scalar ``t`` gives ``(m, n)``; an array of times ``(N,)`` gives ``(N, m, n)``, each
-        row what the scalar call gives.
+        Times before the first step give 0, times after the last give the last step.
         """
         n = self.K.shape[0]
         h = self._uniform_step
@@ -79,13 +79,21 @@ class TVLQRSolution:
                 k = int((tf - float(self.t[0])) / h + 1e-9)
             else:
                 k = int(np.searchsorted(self.t, tf + 1e-9, side="right")) - 1
-            return self.K[min(max(k, 0), n - 1)]
+            return min(max(k, 0), n - 1)
         tt = np.asarray(t, dtype=float)
         if h is not None:  # truncation toward zero, as int() does
             ks = np.trunc((tt - float(self.t[0])) / h + 1e-9).astype(np.intp)
         else:
             ks = np.searchsorted(self.t, tt + 1e-9, side="right") - 1
-        return self.K[np.clip(ks, 0, n - 1)]
+        return np.clip(ks, 0, n - 1)
+
+    def gain_at(self, t: float | ArrayLike) -> FloatArray:
+        """Gain of the step containing time ``t`` (s) (zero-order hold).
+
+        A scalar ``t`` gives ``(m, n)``; an array of times ``(N,)`` gives ``(N, m, n)``, each
+        row what the scalar call gives.
+        """
+        return self.K[self.step_index(t)]
 
 
 def _check_weights(Q: ArrayLike, R: ArrayLike, n: int, m: int) -> tuple[FloatArray, FloatArray]:

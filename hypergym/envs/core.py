@@ -189,6 +189,12 @@ class LTVCore:
         self.inside_observed_inside = spec.sensor_noise is None and bool(np.all(
             self._high >= np.abs(spec.limits * spec.to_obs)))
 
+    def episode_transitions(self, i: int) -> LazyTransitions:
+        """The transitions of environment ``i``'s current episode (its scale factors)."""
+        if self.is_nominal[i]:
+            return self.nominal
+        return transitions(self.spec.plant, tuple(self.scales[i].tolist()), self.with_gusts)
+
     # ---------------------------------------------------------------------------- resets
     def reset(self, idx: NDArray[np.intp], options: Sequence[ResetOptions]) -> None:
         """Reset environments ``idx``, drawing from their generators in the documented order.
@@ -220,8 +226,7 @@ class LTVCore:
                 self.scales[i] = scales
                 self.is_nominal[i] = scales == nominal
                 if not self.per_env_chunks:
-                    self.trans[i] = (self.nominal if scales == nominal else
-                                     transitions(plant, scales, self.with_gusts))
+                    self.trans[i] = self.episode_transitions(int(i))
             start = opt.start
             if start is None and window is not None:
                 start = float(rng.uniform(window.start_min, window.start_max))

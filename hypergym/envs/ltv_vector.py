@@ -139,6 +139,23 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         """Control steps of the episode grid."""
         return self.config.n_steps
 
+    def transitions(self, index: int = 0) -> tuple[FloatArray, FloatArray]:
+        """Discrete model of sub-environment ``index``'s current episode: ``Phi``, ``Gamma``.
+
+        What :meth:`hypergym.envs.ltv_env.LTVEnv.transitions` gives for the scalar env with that
+        sub-environment's seed (its scale factors; the gust columns if turbulence is on).
+
+        Raises
+        ------
+        ValueError
+            For an index outside ``0 .. num_envs - 1``.
+        """
+        if not _is_int(index) or not 0 <= index < self.num_envs:
+            raise ValueError(f"index={index!r} must be an integer in 0..{self.num_envs - 1}")
+        if not self.core.rngs:
+            raise RuntimeError("call reset() before transitions()")
+        return self.core.episode_transitions(int(index)).table()
+
     @property
     def scales(self) -> FloatArray:
         """Scale factors of each sub-environment's current episode, ``(num_envs, n_scales)``."""

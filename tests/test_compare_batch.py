@@ -1,0 +1,63 @@
+"""controllers.compare.batch: a batch of episodes through the vector env, row by row the
+per-episode runner's, also where the rows end at different steps."""
+
+import numpy as np
+import pytest
+
+from controllers.compare import Scenario
+from controllers.compare.batch import fly_batch
+from controllers.compare.runner import fly_episode
+from controllers.compare.scenarios import build_controllers
+
+# eps = 3e-3, lateral, open loop, randomised: some seeds diverge early, others fly the whole
+# 375-step program (checked below)
+SC = Scenario("mc-lat-r0.5-eps0.003", "minor-circle", loop="lat", r_bar=0.5, eps=3e-3,
+              env_kwargs={"randomize": True})
+SEEDS = [0, 1, 2, 3, 4, 5]
+
+
+@pytest.mark.parametrize("name", ["open-loop", "tv-lqr"])
+def test_rows_that_end_early_are_recorded_as_the_scalar_runner_records_them(name):
+    env, venv = SC.make_env(), SC.make_vec_env(len(SEEDS))
+    (scalar,), _ = build_controllers(SC, env, (name,))
+    (batched,), _ = build_controllers(SC, venv, (name,))
+    expected = [fly_episode(env, scalar, s) for s in SEEDS]
+    got = fly_batch(venv, batched, SEEDS)
+    if name == "open-loop":
+        assert sorted({len(r.t) for r in expected}) != [376]  # some rows end early
+        assert any(r.terminated for r in expected) and not all(r.terminated for r in expected)
+    for a, b in zip(expected, got, strict=True):
+        for field in ("t", "x", "controls", "action"):
+            np.testing.assert_array_equal(getattr(b, field), getattr(a, field), err_msg=field)
+        assert (b.cost, b.terminated, b.dt) == (a.cost, a.terminated, a.dt)
+    if name == "tv-lqr":  # randomised: each sub-environment has its own model and solution
+        assert len({id(s) for s in batched.solutions}) == len(SEEDS)
+
+
+def test_bad_batches_are_named():
+    venv = SC.make_vec_env(2)
+    (ctrl,), _ = build_controllers(SC, venv, ("tv-lqr",))
+    with pytest.raises(ValueError, match="3 seeds for a vector env of 2 sub-environments"):
+        fly_batch(venv, ctrl, [0, 1, 2])
+    venv.reset(seed=[0, 1])
+    ctrl.reset()
+    with pytest.raises(ValueError, match=r"acts on its whole batch, got observations of "
+                                         r"shape \(4,\)"):
+        ctrl.act(np.zeros(4, dtype=np.float32), 0.0)
+    with pytest.raises(ValueError, match="index=2 must be an integer in 0..1"):
+        venv.unwrapped.transitions(2)
+
+
+def test_a_nominal_longer_than_the_registered_limit_is_flown_to_its_end():
+    """Betts' entry is 21,779 steps of 0.1 s; the registered limit (the Shuttle entry's 11,100)
+    must not cut the comparison's episodes short, scalar or batched."""
+    sc = Scenario("betts70", "betts70")
+    env, venv = sc.make_env(), sc.make_vec_env(1)
+    n = env.unwrapped.n_steps
+    assert n == venv.unwrapped.n_steps > 11_100
+    (scalar,), _ = build_controllers(sc, env, ("open-loop",))
+    (batched,), _ = build_controllers(sc, venv, ("open-loop",))
+    a, (b,) = fly_episode(env, scalar, 3), fly_batch(venv, batched, [3])
+    assert len(a.t) == len(b.t) == n + 1
+    np.testing.assert_array_equal(a.x, b.x)
+    assert a.cost == b.cost
