@@ -110,6 +110,10 @@ def test_report(results):
     # at eps = 1e-2 the lateral design says it is outside its validity
     assert "- mc-lat-fast / gms (warning):" in text
     assert (out / "cost_ratio.png").exists() and (out / "eps_sweep.png").exists()
+    assert "## Designer-neutral criteria" in text
+    assert "| shuttle-x100-disturbed | gms | " in text.split("## Designer-neutral")[1]
+    favours = text.split("Which scheduled design each criterion ranks first")[1]
+    assert "| scenario | cost / LQR | envelope specification (violations) |" in favours
 
 
 def test_spec_deviation_is_zero_for_the_specified_envelope():

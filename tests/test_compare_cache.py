@@ -3,6 +3,7 @@ an unusable --output refused before any episode, design notes once per scenario.
 
 import json
 import os
+import warnings
 
 import pytest
 
@@ -136,3 +137,23 @@ def test_design_notes_appear_once_for_a_scenario_in_main_and_sweep(clean, tmp_pa
     lines = path.read_text().splitlines()
     notes = [x for x in lines if x.startswith("- mc-lat-fast / gms (")]
     assert notes and len(notes) == len(set(notes))
+
+
+def test_an_episode_cached_before_the_response_criteria_is_flown_again_silently(clean,
+                                                                                 tmp_path):
+    src, expected = clean
+    out = tmp_path / "cmp"
+    for f in src.rglob("*.json"):
+        dst = out / f.relative_to(src)
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        old = json.loads(f.read_text())
+        if "episodes" in f.parts and "tv-lqr" in f.parts:  # the older schema
+            old.pop("half_time_s")
+            old.pop("overshoot")
+        dst.write_text(json.dumps(old))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CorruptEpisodeWarning)
+        again = run_comparison(SC, out, episodes=EPISODES, controllers=CTRLS, progress=False)
+    assert _dump(again) == _dump(expected)
+    assert "recovered" not in again["meta"]
+    assert "half_time_s" in json.loads((out / "episodes/mc-lat-fast/tv-lqr/0.json").read_text())

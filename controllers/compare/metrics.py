@@ -35,8 +35,9 @@ from numpy.typing import NDArray
 from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
-__all__ = ["EPISODE_KEYS", "SPEC_BAND", "EpisodeRecord", "SpecCheck", "aggregate",
-           "episode_metrics", "episode_problem", "pitch_spec_check"]
+__all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "SPEC_BAND", "EpisodeRecord", "SpecCheck",
+           "aggregate", "episode_metrics", "episode_problem", "pitch_spec_check",
+           "response_criteria"]
 
 FloatArray = NDArray[np.float64]
 SPEC_BAND = math.log(1.25)
@@ -101,8 +102,60 @@ def pitch_spec_check(model: PitchModel, spec: PitchSpec) -> SpecCheck:
     return lambda rec: _spec_deviation(rec, model, spec)
 
 
+HALF = 0.5
+"""Fraction of the initial upset that :func:`response_criteria` times the decay to."""
+
+
+def response_criteria(rec: EpisodeRecord, to_obs: FloatArray, error_index: int = 0
+                      ) -> dict[str, float | None]:
+    r"""Designer-neutral response criteria of one episode, beside the envelope specification.
+
+    Parameters
+    ----------
+    rec : EpisodeRecord
+        The episode.
+    to_obs : ndarray, shape (n_x,)
+        Scale of each state to the env's observation units (deg, deg/s, m/s), so that the
+        upset is measured in the units a pilot reads.
+    error_index : int
+        Column of ``rec.x`` holding the error angle (rad).
+
+    Returns
+    -------
+    dict
+        ``half_time_s``: time from the start after which the scaled state norm
+        :math:`\|x\|` stays at or below half its initial value (None if it never does within
+        the episode, or the episode starts at rest). ``overshoot``: the error angle's first
+        excursion past zero, between its first and second zero crossings, over its first peak
+        (0 if it does not cross zero; None if it starts at zero and never moves).
+    """
+    t = rec.t
+    size = np.linalg.norm(rec.x * to_obs, axis=1)
+    half: float | None = None
+    if size[0] > 0:
+        above = np.flatnonzero(size > HALF * size[0])
+        last = int(above[-1]) if above.size else -1
+        if last < size.size - 1:
+            half = float(t[last + 1] - t[0])
+    e = rec.x[:, error_index]
+    over: float | None = None
+    nonzero = np.flatnonzero(e != 0.0)
+    if nonzero.size:
+        sign = np.sign(e[nonzero[0]])
+        cross = np.flatnonzero(np.sign(e) == -sign)
+        if cross.size == 0:
+            over = 0.0
+        else:
+            z1 = int(cross[0])
+            back = np.flatnonzero(np.sign(e[z1:]) == sign)
+            z2 = z1 + int(back[0]) if back.size else e.size
+            peak = float(np.max(np.abs(e[:z1])))
+            over = float(np.max(-sign * e[z1:z2]) / peak) if peak > 0 else None
+    return {"half_time_s": half, "overshoot": over}
+
+
 def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
-                    error_index: int = 0) -> dict[str, Any]:
+                    error_index: int = 0, to_obs: FloatArray | None = None) -> dict[str, Any]:
     """Scalar metrics of one episode.
 
     Parameters
@@ -113,6 +166,9 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         The scenario's specification check (clean scenarios); None skips it.
     error_index : int
         Column of ``rec.x`` holding the error angle (rad).
+    to_obs : ndarray, optional
+        The env's state-to-observation scales; with them the :func:`response_criteria` are
+        added.
 
     Returns
     -------
@@ -120,7 +176,7 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         ``cost``, ``ise_deg2s`` (integral of the squared error, deg^2 s), ``peak_error_deg``,
         ``effort_deg2s`` (integral of the squared deflections, deg^2 s), ``saturation_s``
         (time with an input at its limit), ``diverged``, ``spec_deviation`` and
-        ``spec_violation``.
+        ``spec_violation``; ``half_time_s`` and ``overshoot`` with ``to_obs``.
     """
     dt = rec.dt
     dev = spec_check(rec) if spec_check is not None else None
@@ -136,12 +192,15 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         "diverged": bool(rec.terminated),
         "spec_deviation": dev,
         "spec_violation": None if dev is None else bool(not dev <= SPEC_BAND),
-    }
+    } | ({} if to_obs is None else response_criteria(rec, to_obs, error_index))
 
 
 EPISODE_KEYS: tuple[str, ...] = ("cost", "ise_deg2s", "peak_error_deg", "effort_deg2s",
                                   "saturation_s", "diverged", "spec_deviation", "spec_violation")
 """The keys of :func:`episode_metrics`, which a cached episode must hold."""
+CRITERIA_KEYS: tuple[str, ...] = ("half_time_s", "overshoot")
+"""The :func:`response_criteria` keys; a cached episode without them predates them and is
+flown again (not corrupt)."""
 
 
 def _is_number(v: Any) -> bool:
@@ -176,6 +235,9 @@ def episode_problem(m: Any) -> str | None:
         return f"spec_deviation = {m['spec_deviation']!r} is neither a number nor null"
     if m["spec_violation"] is not None and not isinstance(m["spec_violation"], bool):
         return f"spec_violation = {m['spec_violation']!r} is neither true, false nor null"
+    for key in CRITERIA_KEYS:
+        if m.get(key) is not None and not _is_number(m[key]):
+            return f"{key} = {m[key]!r} is neither a number nor null"
     return None
 
 
@@ -206,6 +268,10 @@ def aggregate(per_seed: dict[int, dict[str, Any]], lqr: dict[int, dict[str, Any]
     if lqr is not None:
         out["cost_ratio_to_lqr"] = _stats([per_seed[s]["cost"] / lqr[s]["cost"]
                                            for s in seeds if s in lqr])
+    if all(k in per_seed[s] for s in seeds for k in CRITERIA_KEYS):
+        out["half_time_s"] = _stats([per_seed[s]["half_time_s"] for s in seeds])
+        out["not_halved"] = int(sum(per_seed[s]["half_time_s"] is None for s in seeds))
+        out["overshoot"] = _stats([per_seed[s]["overshoot"] for s in seeds])
     out["divergences"] = int(sum(per_seed[s]["diverged"] for s in seeds))
     flags = [per_seed[s]["spec_violation"] for s in seeds]
     out["spec_violations"] = None if any(f is None for f in flags) else int(sum(flags))

@@ -13,6 +13,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from controllers.compare.metrics import HALF
 from controllers.figures import pyplot, save_figure
 from controllers.files import atomic_write_bytes
 
@@ -65,6 +66,53 @@ def _table(results: dict[str, Any], names: list[str]) -> list[str]:
                 f"{_fmt(a['peak_error_deg'])} {err} | {a['divergences']}/{n} | "
                 f"{_count(a['spec_violations'], n)} | {_fmt(a['ise_deg2s'], 3)} | "
                 f"{a['saturation_s']['mean']:.2f} |")
+    return lines
+
+
+DESIGNS = ("gms", "gms-order0", "frozen-8", "frozen-4-nearest")
+"""The scheduled designs whose criteria the report ranks against each other."""
+
+
+def _criteria_table(results: dict[str, Any], names: list[str]) -> list[str]:
+    """Designer-neutral criteria per scenario and controller (``metrics.response_criteria``)."""
+    lines = ["| scenario | controller | time to halve the upset s, mean (p95) | not halved | "
+             "first overshoot / first peak, mean (p95) |", "|---|---|---|---|---|"]
+    for sc in names:
+        for ctrl, a in results["scenarios"][sc]["controllers"].items():
+            if "half_time_s" not in a:
+                continue
+            lines.append(f"| {sc} | {ctrl} | {_fmt(a['half_time_s'], 3)} | "
+                         f"{a['not_halved']}/{a['episodes']} | {_fmt(a['overshoot'], 3)} |")
+    return lines
+
+
+def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
+    """Which scheduled design each criterion ranks first, scenario by scenario."""
+    def mean(a: dict[str, Any], key: str) -> float:
+        v = (a.get(key) or {}).get("mean", math.nan)
+        return math.nan if v is None else float(v)
+
+    criteria: list[tuple[str, Any]] = [
+        ("cost / LQR", lambda a: mean(a, "cost_ratio_to_lqr")),
+        ("envelope specification (violations)",
+         lambda a: math.nan if a["spec_violations"] is None else a["spec_violations"]),
+        ("time to halve the upset", lambda a: mean(a, "half_time_s") + 1e9 * a["not_halved"]),
+        ("first overshoot", lambda a: mean(a, "overshoot")),
+    ]
+    lines = ["| scenario | " + " | ".join(c for c, _ in criteria) + " |",
+             "|---|" + "---|" * len(criteria)]
+    for sc in names:
+        ctrls = results["scenarios"][sc]["controllers"]
+        flown = {c: a for c, a in ctrls.items() if c in DESIGNS and "half_time_s" in a}
+        if not flown:
+            continue
+        cells = []
+        for _, key in criteria:
+            vals = {c: key(a) for c, a in flown.items()}
+            ok = {c: v for c, v in vals.items() if not math.isnan(v)}
+            best = min(ok.values()) if ok else math.nan
+            cells.append(", ".join(c for c, v in ok.items() if v == best) if ok else "-")
+        lines.append(f"| {sc} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -234,6 +282,15 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
     if clean:
         lines += ["## Specification violations (clean scenarios)", "",
                   *_matrix(results, clean, _viol_cell), ""]
+    lines += ["## Designer-neutral criteria", "",
+              "Beside the envelope specification, which the GMS design is built to meet: the "
+              "time after which the state (in the env's observation units: deg, deg/s, m/s) "
+              f"stays within {HALF:g} of its initial size, and the error angle's "
+              "first overshoot past zero over its first peak. Neither is a design target of "
+              "any controller here.", "", *_criteria_table(results, main), "",
+              "Which scheduled design each criterion ranks first (ties listed together; a "
+              "design that does not halve the upset in an episode ranks behind those that "
+              "do):", "", *_favours(results, main), ""]
     for title, var, names in sweep_groups(results, sweep):
         lines += [f"## Variation-speed sweep: {title}", "",
                   "Each cell: mean cost / LQR, mean specification deviation "

@@ -31,6 +31,7 @@ import numpy as np
 
 from controllers.compare.batch import fly_batch
 from controllers.compare.metrics import (
+    CRITERIA_KEYS,
     EpisodeRecord,
     aggregate,
     episode_metrics,
@@ -140,6 +141,8 @@ def _cached(path: Path, mark: str | None, recovered: list[str]) -> dict[str, Any
         warnings.warn(f"{exc.path} is corrupt ({exc.reason}); flying that episode again",
                       CorruptEpisodeWarning, stacklevel=3)
         return None
+    if any(k not in m for k in CRITERIA_KEYS):  # written before the response criteria
+        return None
     return m if m.get("fingerprint") == mark else None
 
 
@@ -202,6 +205,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             bar.update(len(skipped) * len(seeds))
             check = None if sc.disturbed else spec_function(sc)
             error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
+            to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
             per: dict[str, dict[int, dict[str, Any]]] = {}
             for ctrl in ctrls:
                 bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
@@ -218,7 +222,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                     m = cached[seed]
                     if m is None:
                         rec = records[seed] if batch else fly_episode(env, ctrl, seed)
-                        m = episode_metrics(rec, check, error_index)
+                        m = episode_metrics(rec, check, error_index, to_obs)
                         if mark is not None:
                             m["fingerprint"] = mark
                         atomic_write_json(paths[seed], m)
