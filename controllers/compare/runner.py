@@ -14,8 +14,10 @@ Crash safety: every file (episode, ``results.json``) is written atomically
 (:mod:`controllers.files`), so a run killed mid-write leaves the old file or the new one. A
 cache entry that is unreadable anyway (truncated by something else, empty, ``{}``, a metric of
 the wrong kind) is named in a :class:`CorruptEpisodeWarning` and in
-``results["meta"]["recovered"]``, and the episode is flown again. An ``out`` that is a file or
-cannot be written is refused before any episode is flown.
+``results["meta"]["recovered"]``, and the episode is flown again; one written before the
+response criteria existed (:data:`~controllers.compare.metrics.CRITERIA_KEYS`) is flown again
+without a warning. An ``out`` that is a file or cannot be written is refused before any episode
+is flown.
 """
 
 from __future__ import annotations
