@@ -14,6 +14,7 @@ from controllers.minor_circle_study.model import (
     CircleModel,
     FloatArray,
 )
+from hypergym.flight.rk4 import rk4_step
 
 __all__ = ["rk4_fixed_step", "spurious_damping"]
 
@@ -26,11 +27,7 @@ def rk4_fixed_step(f: Callable[[float, FloatArray], FloatArray], x0: FloatArray,
     out[0] = x
     t = 0.0
     for i in range(n_steps):
-        k1 = f(t, x)
-        k2 = f(t + h / 2, x + h / 2 * k1)
-        k3 = f(t + h / 2, x + h / 2 * k2)
-        k4 = f(t + h, x + h * k3)
-        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x = rk4_step(f, t, x, h)
         t += h
         out[i + 1] = x
     return out

@@ -14,6 +14,8 @@ rigid_body
     coordinates (:func:`to_local`, :func:`from_local`, :func:`local_dynamics`).
 trim
     Trim of the 6-DoF vehicle on a minor circle (:func:`trim_minor_circle`).
+rk4
+    The one fixed-step RK4 step (:func:`~hypergym.flight.rk4.rk4_step`).
 """
 
 from hypergym.flight.planet import Planet, betts_earth

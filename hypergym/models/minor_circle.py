@@ -73,6 +73,7 @@ from hypergym.flight.rigid_body import (
     rigid_body_rates,
     to_local,
 )
+from hypergym.flight.rk4 import rk4_step
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = [
@@ -474,11 +475,7 @@ def linearisation_check(profile: MinorCircleProfile, *, start_index: int = 0,
             hist[2, ik, n] = X[38:50]
             if n == n_steps:
                 break
-            k1 = rhs(t, X)
-            k2 = rhs(t + dt / 2, X + dt / 2 * k1)
-            k3 = rhs(t + dt / 2, X + dt / 2 * k2)
-            k4 = rhs(t + dt, X + dt * k3)
-            X = X + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            X = rk4_step(rhs, t, X, dt)
             t += dt
     scale = 1 / unscale[:8]
 

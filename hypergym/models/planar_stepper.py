@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hypergym.flight.rk4 import rk4_step
 from hypergym.models.planar import PlanarTrim, planar_pitch_rates
 from hypergym.trajectories import EntryProfile
 
@@ -106,12 +107,7 @@ class PlanarStepper:
             return d if extra is None else d + extra
 
         for i in range(self.substeps):
-            ti = t + i * h
-            k1 = f(ti, x)
-            k2 = f(ti + 0.5 * h, x + (0.5 * h) * k1)
-            k3 = f(ti + 0.5 * h, x + (0.5 * h) * k2)
-            k4 = f(ti + h, x + h * k3)
-            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            x = rk4_step(f, t + i * h, x, h)
         return x
 
 
