@@ -50,3 +50,20 @@ def test_the_upset_is_measured_in_observation_units():
     slow = response_criteria(_record(t, x), np.array([1.0, 1e4]))["half_time_s"]
     assert fast == pytest.approx(math.log(2.0) / 5.0, abs=2e-3)
     assert slow == pytest.approx(math.log(2.0) / 0.5, abs=2e-3)
+
+
+def test_the_report_ranks_fewer_unhalved_episodes_before_faster_ones():
+    from controllers.compare.report import _favours
+
+    def agg(cost, viol, half, not_halved, over):
+        return {"cost_ratio_to_lqr": {"mean": cost}, "spec_violations": viol,
+                "half_time_s": {"mean": half}, "not_halved": not_halved,
+                "overshoot": {"mean": over}}
+
+    results = {"scenarios": {"s": {"controllers": {
+        "gms": agg(1.01, 0, 5.0, 0, 0.2),
+        "frozen-8": agg(1.02, None, 1.0, 2, 0.1),  # faster where it halves, but not always
+        "ppo": agg(1.00, 0, 0.1, 0, 0.0),  # not a scheduled design: not ranked
+    }}}}
+    row = _favours(results, ["s"])[-1]
+    assert row == "| s | gms | gms | gms | frozen-8 |"

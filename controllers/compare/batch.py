@@ -59,7 +59,7 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     x = np.empty((n + 1, n_env, np.shape(info["state"])[1]))
     u = np.empty((n, n_env, m))
     act = np.empty((n, n_env, m))
-    cost = [0.0] * n_env
+    cost = np.zeros(n_env)
     length = np.full(n_env, n)
     terminated = np.zeros(n_env, dtype=bool)
     active = np.ones(n_env, dtype=bool)
@@ -70,8 +70,8 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
         u[k] = info["controls"]
-        for i in np.flatnonzero(active):  # the scalar runner's sum, episode by episode
-            cost[i] -= float(r[i])
+        # the scalar runner's sum, episode by episode: one float64 subtraction per row
+        cost[active] -= r[active]
         k += 1
         t[k], x[k] = info["t"], info["state"]
         ended = active & (term | trunc)
@@ -80,5 +80,5 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
         active &= ~ended
     length[active] = k
     return [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
-                          u[:length[i], i].copy(), act[:length[i], i].copy(), cost[i],
+                          u[:length[i], i].copy(), act[:length[i], i].copy(), float(cost[i]),
                           bool(terminated[i]), float(base.config.dt)) for i in range(n_env)]

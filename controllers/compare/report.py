@@ -87,16 +87,23 @@ def _criteria_table(results: dict[str, Any], names: list[str]) -> list[str]:
 
 
 def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
-    """Which scheduled design each criterion ranks first, scenario by scenario."""
-    def mean(a: dict[str, Any], key: str) -> float:
-        v = (a.get(key) or {}).get("mean", math.nan)
-        return math.nan if v is None else float(v)
+    """Which scheduled design each criterion ranks first, scenario by scenario.
+
+    Each criterion is a sort key, lower first; a design without a value (no LQR run, no
+    specification on a disturbed run) is left out of that criterion.
+    """
+    def mean(a: dict[str, Any], key: str) -> float | None:
+        v = (a.get(key) or {}).get("mean")
+        return None if v is None or math.isnan(v) else float(v)
+
+    def halving(a: dict[str, Any]) -> tuple[int, float] | None:
+        t = mean(a, "half_time_s")  # fewer episodes not halved first, then the faster
+        return None if t is None else (a["not_halved"], t)
 
     criteria: list[tuple[str, Any]] = [
         ("cost / LQR", lambda a: mean(a, "cost_ratio_to_lqr")),
-        ("envelope specification (violations)",
-         lambda a: math.nan if a["spec_violations"] is None else a["spec_violations"]),
-        ("time to halve the upset", lambda a: mean(a, "half_time_s") + 1e9 * a["not_halved"]),
+        ("envelope specification (violations)", lambda a: a["spec_violations"]),
+        ("time to halve the upset", halving),
         ("first overshoot", lambda a: mean(a, "overshoot")),
     ]
     lines = ["| scenario | " + " | ".join(c for c, _ in criteria) + " |",
@@ -108,10 +115,9 @@ def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
             continue
         cells = []
         for _, key in criteria:
-            vals = {c: key(a) for c, a in flown.items()}
-            ok = {c: v for c, v in vals.items() if not math.isnan(v)}
-            best = min(ok.values()) if ok else math.nan
-            cells.append(", ".join(c for c, v in ok.items() if v == best) if ok else "-")
+            ranked = {c: v for c, a in flown.items() if (v := key(a)) is not None}
+            best = min(ranked.values()) if ranked else None
+            cells.append(", ".join(c for c, v in ranked.items() if v == best) or "-")
         lines.append(f"| {sc} | " + " | ".join(cells) + " |")
     return lines
 

@@ -215,7 +215,8 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                 # republished policy of the same name is flown again, not read back
                 mark = getattr(ctrl, "fingerprint", None)
                 paths = {seed: _cache_path(out, sc.name, ctrl.name, seed) for seed in seeds}
-                cached = {seed: _cached(paths[seed], mark, recovered) for seed in seeds}
+                cached: dict[int, Any] = {seed: _cached(paths[seed], mark, recovered)
+                                          for seed in seeds}
                 missing = [seed for seed in seeds if cached[seed] is None]
                 records: dict[int, EpisodeRecord] = {}
                 if missing and batch:
@@ -233,7 +234,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                         bar.update(1)
                 if batch:
                     bar.update(len(seeds))
-                per[ctrl.name] = {seed: m for seed, m in cached.items() if m is not None}
+                per[ctrl.name] = cached
             lqr = per.get("tv-lqr")
             notes = {c.name: design_notes(c) for c in ctrls if design_notes(c)}
             results["scenarios"][sc.name] = {
