@@ -46,7 +46,8 @@ def test_reference_rollout_is_reproduced_bit_for_bit(env_id, case, kw, kind):
     run = record.scalar_run if kind == "scalar" else record.vector_run
     got = run(env_id, kw)
     for field, value in got.items():
-        record.assert_matches(value, REFERENCE[f"{env_id}|{case}|{kind}|{field}"], field, EXACT)
+        record.assert_matches(value, REFERENCE[f"{env_id}|{case}|{kind}|{field}"], field,
+                              record.exact_for(REFERENCE, env_id, EXACT))
 
 
 @pytest.mark.parametrize(("env_id", "case", "kw"), record.cases(),

@@ -72,6 +72,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
+from threadpoolctl import threadpool_limits
 
 from hypergym.atmosphere import Atmosphere, ussa1976
 from hypergym.flight.planet import Planet, betts_earth
@@ -300,7 +301,11 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
             break
         J4 = _global_jacobian(residuals, zs, D1, D2).reshape(n, 6, n, 6)
         J = J4[:, rows][:, :, :, free].reshape(n * nf, n * nf)
-        zs[:, free] -= np.linalg.solve(J, res[:, rows].ravel()).reshape(n, nf)
+        # one BLAS thread: a threaded LU rounds differently with the thread count, and the
+        # nominal (and every episode flown on it) would then depend on the machine's cores
+        with threadpool_limits(1, user_api="blas"):
+            step = np.linalg.solve(J, res[:, rows].ravel())
+        zs[:, free] -= step.reshape(n, nf)
     res = residuals(zs)
     if not np.max(np.abs(res)) <= 1e-9:
         raise ValueError(f"the dynamic nominal did not converge on r_bar={r_bar}: relative "

@@ -21,6 +21,11 @@ reproduce it (``tests/test_controllers_reference.py``):
 Rounding is machine-dependent (see ``record_reference_rollouts.py``): the file records the
 kind of machine it was made on (``machine``), and the test replays it bit for bit on that kind
 and to a stated tolerance elsewhere. Do not re-record unless a change of behaviour is intended.
+
+Re-recorded on 2026-12-18, on the AVX2 machine that made it, when the minor-circle nominal's
+Newton solve was pinned to one BLAS thread (``record_reference_rollouts.py``): the file replayed
+bit for bit before that change; only its minor-circle episodes moved, by 9e-9 at most
+(relative).
 """
 
 from __future__ import annotations

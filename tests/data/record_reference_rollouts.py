@@ -25,6 +25,14 @@ the integrator does not control. Hence one file per kind of machine:
 
 On a kind of machine with no file, the test compares with the first file to a stated
 tolerance instead.
+
+Since 2026-12-18 the minor-circle nominal's Newton solve runs on one BLAS thread (its
+rounding depended on the thread count, so a machine with other cores, or a Dask worker with
+one thread, flew other last bits). A file recorded since carries the key
+:data:`ONE_THREAD_KEY`; in a file without it the minor-circle runs are compared to
+:data:`TOLERANCE` (they moved by 1e-10 typically, 8e-8 at most relative, in the held full
+deflections), the re-entry runs still bit for bit.
+The AVX2 file was re-recorded then; the first file was not (no AVX-512 machine was at hand).
 """
 
 from __future__ import annotations
@@ -79,6 +87,16 @@ def assert_matches(value: np.ndarray, ref: np.ndarray, name: str, exact: bool) -
     worst = float(np.nanmax(relative)) if relative.size else 0.0
     assert worst <= TOLERANCE, f"{name} differs by {worst:.3g} (relative)"
     np.testing.assert_array_equal(np.isnan(v), np.isnan(r), err_msg=f"{name}: NaNs differ")
+
+
+ONE_THREAD_KEY = "meta|minor_circle_nominal_one_blas_thread"
+"""Marks a file recorded since the minor-circle nominal was pinned to one BLAS thread."""
+
+
+def exact_for(reference: Any, env_id: str, exact: bool) -> bool:
+    """Whether run ``env_id`` of ``reference`` (a file of this kind of machine if ``exact``)
+    is compared bit for bit: not a minor-circle run of a file older than the pin."""
+    return exact and ("MinorCircle" not in env_id or ONE_THREAD_KEY in reference.files)
 
 
 def reference_path(key: str) -> Path:
@@ -177,6 +195,7 @@ def record() -> dict[str, np.ndarray]:
         for kind, run in (("scalar", scalar_run), ("vector", vector_run)):
             for field, arr in run(env_id, kw).items():
                 out[f"{env_id}|{name}|{kind}|{field}"] = arr
+    out[ONE_THREAD_KEY] = np.array(True)
     return out
 
 
