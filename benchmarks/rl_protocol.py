@@ -8,8 +8,10 @@ Run from the repository root::
 Resumable run by run (:mod:`controllers.rl.protocol`): a finished training or evaluation is
 never redone, so the sweep can be stopped at any time and continued later, across sessions.
 Runs go two at a time on a 2-core machine (``--workers``), each in its own process with one
-torch thread. The results (``results.md``, ``curves-<family>.png``, each run's ``run.json``,
-``eval.json`` and ``policy.zip``) go to ``benchmarks/results/rl`` (``--out``).
+torch thread: a local process pool by default, or Dask distributed (``--executor dask``: a
+local cluster, or the running one at ``--address``, whose workers must share ``--out``;
+:mod:`controllers.rl.sweep`). The results (``results.md``, ``curves-<family>.png``, each
+run's ``run.json``, ``eval.json`` and ``policy.zip``) go to ``benchmarks/results/rl`` (``--out``).
 """
 
 from __future__ import annotations
@@ -23,11 +25,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
-import concurrent.futures as cf  # noqa: E402
-import multiprocessing as mp  # noqa: E402
 from pathlib import Path  # noqa: E402
-
-from tqdm import tqdm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "rl"
@@ -35,7 +33,9 @@ OUT = ROOT / "benchmarks" / "results" / "rl"
 
 def main(argv: list[str] | None = None) -> None:
     """Parse the arguments, run the missing runs, print the report."""
-    from controllers.rl.protocol import SEEDS, plan, report, report_ood, run_one, run_ood
+    from controllers.engine import EXECUTORS
+    from controllers.rl.protocol import SEEDS, plan, report, report_ood
+    from controllers.rl.sweep import jobs_for, run_sweep
     from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -47,6 +47,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", type=int, default=None,
                     help="training seeds per algorithm (default: 5 PPO, 2 SAC, 2 TD3)")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--executor", choices=EXECUTORS, default="processes",
+                    help="where the runs go (default: %(default)s)")
+    ap.add_argument("--address", default=None,
+                    help="scheduler of a running Dask cluster (implies --executor dask)")
     ap.add_argument("--timesteps", type=int, default=None,
                     help="budget per run in place of the hyperparameter files' (a quick look)")
     ap.add_argument("--curriculum", action="store_true",
@@ -60,23 +64,10 @@ def main(argv: list[str] | None = None) -> None:
         ap.error(f"--workers must be >= 1, got {args.workers}")
     seeds = {a: (args.seeds if args.seeds is not None else SEEDS[a]) for a in args.algos}
     if not args.report:
-        runs = plan(args.families, seeds)
-        # spawned, not forked: a fresh interpreter per run, no thread pools inherited mid-use
-        spawn = mp.get_context("spawn")
-        with cf.ProcessPoolExecutor(args.workers, mp_context=spawn,
-                                    max_tasks_per_child=1) as pool, \
-                tqdm(total=len(runs), desc="runs", unit="run") as bar:
-            futures = {(pool.submit(run_ood, args.out, f, a, s) if args.ood else
-                        pool.submit(run_one, args.out, f, a, s, timesteps=args.timesteps,
-                                    curriculum=args.curriculum)):
-                       (f, a, s) for f, a, s in runs}
-            for fut in cf.as_completed(futures):
-                try:
-                    tqdm.write(fut.result())
-                except Exception as exc:  # one failed run does not stop the sweep
-                    f, a, s = futures[fut]
-                    tqdm.write(f"{f} {a} seed {s}: FAILED ({type(exc).__name__}: {exc})")
-                bar.update(1)
+        jobs = jobs_for(args.out, plan(args.families, seeds), timesteps=args.timesteps,
+                        curriculum=args.curriculum, ood=args.ood)
+        run_sweep(jobs, executor="dask" if args.address else args.executor,
+                  workers=args.workers, address=args.address)
     print(report(args.out))
     if args.ood:
         print(report_ood(args.out))

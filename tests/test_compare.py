@@ -1,11 +1,12 @@
 """The comparison: LQR is the lower bound, the results schema, resuming, the report."""
 
 import json
+import re
 
 import numpy as np
 import pytest
 
-import controllers.compare.runner as runner
+import controllers.compare.batch as flights
 from controllers.compare import Scenario, run_comparison, write_report
 from controllers.compare.metrics import EpisodeRecord, episode_metrics, pitch_spec_check
 from controllers.compare.scenarios import MC_DISTURBED, scenarios
@@ -64,6 +65,10 @@ def test_results_schema(results):
                         "saturation_s", "spec_deviation"):
                 assert set(a[key]) == {"mean", "p95"}
             assert isinstance(a["divergences"], int)
+            for key in ("hq_share", "hq_damping_share"):  # every loop here is covered
+                assert set(a[key]) == {"mean", "min"}
+                assert 0.0 <= a[key]["min"] <= a[key]["mean"] <= 1.0
+                assert a["hq_share"]["mean"] <= a["hq_damping_share"]["mean"]
     assert on_disk["scenarios"]["shuttle-x100-disturbed"]["disturbed"] is True
     # specification compliance is judged on clean runs only
     assert on_disk["scenarios"]["shuttle-x100-disturbed"]["controllers"]["gms"][
@@ -78,8 +83,8 @@ def test_resume_flies_nothing_again(results, monkeypatch):
     def fail(*args, **kwargs):
         raise AssertionError("an episode was flown again")
 
-    monkeypatch.setattr(runner, "fly_episode", fail)
-    monkeypatch.setattr(runner, "fly_batch", fail)
+    monkeypatch.setattr(flights, "fly_episode", fail)
+    monkeypatch.setattr(flights, "fly_batch", fail)
     again = run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
     # (compared as JSON text: the NaN of "no spec on disturbed runs" is not equal to itself)
     dump = json.dumps
@@ -114,6 +119,13 @@ def test_report(results):
     assert "| shuttle-x100-disturbed | gms | " in text.split("## Designer-neutral")[1]
     favours = text.split("Which scheduled design each criterion ranks first")[1]
     assert "| scenario | cost / LQR | envelope specification (violations) |" in favours
+    assert "HQ band share |" in favours
+    criteria = text.split("## Designer-neutral")[1].split("Which scheduled design")[0]
+    assert "in the HQ band, mean (worst)" in criteria
+    # the LQR on the clean lateral circle: a share in per cent, mean and worst episode
+    row = next(line for line in criteria.splitlines()
+               if line.startswith("| mc-lat-fast-disturbed | tv-lqr |"))
+    assert re.search(r"\| \d+ % \(\d+ %\) \| \d+ % \(\d+ %\) \|$", row), row
 
 
 def test_spec_deviation_is_zero_for_the_specified_envelope():
@@ -205,13 +217,13 @@ def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, m
 
     monkeypatch.setitem(REGISTRY, "ppo", dataclasses.replace(real, minor_circle=build))
     flown: list[int] = []
-    real_fly = runner.fly_batch
+    real_fly = flights.fly_batch
 
     def counting(env, ctrl, seeds):
         flown.extend(seeds)
         return real_fly(env, ctrl, seeds)
 
-    monkeypatch.setattr(runner, "fly_batch", counting)
+    monkeypatch.setattr(flights, "fly_batch", counting)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     assert flown == [0]  # the same file: read back

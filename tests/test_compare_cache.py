@@ -7,7 +7,7 @@ import warnings
 
 import pytest
 
-import controllers.compare.runner as runner
+import controllers.compare.batch as flights
 import controllers.files as files
 from controllers.compare import Scenario, run_comparison, write_report
 from controllers.compare.runner import CorruptEpisodeWarning, check_output
@@ -50,14 +50,14 @@ def test_a_corrupt_episode_is_named_and_flown_again(clean, tmp_path, content, re
     good = entry.read_bytes()
     entry.write_bytes(good[: len(good) // 2] if content is None else content)
     flown = []
-    real = runner.fly_batch
+    real = flights.fly_batch
 
     def counted(env, ctrl, seeds):
         flown.append((ctrl.name, list(seeds)))
         return real(env, ctrl, seeds)
 
     mp = pytest.MonkeyPatch()
-    mp.setattr(runner, "fly_batch", counted)
+    mp.setattr(flights, "fly_batch", counted)
     try:
         with pytest.warns(CorruptEpisodeWarning, match=str(entry)) as rec:
             again = run_comparison(SC, out, episodes=EPISODES, controllers=CTRLS,
@@ -104,8 +104,8 @@ def test_an_unusable_output_is_refused_before_any_episode(tmp_path, monkeypatch,
     def fail(*args, **kwargs):
         raise AssertionError("an episode was flown")
 
-    monkeypatch.setattr(runner, "fly_episode", fail)
-    monkeypatch.setattr(runner, "fly_batch", fail)
+    monkeypatch.setattr(flights, "fly_episode", fail)
+    monkeypatch.setattr(flights, "fly_batch", fail)
     a_file = tmp_path / "results.txt"
     a_file.write_text("not a folder")
     with pytest.raises(ValueError, match=r"output '.*results.txt' is a file, not a folder"):
@@ -139,8 +139,11 @@ def test_design_notes_appear_once_for_a_scenario_in_main_and_sweep(clean, tmp_pa
     assert notes and len(notes) == len(set(notes))
 
 
+@pytest.mark.parametrize("older", [("half_time_s", "overshoot"), ("hq_share", "hq_damping_share")])
 def test_an_episode_cached_before_the_response_criteria_is_flown_again_silently(clean,
-                                                                                 tmp_path):
+                                                                                 tmp_path,
+                                                                                 older):
+    """Written before the response criteria, or before the handling-qualities band."""
     src, expected = clean
     out = tmp_path / "cmp"
     for f in src.rglob("*.json"):
@@ -148,12 +151,13 @@ def test_an_episode_cached_before_the_response_criteria_is_flown_again_silently(
         dst.parent.mkdir(parents=True, exist_ok=True)
         old = json.loads(f.read_text())
         if "episodes" in f.parts and "tv-lqr" in f.parts:  # the older schema
-            old.pop("half_time_s")
-            old.pop("overshoot")
+            for key in older:
+                old.pop(key)
         dst.write_text(json.dumps(old))
     with warnings.catch_warnings():
         warnings.simplefilter("error", CorruptEpisodeWarning)
         again = run_comparison(SC, out, episodes=EPISODES, controllers=CTRLS, progress=False)
     assert _dump(again) == _dump(expected)
     assert "recovered" not in again["meta"]
-    assert "half_time_s" in json.loads((out / "episodes/mc-lat-fast/tv-lqr/0.json").read_text())
+    assert set(older) <= set(json.loads((out / "episodes/mc-lat-fast/tv-lqr/0.json")
+                                        .read_text()))

@@ -55,15 +55,17 @@ def test_the_upset_is_measured_in_observation_units():
 def test_the_report_ranks_fewer_unhalved_episodes_before_faster_ones():
     from controllers.compare.report import _favours
 
-    def agg(cost, viol, half, not_halved, over):
+    def agg(cost, viol, half, not_halved, over, hq):
         return {"cost_ratio_to_lqr": {"mean": cost}, "spec_violations": viol,
                 "half_time_s": {"mean": half}, "not_halved": not_halved,
-                "overshoot": {"mean": over}}
+                "overshoot": {"mean": over},
+                "hq_share": None if hq is None else {"mean": hq, "min": hq}}
 
     results = {"scenarios": {"s": {"controllers": {
-        "gms": agg(1.01, 0, 5.0, 0, 0.2),
-        "frozen-8": agg(1.02, None, 1.0, 2, 0.1),  # faster where it halves, but not always
-        "ppo": agg(1.00, 0, 0.1, 0, 0.0),  # not a scheduled design: not ranked
+        "gms": agg(1.01, 0, 5.0, 0, 0.2, 0.6),
+        "frozen-8": agg(1.02, None, 1.0, 2, 0.1, 0.9),  # faster where it halves, not always
+        "frozen-4-nearest": agg(1.03, 1, 6.0, 0, 0.3, None),  # a loop the band does not cover
+        "ppo": agg(1.00, 0, 0.1, 0, 0.0, 1.0),  # not a scheduled design: not ranked
     }}}}
     row = _favours(results, ["s"])[-1]
-    assert row == "| s | gms | gms | gms | frozen-8 |"
+    assert row == "| s | gms | gms | gms | frozen-8 | frozen-8 |"  # the larger share first

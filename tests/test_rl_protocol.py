@@ -84,3 +84,40 @@ def test_out_of_distribution_evaluation_and_table(sweep):
     text = report_ood(out, n_resamples=200)
     assert "| minor_circle_lat | ppo | mc-lat-r0.5-eps0.003 |" in text
     assert "| minor_circle_lat | ppo | mc-lat-r0.5-eps0.01 |" in text
+
+
+def test_a_sweep_on_a_local_cluster_reproduces_the_run_and_reports_a_failure(sweep, tmp_path):
+    """Seed 1 trained on a Dask worker (2 workers; the other job fails) has the learning curve
+    and full-episode costs of the same run trained in this process: same seed, same numbers."""
+    from controllers.rl.sweep import jobs_for, run_sweep
+
+    out, _ = sweep
+    lines: list[str] = []
+    status = run_sweep(jobs_for(tmp_path, [("minor_circle_lat", "ppo", 1),
+                                           ("no_such_family", "ppo", 0)],
+                                timesteps=2000, eval_seeds=(0, 1)),
+                       executor="dask", workers=2, progress=False, on_status=lines.append)
+    assert sorted(status) == sorted(lines) and len(status) == 2
+    (ok,) = [s for s in status if "FAILED" not in s]
+    assert ok.startswith("minor_circle_lat ppo seed 1: trained 3072 steps")
+    (failed,) = [s for s in status if "FAILED" in s]
+    assert failed.startswith("no_such_family ppo seed 0: FAILED (ValueError: unknown family")
+    here, there = out / "minor_circle_lat/ppo/seed1", tmp_path / "minor_circle_lat/ppo/seed1"
+    run_here = json.loads((here / "run.json").read_text())
+    run_there = json.loads((there / "run.json").read_text())
+    assert run_there["curve"] == run_here["curve"]
+    eval_here = json.loads((here / "eval.json").read_text())
+    eval_there = json.loads((there / "eval.json").read_text())
+    assert eval_there["clean"] == eval_here["clean"]
+    assert eval_there["disturbed"] == eval_here["disturbed"]
+
+
+def test_a_sweep_resumes_with_nothing_left_to_do(sweep):
+    from controllers.rl.sweep import jobs_for, run_sweep
+
+    out, _ = sweep
+    again = run_sweep(jobs_for(out, [("minor_circle_lat", "ppo", s) for s in (0, 1)],
+                               timesteps=2000, eval_seeds=(0, 1)),
+                      executor="serial", progress=False, on_status=lambda s: None)
+    assert again == [f"minor_circle_lat ppo seed {s}: trained before, evaluated before"
+                     for s in (0, 1)]

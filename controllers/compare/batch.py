@@ -1,7 +1,8 @@
-"""Fly a batch of Monte Carlo episodes at once through a scenario's native vector env.
+"""Fly Monte Carlo episodes: one at a time through the scalar env, or as one batch.
 
-:func:`fly_batch` is :func:`controllers.compare.runner.fly_episode` for ``N`` seeds in one
-pass: sub-environment ``i`` of the vector env reset with ``seed=seeds`` is the scalar env reset
+:func:`fly_episode` flies one seed through a scenario's scalar env. :func:`fly_batch` is
+:func:`fly_episode` for ``N`` seeds in one pass through its native vector env:
+sub-environment ``i`` of the vector env reset with ``seed=seeds`` is the scalar env reset
 with ``seeds[i]`` (bit for bit, :mod:`hypergym.envs.ltv_vector`), and every controller's batched
 ``act`` gives row by row what its single call gives (``tests/test_policies.py``), so each
 episode's record equals the per-episode runner's bit for bit (``tests/test_compare_batch.py``).
@@ -21,7 +22,37 @@ import numpy as np
 from controllers.compare.metrics import EpisodeRecord
 from controllers.protocol import Controller
 
-__all__ = ["fly_batch"]
+__all__ = ["fly_batch", "fly_episode"]
+
+
+def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
+    """Fly one episode of ``env`` under ``controller`` from ``reset(seed=seed)``."""
+    obs, info = env.reset(seed=seed)
+    controller.reset(seed=seed)
+    base = env.unwrapped
+    scales = np.asarray(base.scales, dtype=np.float64)
+    n = int(base.n_steps)
+    m = int(env.action_space.shape[0])
+    t = np.empty(n + 1)
+    x = np.empty((n + 1, len(info["state"])))
+    u = np.empty((n, m))
+    act = np.empty((n, m))
+    seen = np.empty((n, len(obs)))
+    t[0], x[0] = info["t"], info["state"]
+    cost, terminated, k = 0.0, False, 0
+    while k < n:
+        seen[k] = obs
+        a = controller.act(obs, float(t[k]))
+        obs, r, terminated, truncated, info = env.step(a)
+        act[k] = a
+        u[k] = info["controls"] if "controls" in info else info["delta_e"]
+        cost -= float(r)
+        k += 1
+        t[k], x[k] = info["t"], info["state"]
+        if terminated or truncated:
+            break
+    return EpisodeRecord(t[:k + 1], x[:k + 1], u[:k], act[:k], cost, bool(terminated),
+                         float(base.config.dt), seen[:k], scales)
 
 
 def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[EpisodeRecord]:
@@ -40,7 +71,7 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     Returns
     -------
     list of EpisodeRecord
-        Row ``i``'s episode, as :func:`~controllers.compare.runner.fly_episode` records it.
+        Row ``i``'s episode, as :func:`fly_episode` records it.
 
     Raises
     ------
@@ -53,12 +84,14 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     obs, info = venv.reset(seed=[int(s) for s in seeds])
     controller.reset(seed=int(seeds[0]))
     base = venv.unwrapped
+    scales = np.array(base.scales, dtype=np.float64)  # before an autoreset draws new ones
     n = int(base.n_steps)
     m = int(base.config.n_actions)
     t = np.empty((n + 1, n_env))
     x = np.empty((n + 1, n_env, np.shape(info["state"])[1]))
     u = np.empty((n, n_env, m))
     act = np.empty((n, n_env, m))
+    seen = np.empty((n, n_env, obs.shape[1]))
     cost = np.zeros(n_env)
     length = np.full(n_env, n)
     terminated = np.zeros(n_env, dtype=bool)
@@ -66,6 +99,7 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     t[0], x[0] = info["t"], info["state"]
     k = 0
     while k < n and active.any():
+        seen[k] = obs
         a = controller.act(obs, t[k])
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
@@ -81,4 +115,5 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     length[active] = k
     return [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
                           u[:length[i], i].copy(), act[:length[i], i].copy(), float(cost[i]),
-                          bool(terminated[i]), float(base.config.dt)) for i in range(n_env)]
+                          bool(terminated[i]), float(base.config.dt),
+                          seen[:length[i], i].copy(), scales[i].copy()) for i in range(n_env)]

@@ -33,8 +33,12 @@ def _run(args: argparse.Namespace) -> int:
         if not main and not sweep:
             raise ValueError(f"--only {args.only!r} matches no scenario")
     episodes = args.episodes if args.episodes is not None else (20 if args.all else 5)
+    if args.executor is None:
+        args.executor = "dask" if args.address else "serial"
     results = run_comparison(main + sweep, args.output, episodes=episodes, controllers=names,
-                             progress=not args.quiet, batch=not args.per_episode)
+                             progress=not args.quiet, batch=not args.per_episode,
+                             executor=args.executor, workers=args.workers,
+                             address=args.address, chunk=args.chunk)
     path = write_report(results, args.output, [s.name for s in main], [s.name for s in sweep])
     print(path.read_text().split("## Figures")[0])
     print(f"report: {path}\nresults: {args.output}/results.json")
@@ -65,4 +69,17 @@ def register(sub: Any) -> None:
                    help="fly one episode at a time through the scalar env instead of each "
                         "controller's seeds as one batch through the vector env (the same "
                         "results, bit for bit; slower)")
+    p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
+                   help="where the work units (one controller, one scenario, a batch of "
+                        "seeds) run: in this process (serial, the default), a pool of local "
+                        "processes, or Dask distributed: a local cluster, or the running one "
+                        "at --address; the results are the same bit for bit")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes of a local pool or cluster (default: the cores)")
+    p.add_argument("--address", default=None,
+                   help="scheduler of a running Dask cluster to join, e.g. tcp://host:8786 "
+                        "(implies --executor dask)")
+    p.add_argument("--chunk", type=int, default=None,
+                   help="seeds per work unit (default: all the episodes of a scenario and "
+                        "controller in one unit)")
     p.set_defaults(func=_run)

@@ -35,8 +35,8 @@ from numpy.typing import NDArray
 from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
-__all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "SPEC_BAND", "EpisodeRecord", "SpecCheck",
-           "aggregate", "episode_metrics", "episode_problem", "pitch_spec_check",
+__all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "HQ_KEYS", "SPEC_BAND", "EpisodeRecord",
+           "SpecCheck", "aggregate", "episode_metrics", "episode_problem", "pitch_spec_check",
            "response_criteria"]
 
 FloatArray = NDArray[np.float64]
@@ -65,6 +65,11 @@ class EpisodeRecord:
         Whether the episode hit a divergence limit.
     dt : float
         Control step (s).
+    obs : ndarray or None
+        The observations the controller acted on, ``(n, n_obs)`` (the handling-qualities band
+        linearises the controller there, :mod:`controllers.compare.handling`).
+    scales : ndarray or None
+        The episode's scale factors (:attr:`hypergym.envs.ltv_vector.LTVVectorEnv.scales`).
     """
 
     t: FloatArray
@@ -74,6 +79,8 @@ class EpisodeRecord:
     cost: float
     terminated: bool
     dt: float
+    obs: FloatArray | None = None
+    scales: FloatArray | None = None
 
 
 def _spec_deviation(rec: EpisodeRecord, model: PitchModel, spec: PitchSpec) -> float:
@@ -198,9 +205,12 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
 EPISODE_KEYS: tuple[str, ...] = ("cost", "ise_deg2s", "peak_error_deg", "effort_deg2s",
                                   "saturation_s", "diverged", "spec_deviation", "spec_violation")
 """The keys of :func:`episode_metrics`, which a cached episode must hold."""
-CRITERIA_KEYS: tuple[str, ...] = ("half_time_s", "overshoot")
-"""The :func:`response_criteria` keys; a cached episode without them predates them and is
-flown again (not corrupt)."""
+HQ_KEYS: tuple[str, ...] = ("hq_share", "hq_damping_share")
+"""The shares of an episode inside the frozen-time handling-qualities band and inside its
+damping limits (:mod:`controllers.compare.handling`)."""
+CRITERIA_KEYS: tuple[str, ...] = ("half_time_s", "overshoot", *HQ_KEYS)
+"""The designer-neutral criteria (:func:`response_criteria` and :data:`HQ_KEYS`); a cached
+episode without them predates them and is flown again (not corrupt)."""
 
 
 def _is_number(v: Any) -> bool:
@@ -272,6 +282,10 @@ def aggregate(per_seed: dict[int, dict[str, Any]], lqr: dict[int, dict[str, Any]
         out["half_time_s"] = _stats([per_seed[s]["half_time_s"] for s in seeds])
         out["not_halved"] = int(sum(per_seed[s]["half_time_s"] is None for s in seeds))
         out["overshoot"] = _stats([per_seed[s]["overshoot"] for s in seeds])
+        for key in HQ_KEYS:  # the mean share, and the worst episode's
+            shares = [per_seed[s][key] for s in seeds if per_seed[s][key] is not None]
+            out[key] = ({"mean": float(np.mean(shares)), "min": float(np.min(shares))}
+                        if shares else None)
     out["divergences"] = int(sum(per_seed[s]["diverged"] for s in seeds))
     flags = [per_seed[s]["spec_violation"] for s in seeds]
     out["spec_violations"] = None if any(f is None for f in flags) else int(sum(flags))

@@ -76,14 +76,21 @@ DESIGNS = ("gms", "gms-order0", "frozen-8", "frozen-4-nearest")
 def _criteria_table(results: dict[str, Any], names: list[str]) -> list[str]:
     """Designer-neutral criteria per scenario and controller (``metrics.response_criteria``)."""
     lines = ["| scenario | controller | time to halve the upset s, mean (p95) | not halved | "
-             "first overshoot / first peak, mean (p95) |", "|---|---|---|---|---|"]
+             "first overshoot / first peak, mean (p95) | in the HQ band, mean (worst) | "
+             "in its damping limits, mean (worst) |", "|---|---|---|---|---|---|---|"]
     for sc in names:
         for ctrl, a in results["scenarios"][sc]["controllers"].items():
             if "half_time_s" not in a:
                 continue
             lines.append(f"| {sc} | {ctrl} | {_fmt(a['half_time_s'], 3)} | "
-                         f"{a['not_halved']}/{a['episodes']} | {_fmt(a['overshoot'], 3)} |")
+                         f"{a['not_halved']}/{a['episodes']} | {_fmt(a['overshoot'], 3)} | "
+                         f"{_share(a.get('hq_share'))} | {_share(a.get('hq_damping_share'))} |")
     return lines
+
+
+def _share(s: dict[str, float] | None) -> str:
+    """A share of the episode, mean and worst episode, in per cent."""
+    return "-" if not s else f"{100 * s['mean']:.0f} % ({100 * s['min']:.0f} %)"
 
 
 def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
@@ -105,6 +112,7 @@ def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
         ("envelope specification (violations)", lambda a: a["spec_violations"]),
         ("time to halve the upset", halving),
         ("first overshoot", lambda a: mean(a, "overshoot")),
+        ("HQ band share", lambda a: None if not a.get("hq_share") else -a["hq_share"]["mean"]),
     ]
     lines = ["| scenario | " + " | ".join(c for c, _ in criteria) + " |",
              "|---|" + "---|" * len(criteria)]
@@ -199,22 +207,23 @@ def _plots(results: dict[str, Any], main: list[str], sweep: list[str], out: Path
     plt = pyplot()
     files = []
     ctrls = [c for c in _controllers(results, main) if c != "open-loop"]
-    vals = np.array([[(results["scenarios"][s]["controllers"].get(c, {}).get(
-        "cost_ratio_to_lqr") or {}).get("mean", np.nan) for s in main] for c in ctrls])
-    fig, ax = plt.subplots(figsize=(max(8.0, 0.7 * len(main) + 3), 0.5 * len(ctrls) + 2.5))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        im = ax.imshow(np.log10(vals), cmap="viridis", aspect="auto")
-    for i in range(len(ctrls)):
-        for j in range(len(main)):
-            if np.isfinite(vals[i, j]):
-                ax.text(j, i, f"{vals[i, j]:.3g}", ha="center", va="center", fontsize=7,
-                        color="w" if vals[i, j] > 3 else "k")
-    ax.set_xticks(range(len(main)), main, rotation=60, ha="right", fontsize=8)
-    ax.set_yticks(range(len(ctrls)), ctrls, fontsize=8)
-    fig.colorbar(im, ax=ax, label="log10(cost / time-varying LQR), mean")
-    ax.set_title("cost relative to the time-varying LQR")
-    save_figure(fig, out / "cost_ratio.png", dpi=100)
-    files.append("cost_ratio.png")
+    if main and ctrls:  # (a run of sweep scenarios only has no main table)
+        vals = np.array([[(results["scenarios"][s]["controllers"].get(c, {}).get(
+            "cost_ratio_to_lqr") or {}).get("mean", np.nan) for s in main] for c in ctrls])
+        fig, ax = plt.subplots(figsize=(max(8.0, 0.7 * len(main) + 3), 0.5 * len(ctrls) + 2.5))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            im = ax.imshow(np.log10(vals), cmap="viridis", aspect="auto")
+        for i in range(len(ctrls)):
+            for j in range(len(main)):
+                if np.isfinite(vals[i, j]):
+                    ax.text(j, i, f"{vals[i, j]:.3g}", ha="center", va="center", fontsize=7,
+                            color="w" if vals[i, j] > 3 else "k")
+        ax.set_xticks(range(len(main)), main, rotation=60, ha="right", fontsize=8)
+        ax.set_yticks(range(len(ctrls)), ctrls, fontsize=8)
+        fig.colorbar(im, ax=ax, label="log10(cost / time-varying LQR), mean")
+        ax.set_title("cost relative to the time-varying LQR")
+        save_figure(fig, out / "cost_ratio.png", dpi=100)
+        files.append("cost_ratio.png")
 
     groups = sweep_groups(results, sweep)
     if groups:
@@ -292,7 +301,13 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
               "Beside the envelope specification, which the GMS design is built to meet: the "
               "time after which the state (in the env's observation units: deg, deg/s, m/s) "
               f"stays within {HALF:g} of its initial size, and the error angle's "
-              "first overshoot past zero over its first peak. Neither is a design target of "
+              "first overshoot past zero over its first peak; and the share of the episode in "
+              "which the frozen-time closed loop (the controller linearised where it acted) "
+              "meets handling-qualities limits borrowed from MIL-F-8785C, Level 1, "
+              "Category B: short-period damping 0.30-2.0 and CAP 0.085-3.6, phugoid damping "
+              ">= 0.04, Dutch roll damping >= 0.08, zeta omega >= 0.15 and omega >= 0.4 "
+              "rad/s, roll mode <= 1.4 s, spiral doubling >= 20 s "
+              "(`controllers.compare.handling`). None of these is a design target of "
               "any controller here.", "", *_criteria_table(results, main), "",
               "Which scheduled design each criterion ranks first (ties listed together; a "
               "design that does not halve the upset in an episode ranks behind those that "

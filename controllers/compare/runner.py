@@ -1,10 +1,17 @@
 """Run the comparison: every controller on every scenario over Monte Carlo seeds, resumable.
 
-Each (scenario, controller) flies its seeds as one batch through the scenario's native vector
-env (:mod:`controllers.compare.batch`; ``batch=False`` flies one episode at a time through the
-scalar env, with the same results bit for bit). Each episode's metrics are written to
-``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its batch finishes; a rerun
-with the same ``DIR`` loads them instead of flying the episode again, so an interrupted
+The work is cut into units, one controller on one scenario over a batch of seeds
+(:class:`~controllers.compare.units.WorkUnit`; ``chunk`` seeds at most, by default all of
+them), and each unit flies its seeds as one batch through the scenario's native vector env
+(``batch=False`` flies one episode at a time through the scalar env, with the same results bit
+for bit). The units run where the ``executor`` says (:mod:`controllers.engine`): in this
+process one after another (the default: no service, no extra process), in a pool of local
+processes, or on a Dask cluster, local or joined by address; the results, ``results.json``
+and the episode files are the same wherever they ran, apart from the wall time.
+
+This process owns the cache: each episode's metrics are written to
+``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its unit comes back, and a
+rerun with the same ``DIR`` sends only the seeds the cache lacks, so an interrupted
 ``hypergym compare --all`` resumes where it stopped. A learned policy's episodes carry its
 file's fingerprint, so a policy republished under the same name is flown again rather than
 read back. Episodes with the same seed see the same initial state, parameter draws and
@@ -25,30 +32,19 @@ from __future__ import annotations
 import tempfile
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from controllers.compare.batch import fly_batch
-from controllers.compare.metrics import (
-    CRITERIA_KEYS,
-    EpisodeRecord,
-    aggregate,
-    episode_metrics,
-    episode_problem,
-)
+from controllers.compare.batch import fly_episode
+from controllers.compare.metrics import CRITERIA_KEYS, aggregate, episode_problem
 from controllers.compare.registry import REGISTRY
-from controllers.compare.scenarios import (
-    CONTROLLERS,
-    DEFAULT_SPEC,
-    Scenario,
-    build_controllers,
-    spec_function,
-)
+from controllers.compare.scenarios import CONTROLLERS, DEFAULT_SPEC, POLICY_DIR, Scenario
+from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_unit
+from controllers.engine import check_executor, open_executor, run_units
 from controllers.files import CorruptFileError, atomic_write_json, read_json
-from controllers.protocol import Controller
 
 __all__ = ["CorruptEpisodeWarning", "check_output", "design_notes", "fly_episode",
            "run_comparison"]
@@ -56,42 +52,6 @@ __all__ = ["CorruptEpisodeWarning", "check_output", "design_notes", "fly_episode
 
 class CorruptEpisodeWarning(RuntimeWarning):
     """A cached episode could not be read and is flown again (the message names the file)."""
-
-
-def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
-    """Fly one episode of ``env`` under ``controller`` from ``reset(seed=seed)``."""
-    obs, info = env.reset(seed=seed)
-    controller.reset(seed=seed)
-    base = env.unwrapped
-    n = int(base.n_steps)
-    m = int(env.action_space.shape[0])
-    t = np.empty(n + 1)
-    x = np.empty((n + 1, len(info["state"])))
-    u = np.empty((n, m))
-    act = np.empty((n, m))
-    t[0], x[0] = info["t"], info["state"]
-    cost, terminated, k = 0.0, False, 0
-    while k < n:
-        a = controller.act(obs, float(t[k]))
-        obs, r, terminated, truncated, info = env.step(a)
-        act[k] = a
-        u[k] = info["controls"] if "controls" in info else info["delta_e"]
-        cost -= float(r)
-        k += 1
-        t[k], x[k] = info["t"], info["state"]
-        if terminated or truncated:
-            break
-    return EpisodeRecord(t[:k + 1], x[:k + 1], u[:k], act[:k], cost, bool(terminated),
-                         float(base.config.dt))
-
-
-def design_notes(controller: Controller) -> dict[str, list[str]]:
-    """The warnings and stated assumptions of a scheduled design (empty for other kinds)."""
-    sched = getattr(controller, "schedule", None)
-    if sched is None:
-        return {}
-    warnings, assumptions = list(sched.warnings), list(sched.assumptions)
-    return {k: v for k, v in (("warnings", warnings), ("assumptions", assumptions)) if v}
 
 
 def _cache_path(out: Path, scenario: str, controller: str, seed: int) -> Path:
@@ -129,8 +89,12 @@ def check_output(out: str | Path) -> Path:
     return path
 
 
-def _cached(path: Path, mark: str | None, recovered: list[str]) -> dict[str, Any] | None:
-    """The cached metrics at ``path``, or None to fly the episode (missing, stale, corrupt)."""
+def _cached(path: Path, recovered: list[str]) -> dict[str, Any] | None:
+    """The cached metrics at ``path``, or None to fly the episode (missing, old, corrupt).
+
+    Whether a learned policy's entry is stale (another fingerprint) is for the unit to say:
+    only it builds the controller.
+    """
     if not path.exists():
         return None
     try:
@@ -141,16 +105,33 @@ def _cached(path: Path, mark: str | None, recovered: list[str]) -> dict[str, Any
     except CorruptFileError as exc:
         recovered.append(f"{exc.path}: {exc.reason}")
         warnings.warn(f"{exc.path} is corrupt ({exc.reason}); flying that episode again",
-                      CorruptEpisodeWarning, stacklevel=3)
+                      CorruptEpisodeWarning, stacklevel=4)
         return None
     if any(k not in m for k in CRITERIA_KEYS):  # written before the response criteria
         return None
-    return m if m.get("fingerprint") == mark else None
+    return m
+
+
+def _chunks(seeds: list[int], chunk: int | None) -> Iterator[tuple[int, ...]]:
+    size = len(seeds) if chunk is None else int(chunk)
+    for i in range(0, len(seeds), size):
+        yield tuple(seeds[i:i + size])
+
+
+def _positive(name: str, value: Any) -> int:
+    """``value`` as a positive int (a numpy integer too), or a ValueError naming it."""
+    ok = isinstance(value, int | np.integer) and not isinstance(value, bool) and value >= 1
+    if not ok:
+        raise ValueError(f"{name}={value!r} must be a positive integer")
+    return int(value)
 
 
 def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: int,
                    controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
-                   progress: bool = True, batch: bool = True) -> dict[str, Any]:
+                   progress: bool = True, batch: bool = True, executor: str = "serial",
+                   workers: int | None = None, address: str | None = None,
+                   chunk: int | None = None, policy_dir: str | Path = POLICY_DIR
+                   ) -> dict[str, Any]:
     """Run (or resume) the comparison and return the results dictionary.
 
     Parameters
@@ -166,27 +147,47 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
     seed0 : int
         First seed.
     progress : bool
-        Show a progress bar.
+        Show a progress bar (episodes, flown or read from the cache).
     batch : bool
-        Fly each (scenario, controller)'s seeds as one batch through the scenario's native
-        vector env (:func:`~controllers.compare.batch.fly_batch`; every seed is flown when one
-        of them is missing from the cache), or one episode at a time through its scalar env
-        (``False``). Both give the same results bit for bit.
+        Fly each unit's seeds as one batch through the scenario's native vector env
+        (:func:`~controllers.compare.batch.fly_batch`; every seed of the unit is flown when
+        one of them is missing from the cache), or one episode at a time through its scalar
+        env (``False``). Both give the same results bit for bit.
+    executor : {"serial", "processes", "dask"}
+        Where the units run (:func:`controllers.engine.open_executor`); the results are the
+        same bit for bit.
+    workers : int, optional
+        Worker processes of a local pool or cluster (default: the usable cores).
+    address : str, optional
+        Scheduler address of a running Dask cluster to join (``executor="dask"``).
+    chunk : int, optional
+        Seeds per unit (default: all of them, one unit per scenario and controller). Smaller
+        units spread one pair over several workers; each unit designs its controller again.
+    policy_dir : str or Path
+        Where the learned policies are (on a cluster: a path every worker can read).
 
     Returns
     -------
     dict
         ``{"scenarios": {name: {controller: aggregate}}, "skipped": [...], "meta": {...}}``.
+
+    Raises
+    ------
+    ValueError
+        For episodes, workers or chunk that are not positive integers, an unknown controller
+        or executor, two different scenarios of one name, or an unusable ``out``.
     """
     from tqdm import tqdm
 
-    if int(episodes) != episodes or episodes < 1:
-        raise ValueError(f"episodes={episodes!r} must be a positive integer")
+    episodes = _positive("episodes", episodes)
+    if chunk is not None:
+        chunk = _positive("chunk", chunk)
     unknown = sorted(set(controllers) - set(REGISTRY))
     if unknown:
         raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
+    check_executor(executor, workers, address)
     out = check_output(out)
-    seeds = list(range(seed0, seed0 + int(episodes)))
+    seeds = list(range(int(seed0), int(seed0) + episodes))
     recovered: list[str] = []
     unique: dict[str, Scenario] = {}
     for sc in scenarios:  # a scenario listed twice (a sweep point that is a main scenario)
@@ -194,57 +195,61 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             raise ValueError(f"two different scenarios are named {sc.name!r}")
     scenarios = list(unique.values())
     results: dict[str, Any] = {"scenarios": {}, "skipped": [], "meta": {
-        "episodes": int(episodes), "seeds": seeds, "spec": {
+        "episodes": episodes, "seeds": seeds, "spec": {
             "zeta": DEFAULT_SPEC.zeta, "kappa": DEFAULT_SPEC.kappa,
             "omega_min": DEFAULT_SPEC.omega_min}}}
-    total = len(scenarios) * len(controllers) * len(seeds)
+    cache: dict[tuple[str, str, int], dict[str, Any] | None] = {}
+    units: list[WorkUnit] = []
+    for sc in scenarios:
+        for name in controllers:
+            for part in _chunks(seeds, chunk):
+                have = {}
+                for s in part:
+                    m = cache[sc.name, name, s] = _cached(_cache_path(out, sc.name, name, s),
+                                                          recovered)
+                    if m is not None:
+                        have[s] = m.get("fingerprint")
+                units.append(WorkUnit(sc, name, part, have, batch, Path(policy_dir)))
+    done: dict[tuple[str, str], list[UnitResult]] = {}
     t_start = time.perf_counter()
-    with tqdm(total=total, desc="episodes", unit="ep", disable=not progress) as bar:
-        for sc in scenarios:
-            env = sc.make_vec_env(len(seeds)) if batch else sc.make_env()
-            ctrls, skipped = build_controllers(sc, env, tuple(controllers))
-            results["skipped"] += [f"{sc.name}: {s}" for s in skipped]
-            bar.update(len(skipped) * len(seeds))
-            check = None if sc.disturbed else spec_function(sc)
-            error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
-            to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
-            per: dict[str, dict[int, dict[str, Any]]] = {}
-            for ctrl in ctrls:
-                bar.set_postfix_str(f"{sc.name} / {ctrl.name}")
-                # a learned policy's episodes are cached with its file's fingerprint: a
-                # republished policy of the same name is flown again, not read back
-                mark = getattr(ctrl, "fingerprint", None)
-                paths = {seed: _cache_path(out, sc.name, ctrl.name, seed) for seed in seeds}
-                cached: dict[int, Any] = {seed: _cached(paths[seed], mark, recovered)
-                                          for seed in seeds}
-                missing = [seed for seed in seeds if cached[seed] is None]
-                records: dict[int, EpisodeRecord] = {}
-                if missing and batch:
-                    records = dict(zip(seeds, fly_batch(env, ctrl, seeds), strict=True))
-                for seed in seeds:
-                    m = cached[seed]
-                    if m is None:
-                        rec = records[seed] if batch else fly_episode(env, ctrl, seed)
-                        m = episode_metrics(rec, check, error_index, to_obs)
-                        if mark is not None:
-                            m["fingerprint"] = mark
-                        atomic_write_json(paths[seed], m)
-                    cached[seed] = m
-                    if not batch:
-                        bar.update(1)
-                if batch:
-                    bar.update(len(seeds))
-                per[ctrl.name] = cached
-            lqr = per.get("tv-lqr")
-            notes = {c.name: design_notes(c) for c in ctrls if design_notes(c)}
-            results["scenarios"][sc.name] = {
-                "design_notes": notes,
-                "profile": sc.profile, "compression": sc.compression,
-                "disturbed": sc.disturbed, "loop": sc.loop, "r_bar": sc.r_bar, "eps": sc.eps,
-                "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
-            env.close()
+    with tqdm(total=len(scenarios) * len(controllers) * len(seeds), unit="ep",
+              disable=not progress) as bar, \
+            open_executor(executor, workers=workers, address=address) as ex:
+        for res in run_units(ex, fly_unit, units):
+            u = res.unit
+            for s, m in res.metrics.items():  # written as each unit comes back: resumable
+                atomic_write_json(_cache_path(out, u.scenario.name, u.controller, s), m)
+                cache[u.scenario.name, u.controller, s] = m
+            done.setdefault((u.scenario.name, u.controller), []).append(res)
+            bar.set_postfix_str(f"{u.scenario.name} / {u.controller}")
+            bar.update(len(u.seeds))
+    for sc in scenarios:
+        per: dict[str, dict[int, dict[str, Any]]] = {}
+        notes: dict[str, dict[str, list[str]]] = {}
+        for name in controllers:
+            first = done[sc.name, name][0]
+            if first.skipped is not None:
+                results["skipped"].append(f"{sc.name}: {first.skipped}")
+                continue
+            per[name] = {s: _entry(cache, sc.name, name, s) for s in seeds}
+            if first.notes:
+                notes[name] = first.notes
+        lqr = per.get("tv-lqr")
+        results["scenarios"][sc.name] = {
+            "design_notes": notes,
+            "profile": sc.profile, "compression": sc.compression,
+            "disturbed": sc.disturbed, "loop": sc.loop, "r_bar": sc.r_bar, "eps": sc.eps,
+            "controllers": {name: aggregate(v, lqr) for name, v in per.items()}}
     results["meta"]["wall_time_s"] = time.perf_counter() - t_start
     if recovered:
         results["meta"]["recovered"] = recovered
     atomic_write_json(out / "results.json", results)
     return results
+
+
+def _entry(cache: dict[tuple[str, str, int], dict[str, Any] | None], scenario: str,
+           controller: str, seed: int) -> dict[str, Any]:
+    m = cache[scenario, controller, seed]
+    if m is None:  # pragma: no cover - every unit came back, or run_units raised
+        raise RuntimeError(f"no episode for {scenario} / {controller} / seed {seed}")
+    return m
