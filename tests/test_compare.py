@@ -125,7 +125,7 @@ def test_report(results):
     # the LQR on the clean lateral circle: a share in per cent, mean and worst episode
     row = next(line for line in criteria.splitlines()
                if line.startswith("| mc-lat-fast-disturbed | tv-lqr |"))
-    assert re.search(r"\| \d+ % \(\d+ %\) \| \d+ % \(\d+ %\) \|$", row), row
+    assert re.search(r"\| [\d.]+ % \([\d.]+ %\) \| [\d.]+ % \([\d.]+ %\) \|$", row), row
 
 
 def test_spec_deviation_is_zero_for_the_specified_envelope():

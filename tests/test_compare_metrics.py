@@ -69,3 +69,13 @@ def test_the_report_ranks_fewer_unhalved_episodes_before_faster_ones():
     }}}}
     row = _favours(results, ["s"])[-1]
     assert row == "| s | gms | gms | gms | frozen-8 | frozen-8 |"  # the larger share first
+
+
+def test_a_share_is_never_printed_above_its_mean():
+    """Five episodes at 0.955 sum to a mean one bit below it; the report prints both alike."""
+    from controllers.compare.report import _share
+
+    shares = [0.955] * 5
+    mean = float(np.mean(shares))
+    assert _share({"mean": mean, "min": min(shares)}) == "95.5 % (95.5 %)"
+    assert _share(None) == "-"

@@ -90,7 +90,11 @@ def _criteria_table(results: dict[str, Any], names: list[str]) -> list[str]:
 
 def _share(s: dict[str, float] | None) -> str:
     """A share of the episode, mean and worst episode, in per cent."""
-    return "-" if not s else f"{100 * s['mean']:.0f} % ({100 * s['min']:.0f} %)"
+    if not s:
+        return "-"
+    # rounded first, so that a mean equal to the worst in all but its last bit prints as it
+    mean, worst = (round(100 * s[k], 6) for k in ("mean", "min"))
+    return f"{mean:.1f} % ({worst:.1f} %)"
 
 
 def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
