@@ -173,6 +173,9 @@ class LTVCore:
             self.slot_j = np.full(N, -1, dtype=np.intp)
         self.z = np.zeros((N, n + m + n_w))
         self._entries: FloatArray | None = None
+        self.generation = 0
+        """Resets so far (of any environments): what a step keeps between resets is stale
+        once it changes (:mod:`hypergym.envs.vector_step`)."""
         q = spec.Q
         self.q_pair = (float(q[0, 0]), float(2.0 * q[0, 1]), float(q[1, 1])) if self.pair else None
         self.r_pair = float(spec.R[0, 0]) if self.pair and m == 1 else None
@@ -206,6 +209,7 @@ class LTVCore:
         options : sequence of ResetOptions
             One per environment of ``idx`` (validated).
         """
+        self.generation += 1
         spec = self.spec
         plant = spec.plant
         b = spec.initial_bounds
@@ -305,13 +309,17 @@ class LTVCore:
             M[own] = self.slots[own, k[own] % CHUNK]
         return M
 
-    def load_entries(self, k: NDArray[np.intp]) -> FloatArray:
-        """The same transitions entry-major, ``(n (n + m), N)``: contiguous rows per entry."""
+    def entries(self) -> FloatArray:
+        """The nominal transitions entry-major, ``(n (n + m), n_steps)`` (built once)."""
         T = self._entries
         if T is None:
             M = self.nominal.array()
             T = self._entries = np.ascontiguousarray(M.reshape(M.shape[0], -1).T)
-        R = np.take(T, k, axis=1)
+        return T
+
+    def load_entries(self, k: NDArray[np.intp]) -> FloatArray:
+        """The same transitions entry-major, ``(n (n + m), N)``: contiguous rows per entry."""
+        R = np.take(self.entries(), k, axis=1)
         own = self._own_chunks(k)
         if own.size:
             R[:, own] = self.slots[own, k[own] % CHUNK].reshape(own.size, -1).T

@@ -261,6 +261,20 @@ class BatchedGusts:
         j0, j = self._intervals(k)
         return self._times(self._x, self.tables.C_T[j] if j0 is None else self.tables.C_T[j0])
 
+    def value_at(self, j0: int | None, k: NDArray[np.intp]) -> FloatArray:
+        """:meth:`value`, knowing that every environment is in interval ``j0`` (None: unknown)."""
+        if j0 is None:
+            return self.value(k)
+        return self._times(self._x, self.tables.C_T[j0])
+
+    def step_at(self, j0: int | None, k: NDArray[np.intp], noise: FloatArray) -> None:
+        """:meth:`step`, knowing that every environment is in interval ``j0`` (None: unknown)."""
+        if j0 is None:
+            self.step(k, noise)
+            return
+        tab = self.tables
+        self._x = self._times(self._x, tab.Ad_T[j0]) + self._times(noise, tab.F_T[j0])
+
     def step(self, k: NDArray[np.intp], noise: FloatArray) -> None:
         """Advance every environment by one control step from its step ``k``.
 

@@ -45,6 +45,7 @@ from hypergym.envs.core import LTVCore
 from hypergym.envs.ltv_env import check_render_mode
 from hypergym.envs.spec import EnvParams, EnvSpec
 from hypergym.envs.validate import as_actions, options_dict
+from hypergym.envs.vector_step import BatchStep
 from hypergym.models.discretize import CHUNK
 
 __all__ = ["LTVVectorEnv", "parse_seeds"]
@@ -127,6 +128,9 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         self.core = LTVCore(spec, N, per_env_chunks=True)
         self._no_options = spec.parse_options(None)  # autoresets use the make-kwargs
         self._prev_done = np.zeros(N, dtype=bool)
+        self._any_done = False
+        self._none_done = np.zeros(N, dtype=bool)
+        self._fast = BatchStep(self.core, self.max_episode_steps)
         self._mask = np.ones(N, dtype=bool)
         self._elevon = spec.n_actions == 1 and spec.plant.inputs[0].name == "d_delta_e"
         self._history: list[tuple[FloatArray, FloatArray, FloatArray]] = []
@@ -180,6 +184,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         core = self.core
         core.rngs = [seeding.np_random(s)[0] for s in seeds]
         self._prev_done[:] = False
+        self._any_done = False
         core.reset(core.all, per_env)
         if self.render_mode is not None:
             self._history = []
@@ -256,6 +261,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
                 rngs[i] = seeding.np_random(None if s is None else int(s))[0]
         core.rngs = rngs
         self._prev_done[idx] = False
+        self._any_done = bool(self._prev_done.any())
         core.reset(idx, per_env)
         if self.render_mode is not None:
             if first or n == N:
@@ -288,23 +294,29 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
             raise RuntimeError("call reset() before step()")
         spec = self.config
         N, m = self.num_envs, spec.n_actions
-        shape = np.shape(actions)
-        if shape != (N, m) and not (m == 1 and shape == (N,)):
-            raise ValueError(f"actions must have shape ({N}, {m})"
-                             f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
-        a = as_actions(actions, (N, m), "actions")
+        # the checks of the action in a few attribute reads for the usual float array
+        if type(actions) is np.ndarray and actions.shape == (N, m) and actions.dtype.kind == "f":
+            a = actions.astype(np.float64, copy=False)
+        else:
+            shape = np.shape(actions)
+            if shape != (N, m) and not (m == 1 and shape == (N,)):
+                raise ValueError(f"actions must have shape ({N}, {m})"
+                                 f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
+            a = as_actions(actions, (N, m), "actions")
         # a finite sum (one pass) says every entry is; only a non-finite one is looked into
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
             raise ValueError(f"actions of sub-environments {bad.tolist()} are not finite: "
                              f"{a[bad].tolist()}; NaN or inf is not a valid command")
         # ufuncs rather than np.clip: the same values as the scalar env
-        u = np.minimum(np.maximum(a, -1.0), 1.0) * spec.u_max
+        u = np.maximum(a, -1.0)
+        np.minimum(u, 1.0, out=u)
+        u *= spec.u_max
+        any_done = self._any_done
         done = self._prev_done
-        any_done = bool(done.any())
-        idx = np.flatnonzero(done)
+        idx = np.flatnonzero(done) if any_done else None
         k = core.k
-        if any_done:  # their step is discarded: run it on a row they already hold
+        if idx is not None:  # their step is discarded: run it on a row they already hold
             if core.stepper is None:
                 sj = core.slot_j[idx]
                 k = k.copy()
@@ -314,30 +326,36 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
                 assert core.planar is not None
                 core.planar[:, idx] = core.stepper.initial(np.zeros(idx.size),
                                                            np.zeros(idx.size))
-        w = core.gust_input(k)
-        x = core.advance(k, u, w, idx if any_done else None)
-        core.advance_gusts(k, done if any_done else None)
+        fast = self._fast
+        x = fast.advance(k, u, idx, done if any_done else None)
         k = k + 1
-        cost_state, cost_control = core.costs(x, u)
-        reward = -(cost_state + cost_control) * spec.dt
-        terminated = core.outside(x)
-        truncated = core.truncations(k, terminated, self.max_episode_steps)
+        cost_state, cost_control = fast.costs(x, u)
+        reward = cost_state + cost_control
+        np.negative(reward, out=reward)
+        reward *= spec.dt
+        terminated, any_term = fast.outside(x)
+        truncated, any_trunc = fast.truncations(k, terminated)
         core.x, core.k = x, k
-        if any_done:
+        if idx is not None:
             core.reset(idx, [self._no_options] * idx.size)
             for arr in (reward, cost_state, cost_control, u):
                 arr[idx] = 0.0
             terminated[idx] = False
             truncated[idx] = False
-        self._prev_done = terminated | truncated
+            any_term = bool(terminated.any())
+            any_trunc = bool(truncated.any())
+        if any_term or any_trunc:
+            self._prev_done, self._any_done = terminated | truncated, True
+        else:  # an array only ever cleared: no copy of the flags needed
+            self._prev_done, self._any_done = self._none_done, False
         if self.render_mode is not None:
-            if any_done:
+            if idx is not None:
                 self._starts[idx] = len(self._history)
             self._record(np.where(done[:, None], math.nan, u) if any_done else u)
-        obs = core.observe(beyond=np.flatnonzero(terminated))
+        obs = fast.observe(any_term, terminated)
         mask = self._mask
         info = {"cost_state": cost_state, "cost_control": cost_control,
-                "state": core.x.copy(), "t": self._time(), "controls": u,
+                "state": core.x.copy(), "t": fast.time(), "controls": u,
                 "_cost_state": mask, "_cost_control": mask, "_state": mask, "_t": mask,
                 "_controls": mask}
         if self._elevon:

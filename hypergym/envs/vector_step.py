@@ -1,0 +1,241 @@
+r"""The per-step path of the native vector env, with its per-spec arrays prepared once.
+
+A step of a vector env of a few tens of sub-environments costs in numpy call overhead, not in
+arithmetic: each call on arrays of ``N`` rows costs about a microsecond whatever ``N``. So
+:class:`BatchStep` computes what :class:`~hypergym.envs.core.LTVCore`'s methods compute, with
+the same floating-point operations on every element (so the same bits), in fewer calls:
+
+* A two-state plant's step ``y_i = sum_j r_ij z_j`` (:func:`~hypergym.envs.kernels.
+  pair_advance`) forms all its products in one multiplication of the entries laid out
+  ``(2, c, N)`` by the inputs ``z`` laid out ``(c, N)``, then adds them up column by column in
+  the kernel's order; its costs ``q0 x0 x0 + q1 x0 x1 + q2 x1 x1`` and ``r u u`` likewise form
+  their four products in two multiplications of gathered rows.
+* What only changes at a reset is kept as Python numbers: the steps every sub-environment can
+  still take before one of them can truncate, or leave its chunk of own transitions, or its
+  interval of the gust filters (each sub-environment advances one step per step). While such a
+  margin lasts, the per-step test it stands for is skipped (its result is known: no
+  truncation, the chunks and the interval in hand); at its end the core's own method runs.
+  :attr:`LTVCore.generation` says when a reset has made them stale.
+* Where no state has left its divergence limits (one count), the flags are fresh zeros and the
+  observation is written straight into its float32 row: without sensor noise the bounds then
+  need no clipping (:attr:`LTVCore.inside_observed_inside`), and a float64 product stored into
+  float32 is rounded once, as the assignment of the float64 array rounds it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hypergym.envs.core import LTVCore
+from hypergym.models.discretize import CHUNK
+
+__all__ = ["BatchStep"]
+
+FloatArray = NDArray[np.float64]
+
+_FAR = 1 << 62
+"""A margin that never runs out."""
+
+
+class BatchStep:
+    """One step of every sub-environment of a vector env's core (module notes).
+
+    Parameters
+    ----------
+    core : LTVCore
+        The vector env's core (``per_env_chunks=True``).
+    max_episode_steps : int or None
+        The vector env's time limit.
+    """
+
+    def __init__(self, core: LTVCore, max_episode_steps: int | None) -> None:
+        spec = core.spec
+        self.core = core
+        self.max_steps = max_episode_steps
+        N, n, m = core.n_envs, core.n, core.m
+        self.times = spec.t0 + np.arange(spec.n_steps + 1) * spec.dt
+        """``t0 + k dt`` of every step ``k``: the vector env's times, elementwise alike."""
+        self.limits = spec.limits
+        self.lim_rows = spec.limits[:, None]
+        self.to_obs = spec.to_obs
+        self.no_clip = core.inside_observed_inside
+        self.words = core.n in (2, 4, 8)
+        n_w = core.gust_cols.size
+        self.gust_all_cols = bool(np.array_equal(core.gust_cols, np.arange(n_w))) if (
+            core.gusts is not None and n_w == len(core.gusts.tables.channels)) else False
+        self.pair = core.pair and core.stepper is None
+        if self.pair:
+            c = n + m + n_w
+            self.c = c
+            self.z = np.zeros((c, N))  # [x0, x1, u..., w...] of every sub-environment
+            self.T3: FloatArray | None = None
+            self.pair_cost = core.r_pair is not None and core.q_pair is not None
+            if self.pair_cost:
+                assert core.q_pair is not None and core.r_pair is not None
+                q0, q1, q2 = core.q_pair
+                self.qr = np.array([q0, q1, q2, core.r_pair])[:, None]
+                # the first and second factors of (q0 x0) x0, (q1 x0) x1, (q2 x1) x1, (r u) u
+                self.first = np.array([0, 0, 1, 2], dtype=np.intp)
+                self.second = np.array([0, 1, 1, 2], dtype=np.intp)
+        self.gen = -1
+        self.own = np.empty(0, dtype=np.intp)
+        self.until_end = 0
+        self.chunk_left = 0
+        self.interval_left = 0
+        self.interval = 0
+
+    # ------------------------------------------------------------------------ margins
+    def _refresh(self) -> None:
+        """Recompute what only changes at a reset (after one, or at the first step)."""
+        core = self.core
+        self.gen = core.generation
+        self.own = np.flatnonzero(~core.is_nominal)
+        self.chunk_left = 0 if self.own.size else _FAR
+        self.interval_left = 0
+        # the steps left before one of the sub-environments can truncate (core.truncations)
+        end = np.full(core.n_envs, _FAR, dtype=np.int64)
+        if core.own_end.any():
+            end = np.where(core.own_end, core.k_end, end)
+        if self.max_steps is not None:
+            end = np.minimum(end, core.k0 + self.max_steps)
+        self.until_end = int((end - core.k).min())
+
+    def _chunks(self, k: NDArray[np.intp]) -> NDArray[np.intp]:
+        """:meth:`LTVCore._own_chunks`, skipped while every own chunk in hand lasts."""
+        if self.chunk_left > 0:
+            return self.own
+        own = self.core._own_chunks(k)
+        self.chunk_left = int((CHUNK - k[own] % CHUNK).min()) if own.size else _FAR
+        return own
+
+    def _interval(self, k: NDArray[np.intp]) -> int | None:
+        """The gust interval shared by every sub-environment at ``k``, or None."""
+        if self.interval_left > 0:
+            return self.interval
+        assert self.core.gusts is not None
+        tab = self.core.gusts.tables
+        spi, last = tab.steps_per_interval, tab.Ad_T.shape[0] - 1
+        j = np.minimum(k // spi, last)
+        j0 = int(j[0])
+        if not bool(np.all(j == j0)):
+            return None
+        self.interval = j0
+        # the last interval lasts to the end of the grid; the others to their last step
+        self.interval_left = _FAR if j0 == last else int(((j0 + 1) * spi - k).min())
+        return j0
+
+    # -------------------------------------------------------------------------- stepping
+    def advance(self, k: NDArray[np.intp], u: FloatArray, blank: NDArray[np.intp] | None,
+                done: NDArray[np.bool_] | None) -> FloatArray:
+        """The states ``(N, n)`` after one step from ``k`` (``blank``: discarded rows).
+
+        Draws the gusts' driving noise of the rows not ``done``, as
+        :meth:`LTVCore.advance_gusts` does.
+        """
+        core = self.core
+        if self.gen != core.generation:
+            self._refresh()
+        if blank is not None:  # rows moved to steps of their choice: no margin holds
+            self.chunk_left = self.interval_left = 0
+        w = None
+        gusts = core.gusts
+        j0 = None
+        if gusts is not None:
+            j0 = self._interval(k)
+            g = gusts.value_at(j0, k)
+            if not self.gust_all_cols:
+                g = g[:, core.gust_cols]
+            w = g / np.take(core.divisors, k, axis=0)
+        if core.stepper is not None:
+            x = core.advance(k, u, w, blank)
+        elif self.pair:
+            x = self._pair(k, u, w, blank).T
+        else:
+            M = np.take(core.nominal.array(), k, axis=0)
+            own = self._chunks(k)
+            if own.size:
+                M[own] = core.slots[own, k[own] % CHUNK]
+            x = core.apply(M, u, w, blank)
+        if gusts is not None and core.gust_noise is not None:
+            if done is not None:
+                active = np.flatnonzero(~done)
+                noise = np.zeros((core.n_envs, gusts.n_states))
+                noise[active] = core.gust_noise.next(core.rngs, active)
+            else:
+                noise = core.gust_noise.next(core.rngs)
+            gusts.step_at(j0, k, noise)
+        self.chunk_left -= 1
+        self.interval_left -= 1
+        return x
+
+    def _pair(self, k: NDArray[np.intp], u: FloatArray, w: FloatArray | None,
+              blank: NDArray[np.intp] | None) -> FloatArray:
+        """:meth:`LTVCore._pair` as ``(2, N)``: all products in one multiplication."""
+        core = self.core
+        T3 = self.T3
+        if T3 is None:
+            T = core.entries()
+            T3 = self.T3 = T.reshape(2, self.c, T.shape[1])
+        z = self.z
+        m = core.m
+        z[:2] = core.x.T
+        z[2:2 + m] = u.T
+        if w is not None:
+            z[2 + m:] = w.T
+        if blank is not None and blank.size:
+            z[:, blank] = 0.0
+        R = np.take(T3, k, axis=2)  # (2, c, N)
+        own = self._chunks(k)
+        if own.size:
+            R.reshape(2 * self.c, -1)[:, own] = core.slots[own, k[own] % CHUNK].reshape(
+                own.size, -1).T
+        np.multiply(R, z, out=R)
+        # r_0 x0 + r_1 x1, then + r_j v_j for each input and gust, as pair_advance adds
+        y = R[:, 0] + R[:, 1]
+        for j in range(2, self.c):
+            y += R[:, j]
+        return y
+
+    def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """:meth:`LTVCore.costs` of the states just computed by :meth:`advance`."""
+        if not (self.pair and self.pair_cost):
+            return self.core.costs(x, u)
+        z = self.z
+        z[:2] = x.T  # now [x0, x1, u]: the factors of both costs
+        F = np.take(z, self.first, axis=0)
+        F *= self.qr
+        F *= np.take(z, self.second, axis=0)
+        cost_state = F[0] + F[1]
+        cost_state += F[2]
+        return cost_state, F[3]
+
+    def outside(self, x: FloatArray) -> tuple[NDArray[np.bool_], bool]:
+        """:meth:`LTVCore.outside` and whether any is: zeros after one count if none is."""
+        inside = np.abs(x) <= self.limits
+        if np.count_nonzero(inside) == inside.size:
+            return np.zeros(x.shape[0], dtype=bool), False
+        return self.core.outside(x), True
+
+    def truncations(self, k: NDArray[np.intp], terminated: NDArray[np.bool_]
+                    ) -> tuple[NDArray[np.bool_], bool]:
+        """:meth:`LTVCore.truncations` after the step to ``k``, and whether any is."""
+        self.until_end -= 1
+        if self.until_end > 0:
+            return np.zeros(k.shape, dtype=bool), False
+        truncated = self.core.truncations(k, terminated, self.max_steps)
+        return truncated, bool(truncated.any())
+
+    def observe(self, any_outside: bool, terminated: NDArray[np.bool_]) -> NDArray[np.float32]:
+        """:meth:`LTVCore.observe` of every sub-environment after the step."""
+        core = self.core
+        if core.sensor is not None or any_outside or not self.no_clip:
+            return core.observe(beyond=np.flatnonzero(terminated))
+        obs = np.take(core.spec.schedule_rows, core.k, axis=0)
+        # inside the limits, nothing to clip: the float64 products rounded once on storing
+        np.multiply(core.x, self.to_obs, out=obs[:, :core.n])
+        return obs
+
+    def time(self) -> FloatArray:
+        """``t0 + k dt`` of every sub-environment (s)."""
+        return np.take(self.times, self.core.k)
