@@ -279,6 +279,8 @@ def diagonal_quadratic(d: FloatArray) -> Callable[[FloatArray], FloatArray]:
         raise ValueError(f"diagonal_quadratic needs weights >= +0.0, got {d.tolist()}")
     lanes = [[j for j in order if d[j] != 0.0] for order in lane_order(d.size)]
     lanes = [lane for lane in lanes if lane]
+    if len(lanes) == 2 and all(b == a + 1 for a, b in zip(*lanes, strict=False)):
+        return _paired_quadratic(d, lanes[0], lanes[1])
 
     def quadratic(x: FloatArray) -> FloatArray:
         t = x * d
@@ -290,6 +292,33 @@ def diagonal_quadratic(d: FloatArray) -> Callable[[FloatArray], FloatArray]:
                 acc = t[:, j] + acc
             total = acc if total is None else total + acc
         return np.zeros(x.shape[0]) if total is None else np.ascontiguousarray(total)
+
+    return quadratic
+
+
+def _paired_quadratic(d: FloatArray, lane0: list[int], lane1: list[int]
+                      ) -> Callable[[FloatArray], FloatArray]:
+    """:func:`diagonal_quadratic` where the two lanes take neighbouring columns side by side.
+
+    Where lane 1 adds column ``j + 1`` whenever lane 0 adds column ``j`` (every weight of a
+    pair non-zero), both accumulators advance in one addition of two-column slices, and only
+    the columns one lane has past the other's end are added one by one: the same additions.
+    """
+    both = lane0[:len(lane1)]
+    tail0, tail1 = lane0[len(both):], lane1[len(both):]
+
+    def quadratic(x: FloatArray) -> FloatArray:
+        t = x * d
+        t *= x
+        acc = t[:, both[0]:both[0] + 2]
+        for j in both[1:]:
+            acc = t[:, j:j + 2] + acc
+        a0, a1 = acc[:, 0], acc[:, 1]
+        for j in tail0:
+            a0 = t[:, j] + a0
+        for j in tail1:
+            a1 = t[:, j] + a1
+        return a0 + a1
 
     return quadratic
 

@@ -296,7 +296,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         N, m = self.num_envs, spec.n_actions
         # the checks of the action in a few attribute reads for the usual float array
         if type(actions) is np.ndarray and actions.shape == (N, m) and actions.dtype.kind == "f":
-            a = actions.astype(np.float64, copy=False)
+            a: NDArray[np.floating[Any]] = actions  # cast to float64 by the clipping below
         else:
             shape = np.shape(actions)
             if shape != (N, m) and not (m == 1 and shape == (N,)):
@@ -304,12 +304,12 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
                                  f"{f' or ({N},)' if m == 1 else ''}, got {shape}")
             a = as_actions(actions, (N, m), "actions")
         # a finite sum (one pass) says every entry is; only a non-finite one is looked into
-        if not math.isfinite(a.sum()) and not np.isfinite(a).all():
+        if not math.isfinite(np.add.reduce(a, axis=None)) and not np.isfinite(a).all():
             bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
             raise ValueError(f"actions of sub-environments {bad.tolist()} are not finite: "
                              f"{a[bad].tolist()}; NaN or inf is not a valid command")
         # ufuncs rather than np.clip: the same values as the scalar env
-        u = np.maximum(a, -1.0)
+        u = np.maximum(a, -1.0, dtype=np.float64)
         np.minimum(u, 1.0, out=u)
         u *= spec.u_max
         any_done = self._any_done

@@ -76,10 +76,14 @@ class NormalStreams:
         self._blocks: NDArray[np.float64] = np.empty((self.n_envs, self.steps, *shape))
         self._i = np.full(self.n_envs, self.steps, dtype=np.intp)
         self._all = np.arange(self.n_envs, dtype=np.intp)
+        self._left = 0
+        """Draws that every environment has left in its block, at least: while there are, a
+        draw of all of them needs no look at their positions."""
 
     def clear(self, index: NDArray[np.intp] | slice) -> None:
         """Discard the undrawn rest of the blocks of environments ``index``."""
         self._i[index] = self.steps
+        self._left = 0
 
     def next(self, rngs: Sequence[np.random.Generator],
              index: NDArray[np.intp] | None = None) -> NDArray[np.float64]:
@@ -94,6 +98,12 @@ class NormalStreams:
                 p = 0
             self._i[0] = p + 1
             return self._blocks[:, p]
+        if index is None and self._left > 0:
+            pos = self._i
+            out = self._blocks[self._all, pos]
+            pos += 1
+            self._left -= 1
+            return out
         idx = self._all if index is None else index
         pos = self._i[idx]
         for i in idx[pos >= self.steps]:
@@ -102,4 +112,5 @@ class NormalStreams:
         pos = self._i[idx]
         out = self._blocks[idx, pos]
         self._i[idx] = pos + 1
+        self._left = self.steps - int(self._i.max()) if index is None else 0
         return out

@@ -68,16 +68,19 @@ class BatchStep:
         if self.pair:
             c = n + m + n_w
             self.c = c
-            self.z = np.zeros((c, N))  # [x0, x1, u..., w...] of every sub-environment
+            # [x0, x1, u..., w...] of every sub-environment; its first two rows are the state
+            # (the core's x is their transpose, so a step writes its state there in place)
+            self.z = np.zeros((c, N))
+            self.x_view = self.z[:2].T
             self.T3: FloatArray | None = None
             self.pair_cost = core.r_pair is not None and core.q_pair is not None
             if self.pair_cost:
                 assert core.q_pair is not None and core.r_pair is not None
                 q0, q1, q2 = core.q_pair
-                self.qr = np.array([q0, q1, q2, core.r_pair])[:, None]
-                # the first and second factors of (q0 x0) x0, (q1 x0) x1, (q2 x1) x1, (r u) u
-                self.first = np.array([0, 0, 1, 2], dtype=np.intp)
-                self.second = np.array([0, 1, 1, 2], dtype=np.intp)
+                # G[i, j] = (W_ij z_i) z_j over [x0, x1, u]: (q0 x0) x0, (q1 x0) x1, (q2 x1) x1
+                # and (r u) u among them, in two multiplications (the others are unused)
+                self.weights = np.array([[q0, q1, 0.0], [0.0, q2, 0.0], [0.0, 0.0, core.r_pair]]
+                                        )[:, :, None]
         self.gen = -1
         self.own = np.empty(0, dtype=np.intp)
         self.until_end = 0
@@ -146,13 +149,13 @@ class BatchStep:
             g = gusts.value_at(j0, k)
             if not self.gust_all_cols:
                 g = g[:, core.gust_cols]
-            w = g / np.take(core.divisors, k, axis=0)
+            w = g / core.divisors.take(k, axis=0)
         if core.stepper is not None:
             x = core.advance(k, u, w, blank)
         elif self.pair:
-            x = self._pair(k, u, w, blank).T
+            x = self._pair(k, u, w, blank)
         else:
-            M = np.take(core.nominal.array(), k, axis=0)
+            M = core.nominal.array().take(k, axis=0)
             own = self._chunks(k)
             if own.size:
                 M[own] = core.slots[own, k[own] % CHUNK]
@@ -171,7 +174,7 @@ class BatchStep:
 
     def _pair(self, k: NDArray[np.intp], u: FloatArray, w: FloatArray | None,
               blank: NDArray[np.intp] | None) -> FloatArray:
-        """:meth:`LTVCore._pair` as ``(2, N)``: all products in one multiplication."""
+        """:meth:`LTVCore._pair`: all products in one multiplication, the state into ``z``."""
         core = self.core
         T3 = self.T3
         if T3 is None:
@@ -179,36 +182,37 @@ class BatchStep:
             T3 = self.T3 = T.reshape(2, self.c, T.shape[1])
         z = self.z
         m = core.m
-        z[:2] = core.x.T
+        if core.x is not self.x_view:  # a state of the core's own (before the first step)
+            z[:2] = core.x.T
         z[2:2 + m] = u.T
         if w is not None:
             z[2 + m:] = w.T
         if blank is not None and blank.size:
             z[:, blank] = 0.0
-        R = np.take(T3, k, axis=2)  # (2, c, N)
+        R = T3.take(k, axis=2)  # (2, c, N)
         own = self._chunks(k)
         if own.size:
             R.reshape(2 * self.c, -1)[:, own] = core.slots[own, k[own] % CHUNK].reshape(
                 own.size, -1).T
         np.multiply(R, z, out=R)
-        # r_0 x0 + r_1 x1, then + r_j v_j for each input and gust, as pair_advance adds
-        y = R[:, 0] + R[:, 1]
+        # r_0 x0 + r_1 x1, then + r_j v_j for each input and gust, as pair_advance adds; the
+        # products are formed, so the state rows of z take the new state
+        y = z[:2]
+        np.add(R[:, 0], R[:, 1], out=y)
         for j in range(2, self.c):
             y += R[:, j]
-        return y
+        return self.x_view
 
     def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
         """:meth:`LTVCore.costs` of the states just computed by :meth:`advance`."""
         if not (self.pair and self.pair_cost):
             return self.core.costs(x, u)
-        z = self.z
-        z[:2] = x.T  # now [x0, x1, u]: the factors of both costs
-        F = np.take(z, self.first, axis=0)
-        F *= self.qr
-        F *= np.take(z, self.second, axis=0)
-        cost_state = F[0] + F[1]
-        cost_state += F[2]
-        return cost_state, F[3]
+        z = self.z[:3]  # [x0, x1, u] after the step: x is its transpose
+        G = np.multiply(self.weights, z[:, None])
+        G *= z[None]
+        cost_state = G[0, 0] + G[0, 1]
+        cost_state += G[1, 1]
+        return cost_state, G[2, 2]
 
     def outside(self, x: FloatArray) -> tuple[NDArray[np.bool_], bool]:
         """:meth:`LTVCore.outside` and whether any is: zeros after one count if none is."""
@@ -229,13 +233,24 @@ class BatchStep:
     def observe(self, any_outside: bool, terminated: NDArray[np.bool_]) -> NDArray[np.float32]:
         """:meth:`LTVCore.observe` of every sub-environment after the step."""
         core = self.core
-        if core.sensor is not None or any_outside or not self.no_clip:
+        spec = core.spec
+        if core.sensor is not None and spec.sensor_noise is not None:
+            # x + s * noise, scaled, clipped in float64 and rounded once on storing: the
+            # operations of LTVCore.observe, in place (a sum or product in either order)
+            v = core.sensor.next(core.rngs) * spec.sensor_noise
+            v += core.x
+            v *= self.to_obs
+            np.fmin(v, core._high, out=v)
+            obs = spec.schedule_rows.take(core.k, axis=0)
+            np.maximum(v, core._low, out=obs[:, :core.n])
+            return obs
+        if any_outside or not self.no_clip:
             return core.observe(beyond=np.flatnonzero(terminated))
-        obs = np.take(core.spec.schedule_rows, core.k, axis=0)
+        obs = spec.schedule_rows.take(core.k, axis=0)
         # inside the limits, nothing to clip: the float64 products rounded once on storing
         np.multiply(core.x, self.to_obs, out=obs[:, :core.n])
         return obs
 
     def time(self) -> FloatArray:
         """``t0 + k dt`` of every sub-environment (s)."""
-        return np.take(self.times, self.core.k)
+        return np.asarray(self.times.take(self.core.k), dtype=np.float64)
