@@ -76,16 +76,50 @@ class _SampledLaw:
         return np.asarray((1.0 - f_) * self.K[i_] + f_ * self.K[i_ + 1])
 
 
+class _StepTimes:
+    """The times ``t0 + k dt`` of an environment's steps, to find the steps of a batch's times.
+
+    A batch of observations comes at the times the environment gives, which are these floats
+    (:class:`~hypergym.envs.ltv_vector.LTVVectorEnv` computes them alike); a law tabulated at
+    them once gives, at such a time, what evaluating it there gives. Only times equal to a
+    step's in every bit are found, so any other time is evaluated as it is.
+    """
+
+    def __init__(self, env: Any) -> None:
+        spec = env.unwrapped.config
+        self.times = spec.t0 + np.arange(spec.n_steps + 1) * spec.dt
+        self._bits = self.times.view(np.int64)
+
+    def steps(self, t: Any) -> NDArray[np.intp] | None:
+        """The steps ``k`` whose times are ``t (N,)`` bit for bit, or None."""
+        if type(t) is not np.ndarray or t.dtype != np.float64 or t.ndim != 1:
+            return None
+        k = self.times.searchsorted(t)
+        if np.count_nonzero(self._bits.take(k, mode="clip") != t.view(np.int64)):
+            return None
+        return k
+
+
 def _action(delta_e: float, delta_max: float) -> NDArray[np.float32]:
     return np.array([min(max(delta_e / delta_max, -1.0), 1.0)], dtype=np.float32)
 
 
 def _pitch_actions(K: NDArray[np.float64], obs: NDArray[Any], delta_max: float
                    ) -> NDArray[np.float32]:
-    """:func:`_action` of ``-(k_alpha d_alpha + k_q d_q)`` for every row of a batch."""
-    o = np.asarray(obs, dtype=np.float64)
-    delta_e = -(K[:, 0] * o[:, 0] + K[:, 1] * o[:, 1]) * _DEG
-    return np.minimum(np.maximum(delta_e / delta_max, -1.0), 1.0).astype(np.float32)[:, None]
+    """:func:`_action` of ``-(k_alpha d_alpha + k_q d_q)`` for every row of a batch.
+
+    In place, the float32 observations cast to float64 by the product and the float64
+    command rounded to float32 once on storing: the operations of the single call.
+    """
+    p = np.multiply(K, np.asarray(obs)[:, :2], dtype=np.float64)
+    delta_e = p[:, 0] + p[:, 1]
+    np.negative(delta_e, out=delta_e)
+    delta_e *= _DEG
+    delta_e /= delta_max
+    np.maximum(delta_e, -1.0, out=delta_e)
+    out = np.empty((len(delta_e), 1), dtype=np.float32)
+    np.minimum(delta_e, 1.0, out=out[:, 0])
+    return out
 
 
 def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -94,16 +128,28 @@ def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[n
 
 
 def _feedback(K: NDArray[np.float64], obs: NDArray[Any], to_state: NDArray[np.float64],
-              u_max: NDArray[np.float64], cols: NDArray[np.intp]) -> NDArray[np.float32]:
+              u_max: NDArray[np.float64], cols: NDArray[np.intp], in_order: bool = False
+              ) -> NDArray[np.float32]:
     """Normalised, clipped ``u = -K x`` on the action columns ``cols`` (others zero).
 
     One observation ``(n_obs,)`` with ``K`` of shape ``(m, n)``, or a batch ``(N, n_obs)`` with
     ``(N, m, n)``. A re-entry pitch law (``(1, 2)``: d_alpha, d_q in deg and deg/s) is computed
-    as the scalar sum ``-(k_alpha d_alpha + k_q d_q)`` in rad.
+    as the scalar sum ``-(k_alpha d_alpha + k_q d_q)`` in rad. ``in_order``: ``cols`` are
+    every action in order.
     """
     if np.ndim(obs) == 2:
         if K.shape[1:] == (1, 2):
             return _pitch_actions(K[:, 0], obs, float(u_max[0]))
+        if in_order:
+            # in place, the rounding to float32 on storing (as in _pitch_actions)
+            x = np.multiply(np.asarray(obs)[:, :K.shape[2]], to_state, dtype=np.float64)
+            v = _matrix_actions(K, x)
+            np.negative(v, out=v)
+            v /= u_max
+            np.maximum(v, -1.0, out=v)
+            out = np.empty(v.shape, dtype=np.float32)
+            np.minimum(v, 1.0, out=out)
+            return out
         x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * to_state
         rows = np.zeros((len(x), len(u_max)))
         rows[:, cols] = -_matrix_actions(K, x) / u_max[cols]
@@ -125,8 +171,9 @@ class ScheduledFeedback:
     schedule : GainSchedule
         Gain law along the nominal (time in s of the environment's profile), ``K(t)`` of shape
         ``(m, n)`` in SI, sampled over its :attr:`~GainSchedule.interval`.
-    env : gymnasium.Env
-        The environment it acts in (for the observation and action scaling, :func:`env_io`).
+    env : gymnasium.Env or gymnasium.vector.VectorEnv
+        The environment it acts in (for the observation and action scaling, :func:`env_io`,
+        and its step times, at which a batch's gains are tabulated).
     columns : sequence of int, optional
         Action index of each of the ``m`` design inputs (the others are held at zero, e.g.
         the thrust of a design that uses the elevon only); default the first ``m``.
@@ -154,6 +201,9 @@ class ScheduledFeedback:
         if np.any((self._cols < 0) | (self._cols >= len(self._u_max))):
             raise ValueError(f"columns {self._cols.tolist()} must lie in "
                              f"0..{len(self._u_max) - 1} (the environment's actions)")
+        self._in_order = bool(np.array_equal(self._cols, np.arange(len(self._u_max))))
+        self._steps = _StepTimes(env)
+        self._on_steps: NDArray[np.float64] | None = None  # the law at every step's time
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the law is static."""
@@ -163,8 +213,21 @@ class ScheduledFeedback:
         return self._law(t)
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
-        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch."""
-        return _feedback(self.gains(t), obs, self._to_state, self._u_max, self._cols)
+        """Normalised command at observation ``obs`` and time ``t`` (s), or a batch.
+
+        A batch at the environment's step times takes the gains tabulated there (the same
+        values: :class:`_StepTimes`).
+        """
+        if np.ndim(obs) != 2:
+            return _feedback(self.gains(t), obs, self._to_state, self._u_max, self._cols)
+        k = self._steps.steps(t)
+        if k is None:
+            K = self.gains(t)
+        else:
+            if self._on_steps is None:
+                self._on_steps = self.gains(self._steps.times)
+            K = self._on_steps.take(k, axis=0)
+        return _feedback(K, obs, self._to_state, self._u_max, self._cols, self._in_order)
 
 
 class TVLQR:
@@ -189,6 +252,10 @@ class TVLQR:
         self._gains: NDArray[np.float64] | None = None
         self._to_state, self._u_max = env_io(env)
         self._vector = isinstance(self.env, gym.vector.VectorEnv)
+        self._cols = np.arange(len(self._u_max))
+        self._steps = _StepTimes(env)
+        self._rows = np.empty(0, dtype=np.intp)
+        self._on_steps: NDArray[np.intp] | None = None  # the step index at every step's time
 
     def _solve(self, Phi: NDArray[np.float64], Gamma: NDArray[np.float64]) -> TVLQRSolution:
         cfg = self.env.config
@@ -212,6 +279,8 @@ class TVLQR:
             self.solutions.append(by_scales[key])
         self.solution = self.solutions[0]
         self._gains = np.stack([s.K for s in self.solutions])
+        self._rows = np.arange(len(self._gains))
+        self._on_steps = None
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
         """Normalised command at observation ``obs`` and time ``t`` (s), or a batch.
@@ -228,10 +297,17 @@ class TVLQR:
             if np.ndim(obs) != 2 or len(obs) != len(self._gains):
                 raise ValueError(f"a TV-LQR on a vector env of {len(self._gains)} acts on its "
                                  f"whole batch, got observations of shape {np.shape(obs)}")
-            # every sub-environment's solution has the same time grid: one index per row
-            rows = np.arange(len(self._gains))
-            K = self._gains[rows, self.solution.step_index(t)]
-        return _feedback(K, obs, self._to_state, self._u_max, np.arange(len(self._u_max)))
+            # every sub-environment's solution has the same time grid: one index per row,
+            # tabulated at the environment's step times (the same values: _StepTimes)
+            k = self._steps.steps(t)
+            if k is None:
+                index = self.solution.step_index(t)
+            else:
+                if self._on_steps is None:
+                    self._on_steps = self.solution.step_index(self._steps.times)
+                index = self._on_steps.take(k)
+            K = self._gains[self._rows, index]
+        return _feedback(K, obs, self._to_state, self._u_max, self._cols, True)
 
 
 class ZeroControl:

@@ -120,9 +120,18 @@ class NumpyActor:
         """Normalised actions of a batch of raw observations ``(N, n_obs) -> (N, m)``."""
         z = (np.asarray(obs, dtype=np.float64) - self._offset) / self._scale
         z = z.astype(np.float32).astype(np.float64)  # what SB3 is fed: float32
-        if self._n0 is not None:
+        n0 = self._n0
+        if n0 is not None and len(z) > 1 and not np.count_nonzero(z[1:, n0:] != z[0, n0:]):
+            # every row has the same zero-state input (a batch at one step of the profile): its
+            # hidden part once, subtracted from every row's. Each row of the products is a
+            # row's own (as a batch of one and of many agree), so the values are the same.
+            z0 = z[:1].copy()
+            z0[:, :n0] = 0.0
+            both = _run(self._body, np.concatenate([z, z0]))
+            h = both[:len(z)] - both[len(z):]
+        elif n0 is not None:
             z0 = z.copy()
-            z0[:, :self._n0] = 0.0
+            z0[:, :n0] = 0.0
             both = _run(self._body, np.concatenate([z, z0]))
             h = both[:len(z)] - both[len(z):]
         else:
