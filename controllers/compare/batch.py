@@ -65,19 +65,27 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     active = np.ones(n_env, dtype=bool)
     t[0], x[0] = info["t"], info["state"]
     k = 0
-    while k < n and active.any():
+    every = True  # no episode has ended yet: every row is active (fewer numpy calls a step)
+    while k < n:
         a = controller.act(obs, t[k])
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
         u[k] = info["controls"]
         # the scalar runner's sum, episode by episode: one float64 subtraction per row
-        cost[active] -= r[active]
+        if every:
+            cost -= r
+        else:
+            cost[active] -= r[active]
         k += 1
         t[k], x[k] = info["t"], info["state"]
-        ended = active & (term | trunc)
-        length[ended] = k
-        terminated |= ended & term
-        active &= ~ended
+        if np.count_nonzero(term) or np.count_nonzero(trunc):
+            ended = active & (term | trunc)
+            length[ended] = k
+            terminated |= ended & term
+            active &= ~ended
+            every = bool(active.all())
+            if not active.any():
+                break
     length[active] = k
     return [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
                           u[:length[i], i].copy(), act[:length[i], i].copy(), float(cost[i]),
