@@ -189,12 +189,15 @@ class BatchStep:
             z[2 + m:] = w.T
         if blank is not None and blank.size:
             z[:, blank] = 0.0
-        R = T3.take(k, axis=2)  # (2, c, N)
         own = self._chunks(k)
-        if own.size:
-            R.reshape(2 * self.c, -1)[:, own] = core.slots[own, k[own] % CHUNK].reshape(
-                own.size, -1).T
-        np.multiply(R, z, out=R)
+        if own.size == core.n_envs:  # every one on its own transitions (randomised)
+            R = np.multiply(core.slots[own, k % CHUNK].transpose(1, 2, 0), z)
+        else:
+            R = T3.take(k, axis=2)  # (2, c, N)
+            if own.size:
+                R.reshape(2 * self.c, -1)[:, own] = core.slots[own, k[own] % CHUNK].reshape(
+                    own.size, -1).T
+            np.multiply(R, z, out=R)
         # r_0 x0 + r_1 x1, then + r_j v_j for each input and gust, as pair_advance adds; the
         # products are formed, so the state rows of z take the new state
         y = z[:2]
