@@ -31,7 +31,6 @@ Actions. One rule for every env: an array of shape ``(num_envs, m)``, or ``(num_
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Sequence
 from typing import Any, ClassVar
 
@@ -44,42 +43,13 @@ from numpy.typing import NDArray
 from hypergym.envs.core import LTVCore
 from hypergym.envs.ltv_env import check_render_mode
 from hypergym.envs.spec import EnvParams, EnvSpec
-from hypergym.envs.validate import as_actions, options_dict
+from hypergym.envs.validate import as_actions, is_int, options_dict, parse_seeds
 from hypergym.envs.vector_step import BatchStep
 from hypergym.models.discretize import CHUNK
 
 __all__ = ["LTVVectorEnv", "parse_seeds"]
 
 FloatArray = NDArray[np.float64]
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
-
-
-def parse_seeds(seed: Any, n: int) -> list[int] | None:
-    """The sub-environment seeds of ``reset(seed=...)``: None, an int, or ``n`` ints.
-
-    Raises
-    ------
-    ValueError
-        For a seed that is not None, a non-negative integer or a sequence of ``n`` of them
-        (a string, a float, a bool, a wrong count), naming it.
-    """
-    if seed is None:
-        return None
-    if _is_int(seed):
-        if seed < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-        return [int(seed) + i for i in range(n)]
-    if isinstance(seed, str | bytes) or not isinstance(seed, Sequence | np.ndarray):
-        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
-                         f"of them, got {seed!r} of type {type(seed).__name__}")
-    seeds = list(seed)
-    if len(seeds) != n or not all(_is_int(s) and s >= 0 for s in seeds):
-        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
-                         f"non-negative integers, got {seed!r}")
-    return [int(s) for s in seeds]
 
 
 class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
@@ -105,7 +75,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
 
     def __init__(self, num_envs: int = 1, *, max_episode_steps: int | None = None,
                  render_mode: str | None = None, **kwargs: Any) -> None:
-        if not _is_int(num_envs) or num_envs < 1:
+        if not is_int(num_envs) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
         self.params = self.params_type.from_kwargs(**kwargs)
@@ -113,7 +83,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         if max_episode_steps is None and self.default_max_episode_steps:
             max_episode_steps = spec.n_steps
         if max_episode_steps is not None and (
-                not _is_int(max_episode_steps) or not 1 <= max_episode_steps <= spec.n_steps):
+                not is_int(max_episode_steps) or not 1 <= max_episode_steps <= spec.n_steps):
             raise ValueError(
                 f"max_episode_steps={max_episode_steps!r} must be None or an integer in [1, "
                 f"{spec.n_steps}] (the steps of dt={spec.dt} s to the end of the profile)")
@@ -154,7 +124,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         ValueError
             For an index outside ``0 .. num_envs - 1``.
         """
-        if not _is_int(index) or not 0 <= index < self.num_envs:
+        if not is_int(index) or not 0 <= index < self.num_envs:
             raise ValueError(f"index={index!r} must be an integer in 0..{self.num_envs - 1}")
         if not self.core.rngs:
             raise RuntimeError("call reset() before transitions()")
@@ -249,7 +219,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
             raise ValueError(f"give one seed and one options dict per index ({n}), got "
                              f"{len(seed_list)} seeds and {len(opt_list)} options")
         for s in seed_list:
-            if s is not None and not (_is_int(s) and s >= 0):
+            if s is not None and not (is_int(s) and s >= 0):
                 raise ValueError(f"a seed must be None or a non-negative integer, got {s!r}")
         per_env = [self.config.parse_options(o) for o in opt_list]
         first = not core.rngs

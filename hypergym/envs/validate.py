@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["as_actions", "choice", "flag", "options_dict", "real", "real_vector", "weight"]
+__all__ = ["as_actions", "choice", "flag", "is_int", "options_dict", "parse_seeds", "real",
+           "real_vector", "weight"]
 
 FloatArray = NDArray[np.float64]
 
@@ -139,3 +140,33 @@ def options_dict(options: Any) -> Mapping[str, Any]:
     if not isinstance(options, Mapping):
         raise ValueError(f"options must be a dict, got {type(options).__name__}")
     return options
+
+
+def is_int(value: Any) -> bool:
+    """Whether ``value`` is a Python or numpy integer (not a bool)."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+def parse_seeds(seed: Any, n: int) -> list[int] | None:
+    """The sub-environment seeds of ``reset(seed=...)``: None, an int, or ``n`` ints.
+
+    Raises
+    ------
+    ValueError
+        For a seed that is not None, a non-negative integer or a sequence of ``n`` of them
+        (a string, a float, a bool, a wrong count), naming it.
+    """
+    if seed is None:
+        return None
+    if is_int(seed):
+        if seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        return [int(seed) + i for i in range(n)]
+    if isinstance(seed, str | bytes) or not isinstance(seed, Sequence | np.ndarray):
+        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
+                         f"of them, got {seed!r} of type {type(seed).__name__}")
+    seeds = list(seed)
+    if len(seeds) != n or not all(is_int(s) and s >= 0 for s in seeds):
+        raise ValueError(f"seed must be None, a non-negative integer or a sequence of {n} "
+                         f"non-negative integers, got {seed!r}")
+    return [int(s) for s in seeds]
