@@ -94,3 +94,56 @@ def test_a_batch_of_observations_acts_as_the_single_calls_bit_for_bit(family):
         assert batch.dtype == np.float32, c.name
         np.testing.assert_array_equal(batch, single, err_msg=c.name, strict=True)
     env.close()
+
+
+@pytest.mark.parametrize("family", ["reentry", "lat"])
+def test_a_batch_at_one_step_acts_as_the_single_calls_bit_for_bit(family):
+    """A batch of sub-environments at one step of the profile (the learned actors take the
+    zero-state part of such a batch once): every batch size, odd and even, equals the single
+    calls stacked, bit for bit."""
+    from controllers.compare import Scenario
+    from controllers.compare.scenarios import build_controllers
+
+    sc = (Scenario("shuttle-x100", "shuttle", compression=100.0) if family == "reentry" else
+          Scenario("mc-lat", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2))
+    for n_env in (1, 2, 3, 4, 7, 20, 21):
+        venv = sc.make_vec_env(n_env)
+        ctrls, _ = build_controllers(sc, venv, ("ppo", "ppo-residual", "gms"))
+        obs, info = venv.reset(seed=list(range(n_env)))
+        for c in ctrls:
+            c.reset(seed=0)
+        for _ in range(3):
+            obs = obs * np.float32(30.0)  # some saturating
+            for c in ctrls:
+                batch = c.act(obs, info["t"])
+                single = np.array([c.act(o, float(t)) for o, t in zip(obs, info["t"],
+                                                                        strict=True)])
+                np.testing.assert_array_equal(batch, single, err_msg=c.name, strict=True)
+                assert batch.tobytes() == single.tobytes(), c.name
+            obs, _, _, _, info = venv.step(ctrls[0].act(obs, info["t"]))
+        venv.close()
+
+
+@pytest.mark.parametrize("family", ["reentry", "lat"])
+def test_the_actor_hidden_part_of_a_batch_at_one_step_is_the_single_rows_bit_for_bit(family):
+    """In float64, before the float32 action hides most last bits: the zero-state part taken
+    once for a batch at one step gives every row the single row's hidden values, for odd and
+    even batches."""
+    from controllers.compare import Scenario
+    from controllers.compare.scenarios import build_controllers
+
+    sc = (Scenario("shuttle-x100", "shuttle", compression=100.0) if family == "reentry" else
+          Scenario("mc-lat", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2))
+    env = sc.make_env()
+    (actor,), _ = build_controllers(sc, env, ("ppo",))
+    n0 = actor._n0
+    assert n0 is not None
+    rng = np.random.default_rng(7)
+    n_obs = env.observation_space.shape[0]
+    for n_env in (2, 3, 4, 5, 20, 21):
+        z = rng.standard_normal((n_env, n_obs))
+        z[:, n0:] = z[0, n0:]  # one step of the profile: the same schedule rows
+        batch = actor._hidden(z)
+        for i in range(n_env):
+            assert batch[i].tobytes() == actor._hidden(z[i:i + 1])[0].tobytes(), (n_env, i)
+    env.close()

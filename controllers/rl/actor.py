@@ -116,19 +116,22 @@ class NumpyActor:
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Nothing to reset: the actor is deterministic and memoryless."""
 
-    def actions(self, obs: NDArray[Any]) -> NDArray[np.float32]:
-        """Normalised actions of a batch of raw observations ``(N, n_obs) -> (N, m)``."""
-        z = (np.asarray(obs, dtype=np.float64) - self._offset) / self._scale
-        z = z.astype(np.float32).astype(np.float64)  # what SB3 is fed: float32
+    def _hidden(self, z: FloatArray) -> FloatArray:
+        """The hidden part of normalised observations ``z (N, n_obs)``.
+
+        Less its zero-state value where the policy has the difference.
+        """
         n0 = self._n0
         if n0 is not None and len(z) > 1 and not np.count_nonzero(z[1:, n0:] != z[0, n0:]):
             # every row has the same zero-state input (a batch at one step of the profile): its
-            # hidden part once, subtracted from every row's. Each row of the products is a
-            # row's own (as a batch of one and of many agree), so the values are the same.
-            z0 = z[:1].copy()
+            # hidden part once (twice for an even number of rows), subtracted from every row's.
+            # BLAS rounds a row of an even number of rows as it rounds the row of the single
+            # call's pair [z; z0], but the last row of an odd number through another kernel
+            # that rounds differently; so the rows stay even, and the values are the same.
+            z0 = z[:2 - len(z) % 2].copy()
             z0[:, :n0] = 0.0
             both = _run(self._body, np.concatenate([z, z0]))
-            h = both[:len(z)] - both[len(z):]
+            h = both[:len(z)] - both[len(z):len(z) + 1]
         elif n0 is not None:
             z0 = z.copy()
             z0[:, :n0] = 0.0
@@ -136,6 +139,13 @@ class NumpyActor:
             h = both[:len(z)] - both[len(z):]
         else:
             h = _run(self._body, z)
+        return h
+
+    def actions(self, obs: NDArray[Any]) -> NDArray[np.float32]:
+        """Normalised actions of a batch of raw observations ``(N, n_obs) -> (N, m)``."""
+        z = (np.asarray(obs, dtype=np.float64) - self._offset) / self._scale
+        z = z.astype(np.float32).astype(np.float64)  # what SB3 is fed: float32
+        h = self._hidden(z)
         a = _run(self._head, h)
         if self._squash:
             a = np.tanh(a)
