@@ -143,3 +143,14 @@ def test_the_frozen_closed_loop_of_the_order0_design_has_its_targets(lateral_gms
     np.testing.assert_allclose(zd, 0.7, atol=0.0085)
     np.testing.assert_allclose(zr, 0.7, atol=0.0085)
     np.testing.assert_allclose(wd / wd_open, 2.0, atol=0.003)
+
+
+@pytest.mark.parametrize("batch", [False, True])
+def test_a_record_without_observations_is_refused_on_both_paths(lateral_gms, batch):
+    import dataclasses
+
+    env, ctrl, rec, _ = lateral_gms
+    bare = dataclasses.replace(rec, obs=None)
+    to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
+    with pytest.raises(ValueError, match="a record has no observations"):
+        hq.episode_gains(ctrl, [bare], to_obs, batch=batch)

@@ -122,15 +122,15 @@ def episode_gains(controller: Controller, records: list[EpisodeRecord], to_obs: 
     sample steps), as it acts; otherwise one episode at a time. Both give the same numbers:
     a batched ``act`` gives row by row what its single call gives.
     """
+    seen = [rec.obs for rec in records]
+    if any(o is None for o in seen):  # one rule for both paths: never a record left out
+        raise ValueError("a record has no observations (fly it with fly_batch or fly_episode)")
     if not batch:
-        return [np.stack([local_gains(controller, rec.obs[k], float(rec.t[k]), to_obs)
+        return [np.stack([local_gains(controller, rec.obs[k], float(rec.t[k]), to_obs)  # type: ignore[index]
                           for k in sample_steps(len(rec.action))])
-                for rec in records if rec.obs is not None]
+                for rec in records]
     steps = np.stack([sample_steps(len(rec.action)) for rec in records])  # (N, SAMPLES)
     rows = np.arange(len(records))
-    seen = [rec.obs for rec in records]
-    if any(o is None for o in seen):
-        raise ValueError("a record has no observations (fly it with fly_batch)")
     per_slot = [local_gains(controller,
                             np.stack([seen[i][steps[i, j]] for i in rows]),  # type: ignore[index]
                             np.array([records[i].t[steps[i, j]] for i in rows]), to_obs)
