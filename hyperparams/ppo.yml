@@ -3,7 +3,9 @@
 # family; the keys follow rl-zoo3's (n_envs, n_timesteps, then the algorithm's keywords) except
 # that policy_kwargs is a mapping, the policy is the zero-offset policy of
 # controllers.rl.zero_offset, the normalisation is the fixed one of controllers.rl.tasks (no
-# VecNormalize), and eval_points is the number of points of the learning curve.
+# VecNormalize), eval_points is the number of points of the learning curve, and an optional
+# terminal_penalty (scaled reward units, default 0) is subtracted on a divergence
+# (controllers.rl.normalize; measured not to help SAC, benchmarks/rl_offpolicy.py).
 # Training is on 300-step task windows (controllers.rl.tasks).
 #
 # The Optuna search of benchmarks/rl_tune.py (controllers.rl.tune; table in

@@ -53,17 +53,22 @@ def test_a_corrupt_evaluation_is_named_and_redone(sweep, capsys):
     assert json.loads((folder / "eval.json").read_text())["clean"] == good["clean"]
 
 
-def test_a_truncated_policy_is_named(sweep, tmp_path):
+@pytest.mark.parametrize("damage", ["truncated", "missing"])
+def test_a_damaged_policy_is_named(sweep, tmp_path, damage):
+    from controllers.files import CorruptFileError
+
     out, _ = sweep
     src = out / "minor_circle_lat" / "ppo" / "seed0"
     bad = tmp_path / "seed0"
     bad.mkdir()
     (bad / "run.json").write_bytes((src / "run.json").read_bytes())
-    (bad / "policy.zip").write_bytes((src / "policy.zip").read_bytes()[:200])
-    from controllers.files import CorruptFileError
-
-    with pytest.raises(CorruptFileError, match="policy.zip"):
-        load_actor(bad)
+    if damage == "truncated":
+        (bad / "policy.zip").write_bytes((src / "policy.zip").read_bytes()[:200])
+        with pytest.raises(CorruptFileError, match="policy.zip"):
+            load_actor(bad)
+    else:  # SB3 alone would name "policy.zip.zip"
+        with pytest.raises(FileNotFoundError, match=r"seed0/policy\.zip is missing"):
+            load_actor(bad)
 
 
 def test_report_has_every_condition(sweep):

@@ -119,3 +119,41 @@ def test_fixed_normalisation_of_terminal_observations_and_rewards(setting):
             np.testing.assert_array_equal(i2[0]["terminal_observation"],
                                           norm.observation(i1[0]["terminal_observation"]))
     assert seen_terminal
+
+
+def test_terminal_penalty_on_terminations_only(setting):
+    """The penalty is subtracted on a divergence, never on a window's truncation."""
+    fam, norm, _ = setting
+    raw = DummyVecEnv([lambda: fam.make_train_env(0)])
+    penalty = 250.0
+    wrapped = VecFixedNormalize(DummyVecEnv([lambda: fam.make_train_env(0)]), norm,
+                                terminal_penalty=penalty)
+    raw.seed(3)
+    wrapped.seed(3)
+    raw.reset()
+    wrapped.reset()
+    kinds = set()
+    for _ in range(900):
+        # diverge for the first episode (full aileron and rudder), then fly open loop, which
+        # stays inside the limits until its window ends
+        a = np.full((1, 2), 0.9 if not kinds else 0.0, dtype=np.float32)
+        _, r1, d1, i1 = raw.step(a)
+        _, r2, _, _ = wrapped.step(a)
+        scaled = (r1.astype(np.float64) / norm.reward_scale)
+        if d1[0] and not i1[0]["TimeLimit.truncated"]:
+            kinds.add("terminated")
+            scaled = scaled - penalty
+        elif d1[0]:
+            kinds.add("truncated")
+        np.testing.assert_array_equal(r2, scaled.astype(np.float32))
+        if kinds == {"terminated", "truncated"}:
+            break
+    assert kinds == {"terminated", "truncated"}
+
+
+@pytest.mark.parametrize("bad", [-1.0, float("nan"), float("inf"), "big", None, True])
+def test_terminal_penalty_refuses_bad_values(setting, bad):
+    fam, norm, _ = setting
+    with pytest.raises(ValueError, match="terminal_penalty"):
+        VecFixedNormalize(DummyVecEnv([lambda: fam.make_train_env(0)]), norm,
+                          terminal_penalty=bad)

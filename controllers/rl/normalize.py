@@ -4,6 +4,12 @@
 observations (including ``terminal_observation`` in the infos) and divides the rewards by its
 ``reward_scale``. Unlike ``VecNormalize`` it keeps no running statistics: the map is the same
 at the first step of training and at evaluation, and a zero state stays a zero observation.
+
+A *terminal penalty* can be added to the (scaled) reward of a step that terminates on a
+divergence limit (not of one truncated at the end of a window). Without it a diverged episode
+simply stops paying: its value after termination is zero, the best value there is when every
+reward is a cost, so from a large enough state a learner that bootstraps (SAC, TD3) finds
+diving out through the limits cheaper than regulating back. The penalty prices termination.
 """
 
 from __future__ import annotations
@@ -27,9 +33,13 @@ class VecFixedNormalize(VecEnvWrapper):
         The environments (raw observations and rewards).
     normalizer : Normalizer
         The constants.
+    terminal_penalty : float
+        Subtracted from the scaled reward of a step that terminates (a state beyond its
+        divergence limits; ``TimeLimit.truncated`` false), in scaled reward units; >= 0.
     """
 
-    def __init__(self, venv: VecEnv, normalizer: Normalizer) -> None:
+    def __init__(self, venv: VecEnv, normalizer: Normalizer,
+                 terminal_penalty: float = 0.0) -> None:
         from gymnasium import spaces
 
         box: Any = venv.observation_space
@@ -42,6 +52,13 @@ class VecFixedNormalize(VecEnvWrapper):
         space = spaces.Box(np.minimum(low, high), np.maximum(low, high), dtype=np.float32)
         super().__init__(venv, observation_space=space)
         self.normalizer = normalizer
+        try:
+            penalty = float(terminal_penalty)
+        except (TypeError, ValueError):
+            penalty = float("nan")
+        if isinstance(terminal_penalty, bool) or not (np.isfinite(penalty) and penalty >= 0.0):
+            raise ValueError(f"terminal_penalty must be finite and >= 0, got {terminal_penalty!r}")
+        self.terminal_penalty = penalty
 
     def reset(self) -> Any:
         """Reset every environment; normalised observations."""
@@ -49,12 +66,17 @@ class VecFixedNormalize(VecEnvWrapper):
         return self.normalizer.observation(obs)
 
     def step_wait(self) -> Any:
-        """Step; normalised observations (terminal ones too) and scaled rewards (float32)."""
+        """Step: normalised observations (terminal ones too), scaled rewards (float32).
+
+        The terminal penalty is subtracted from the rewards of terminated steps.
+        """
         obs: Any
         obs, rewards, dones, infos = self.venv.step_wait()
-        for info in infos:
+        scaled = (np.asarray(rewards, dtype=np.float64) / self.normalizer.reward_scale)
+        for i, info in enumerate(infos):
             if "terminal_observation" in info:
                 info["terminal_observation"] = self.normalizer.observation(
                     info["terminal_observation"])
-        scaled = (np.asarray(rewards, dtype=np.float64) / self.normalizer.reward_scale)
+            if dones[i] and not info.get("TimeLimit.truncated", False):
+                scaled[i] -= self.terminal_penalty
         return self.normalizer.observation(obs), scaled.astype(np.float32), dones, infos

@@ -85,6 +85,11 @@ def load_actor(folder: Path, name: str | None = None) -> Any:
     from controllers.rl.train import RESIDUAL, sb3_algorithm
 
     meta = read_json(folder / "run.json", ("algo", "normalizer"))
+    if not (folder / "policy.zip").is_file():
+        # SB3 would append ".zip" and name a file that was never meant
+        raise FileNotFoundError(f"{folder / 'policy.zip'} is missing: the run's policy was "
+                                "not kept (the sweep's policies are not committed; retrain "
+                                "the run, or use the published one in policies/)")
     try:
         cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[sb3_algorithm(meta["algo"])]
     except ValueError as exc:

@@ -75,7 +75,8 @@ def _policy_class(algo: str) -> Any:
 
 def training_env(fam: Family | str, n_envs: int, seed: int,
                  normalizer: Normalizer | None = None, residual: bool = False,
-                 tasks: Sequence[dict[str, Any]] | None = None) -> Any:
+                 tasks: Sequence[dict[str, Any]] | None = None,
+                 terminal_penalty: float = 0.0) -> Any:
     """The training environments of a family as an SB3 ``VecEnv``, normalised.
 
     ``n_envs`` scalar envs on the family's training make-kwargs (cycled), each in a
@@ -83,7 +84,8 @@ def training_env(fam: Family | str, n_envs: int, seed: int,
     with the family's normaliser (or ``normalizer``). With ``residual``, each env adds the
     GMS-scheduled design's command to the learner's action
     (:class:`~controllers.rl.residual.ResidualWrapper`). ``tasks`` replaces the family's
-    make-kwargs (a curriculum stage's).
+    make-kwargs (a curriculum stage's). ``terminal_penalty`` (scaled reward units) prices a
+    divergence (:class:`~controllers.rl.normalize.VecFixedNormalize`).
     """
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
@@ -102,7 +104,8 @@ def training_env(fam: Family | str, n_envs: int, seed: int,
         fam = family(fam)
     venv = DummyVecEnv([maker(i) for i in range(n_envs)])
     venv.seed(seed)
-    return VecFixedNormalize(venv, fam.normalizer() if normalizer is None else normalizer)
+    return VecFixedNormalize(venv, fam.normalizer() if normalizer is None else normalizer,
+                             terminal_penalty=terminal_penalty)
 
 
 def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
@@ -154,6 +157,7 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
     budget = int(hyper.pop("n_timesteps") if timesteps is None else timesteps)
     hyper.pop("n_timesteps", None)
     eval_points = int(hyper.pop("eval_points", 5))
+    penalty = float(hyper.pop("terminal_penalty", 0.0))
     if budget < 1:
         raise ValueError(f"timesteps must be a positive integer, got {budget!r}")
     norm = fam.normalizer()
@@ -161,7 +165,7 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
     torch.set_num_threads(1)
     stages = fam.curriculum() if curriculum else ((1.0, fam.train_kwargs),)
     venv = training_env(fam, n_envs, int(seed), norm, residual=algo == RESIDUAL,
-                        tasks=stages[0][1])
+                        tasks=stages[0][1], terminal_penalty=penalty)
     kwargs = dict(hyper)
     kwargs["policy_kwargs"] = {**kwargs.get("policy_kwargs", {}), "n_states": norm.n_states}
     if algo == "td3" and "action_noise_sigma" in kwargs:
@@ -208,7 +212,8 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
         if k:
             venv.close()
             venv = training_env(fam, n_envs, int(seed) + 10_000 * k, norm,
-                                residual=algo == RESIDUAL, tasks=tasks)
+                                residual=algo == RESIDUAL, tasks=tasks,
+                                terminal_penalty=penalty)
             model.set_env(venv)
         steps = round(end * budget) - model.num_timesteps
         if steps > 0:
