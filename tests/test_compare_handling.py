@@ -154,3 +154,32 @@ def test_a_record_without_observations_is_refused_on_both_paths(lateral_gms, bat
     to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
     with pytest.raises(ValueError, match="a record has no observations"):
         hq.episode_gains(ctrl, [bare], to_obs, batch=batch)
+
+
+def _groups_root_by_root(eig, vec):
+    share = np.abs(vec[:, 0, :]) / (np.abs(vec[:, 0, :]) + np.abs(vec[:, 3, :]) + 1e-300)
+    dutch, roll = [], []
+    for k in range(len(eig)):
+        g = hq._lateral_groups(eig[k], share[k])
+        dutch.append(eig[k][g[0]])
+        roll.append(eig[k][g[1]])
+    return np.array(dutch), np.array(roll)
+
+
+def test_the_batched_lateral_grouping_is_the_root_by_root_one():
+    """Every pattern of roots: two conjugate pairs, one pair and two real roots, four real
+    roots, repeated roots, and a row that fits none (NaN); the same roots, bit for bit."""
+    rng = np.random.default_rng(11)
+    mats = [rng.normal(size=(4, 4)) for _ in range(600)]
+    mats += [np.diag(rng.normal(size=4)) + np.triu(rng.normal(size=(4, 4)), 1)
+             for _ in range(100)]  # four real roots
+    mats += [np.diag([-1.0, -1.0, -2.0, -2.0]), np.eye(4), np.zeros((4, 4))]  # repeated
+    A = np.array(mats)
+    eig, vec = (np.asarray(a, dtype=np.complex128) for a in np.linalg.eig(A))
+    eig[-1, 2] = np.nan  # fits no pattern: the root-by-root rule
+    patterns = {int(n) for n in (eig.imag > 0).sum(axis=1)}
+    assert patterns == {0, 1, 2}
+    (d1, d2), (r1, r2) = hq._lateral_pairs(eig, vec)
+    dutch, roll = _groups_root_by_root(eig, vec)
+    np.testing.assert_array_equal(np.stack([d1, d2], axis=1), dutch)
+    np.testing.assert_array_equal(np.stack([r1, r2], axis=1), roll)

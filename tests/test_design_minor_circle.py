@@ -298,3 +298,26 @@ def test_rudder_first_alternative(ltv3):
     assert np.allclose(np.sort_complex(_closed_loop_eigs(ltv3, "lat", r(t), t)),
                        np.sort_complex(r.design.targets(t)), rtol=1e-8)
     assert np.abs(a.K).max() < 0.7 * np.abs(r.K).max()
+
+
+def test_spec_meter_equals_fresh_computations_over_grids(ltv3):
+    """The meter keeps each grid's basis; every episode's result is a fresh one's, bit for bit."""
+    from controllers.design.spec_deviation import SpecMeter
+
+    schedule = gms_schedule(ltv3, "lat", order=0)
+    t = np.linspace(ltv3.t[0], ltv3.t[0] + 20.0, 401)
+    rng = np.random.default_rng(5)
+    meter = SpecMeter(schedule, keep=2)
+    cases = [(t, rng.normal(size=(401, 4)) * [1.0, 0.01, 0.01, 0.01]) for _ in range(3)]
+    cases.append((t[:200], cases[0][1][:200]))  # an episode that ended early: its own grid
+    cases.append((t, cases[1][1]))
+    for tt, x in cases:
+        got, fresh = meter(tt, x), spec_deviation(schedule, tt, x)
+        assert got.deviation == fresh.deviation or (np.isnan(got.deviation)
+                                                    and np.isnan(fresh.deviation))
+        np.testing.assert_array_equal(got.achieved, fresh.achieved)
+        np.testing.assert_array_equal(got.specified, fresh.specified)
+        np.testing.assert_array_equal(got.initial_size, fresh.initial_size)
+    assert len(meter._bases) == 2
+    got.specified[:] = 0.0  # a caller's change does not reach the kept basis
+    np.testing.assert_array_equal(meter(t, cases[1][1]).specified, fresh.specified)

@@ -157,25 +157,77 @@ def _pairs_by_modulus(eig: NDArray[np.complex128]) -> tuple[Any, Any]:
 
 def _lateral_pairs(eig: NDArray[np.complex128], vec: NDArray[np.complex128]
                    ) -> tuple[Any, Any]:
-    """(Dutch roll, roll/spiral) root pairs of 4-state lateral closed loops ``(M, 4)``."""
+    """(Dutch roll, roll/spiral) root pairs of 4-state lateral closed loops ``(M, 4)``.
+
+    The grouping (:func:`_lateral_groups`): a complex root with its conjugate, the remaining
+    real roots two by two, the two of most sideslip first; of the two groups, the Dutch roll
+    is the one of more sideslip. Done on every row at once for the regular patterns (two
+    conjugate pairs, one pair and two real roots, four real roots); a row that fits none (a
+    conjugate match shared by two roots, a NaN) goes through the root-by-root rule. Both give
+    the same grouping, and so the same roots.
+    """
     share = np.abs(vec[:, 0, :]) / (np.abs(vec[:, 0, :]) + np.abs(vec[:, 3, :]) + 1e-300)
-    dutch = np.empty((len(eig), 2), dtype=np.complex128)
-    roll = np.empty((len(eig), 2), dtype=np.complex128)
-    for k in range(len(eig)):
-        e, w = eig[k], share[k]
-        complex_ = [i for i in range(4) if e[i].imag > 0]
-        groups: list[list[int]] = []
-        for i in complex_:  # each with its conjugate
-            j = min((j for j in range(4) if j != i), key=lambda j: abs(e[j] - np.conj(e[i])))
-            groups.append([i, j])
-        rest = [i for i in range(4) if not any(i in g for g in groups)]
-        rest.sort(key=lambda i: -w[i])  # real roots: the two of most sideslip pair up
-        while rest:
-            groups.append(rest[:2])
-            rest = rest[2:]
-        groups.sort(key=lambda g: -float(np.mean(w[g])))
-        dutch[k], roll[k] = e[groups[0]], e[groups[1]]
+    M = len(eig)
+    idx = np.arange(4)
+    rows = np.arange(M)
+    pos = eig.imag > 0
+    n_complex = pos.sum(axis=1)
+    # the conjugate match of each root: the nearest other root to its conjugate (first of ties)
+    dist = np.abs(eig[:, None, :] - np.conj(eig)[:, :, None])  # [k, i, j] = |e_j - conj(e_i)|
+    dist[:, idx, idx] = np.inf
+    partner = np.argmin(dist, axis=2)
+    first_pos = np.argsort(~pos, axis=1, kind="stable")  # the complex roots first, in order
+    by_share = np.argsort(-share, axis=1, kind="stable")
+    g = np.empty((M, 2, 2), dtype=np.intp)
+    # four real roots: by sideslip share, two by two
+    g[:, 0] = by_share[:, :2]
+    g[:, 1] = by_share[:, 2:]
+    # one conjugate pair: the pair, then the two real roots by share
+    one = n_complex == 1
+    i0 = first_pos[:, 0]
+    j0 = partner[rows, i0]
+    g[one, 0, 0], g[one, 0, 1] = i0[one], j0[one]
+    rest = np.ones((M, 4), dtype=bool)
+    rest[rows, i0] = False
+    rest[rows, j0] = False
+    order = np.argsort(np.where(rest, -share, np.inf), axis=1, kind="stable")
+    g[one, 1] = order[one, :2]
+    # two conjugate pairs, in the order of their roots of positive imaginary part
+    two = n_complex == 2
+    i1 = first_pos[:, 1]
+    g[two, 0, 0], g[two, 0, 1] = i0[two], j0[two]
+    g[two, 1, 0], g[two, 1, 1] = i1[two], partner[rows, i1][two]
+    used = np.zeros((M, 4), dtype=np.intp)
+    np.add.at(used, (np.repeat(rows, 4), g.reshape(M, 4).ravel()), 1)
+    regular = (n_complex <= 2) & (used == 1).all(axis=1) & np.isfinite(share).all(axis=1) & (
+        np.isfinite(eig).all(axis=1))
+    # the Dutch roll: the group of the larger mean share (the first of a tie)
+    mean = share[rows[:, None], g.reshape(M, 4)].reshape(M, 2, 2).sum(axis=2) / 2.0
+    swap = mean[:, 1] > mean[:, 0]
+    dutch_i = np.where(swap[:, None], g[:, 1], g[:, 0])
+    roll_i = np.where(swap[:, None], g[:, 0], g[:, 1])
+    dutch = np.take_along_axis(eig, dutch_i, axis=1)
+    roll = np.take_along_axis(eig, roll_i, axis=1)
+    for k in np.nonzero(~regular)[0]:
+        groups = _lateral_groups(eig[k], share[k])
+        dutch[k], roll[k] = eig[k][groups[0]], eig[k][groups[1]]
     return (dutch[:, 0], dutch[:, 1]), (roll[:, 0], roll[:, 1])
+
+
+def _lateral_groups(e: NDArray[np.complex128], w: FloatArray) -> list[list[int]]:
+    """The grouping of :func:`_lateral_pairs`, root by root, for one closed loop."""
+    complex_ = [i for i in range(4) if e[i].imag > 0]
+    groups: list[list[int]] = []
+    for i in complex_:  # each with its conjugate
+        j = min((j for j in range(4) if j != i), key=lambda j: abs(e[j] - np.conj(e[i])))
+        groups.append([i, j])
+    rest = [i for i in range(4) if not any(i in g for g in groups)]
+    rest.sort(key=lambda i: -w[i])  # real roots: the two of most sideslip pair up
+    while rest:
+        groups.append(rest[:2])
+        rest = rest[2:]
+    groups.sort(key=lambda g: -float(np.mean(w[g])))
+    return groups
 
 
 def band(A_cl: FloatArray, A: FloatArray, states: tuple[str, ...], V: FloatArray

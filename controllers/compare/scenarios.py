@@ -356,10 +356,11 @@ def spec_function(scenario: Scenario) -> SpecCheck:
     """
     if scenario.loop is None:
         return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
-    from controllers.design.spec_deviation import spec_deviation
+    from controllers.design.spec_deviation import SpecMeter
 
-    sched = mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0")
-    return lambda rec: float(spec_deviation(sched, rec.t, rec.x, floor=MC_SPEC_FLOOR).deviation)
+    meter = SpecMeter(mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0"),
+                      floor=MC_SPEC_FLOOR)
+    return lambda rec: float(meter(rec.t, rec.x).deviation)
 
 
 def _register_builtin() -> None:

@@ -9,6 +9,7 @@ are split into the modal amplitudes of the specified order-0 closed loop (compon
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -21,8 +22,7 @@ from controllers.design.schedule import GainSchedule
 from controllers.gms.clock import FloatArray
 from controllers.gms.modal import modal_family
 
-__all__ = ["SpecDeviation", "spec_deviation"]
-
+__all__ = ["SpecDeviation", "SpecMeter", "spec_deviation"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,85 @@ class SpecDeviation:
     initial_size: FloatArray
 
 
+class SpecMeter:
+    """:func:`spec_deviation` of one design, for many episodes on the same grids.
+
+    Everything but the episode's states (the design's closed loop, its modal family and the
+    specified envelopes) depends only on the time grid, so it is computed once per grid and
+    kept (the few most recent grids): a Monte Carlo batch of one scenario shares its grid, and
+    an episode that ended early has its own. The results are those of a fresh computation,
+    bit for bit.
+
+    Parameters
+    ----------
+    schedule : GainSchedule
+        The design (:func:`spec_deviation`).
+    floor, min_fraction : float
+        As in :func:`spec_deviation`.
+    keep : int
+        Grids kept.
+    """
+
+    def __init__(self, schedule: GainSchedule, floor: float = 1e-3,
+                 min_fraction: float = 0.05, keep: int = 4) -> None:
+        if not 0 < floor < 1:
+            raise ValueError(f"floor={floor!r} must lie in (0, 1)")
+        if not isinstance(schedule.design, LoopDesign):
+            raise ValueError(f"schedule {schedule.name!r} carries no minor-circle design data")
+        self.schedule = schedule
+        self.floor = float(floor)
+        self.min_fraction = float(min_fraction)
+        self.keep = int(keep)
+        self._bases: dict[bytes, tuple[Any, FloatArray, FloatArray]] = {}
+
+    def _basis(self, tt: FloatArray) -> tuple[Any, FloatArray, FloatArray]:
+        key = tt.tobytes()
+        if key in self._bases:
+            return self._bases[key]
+        d = self.schedule.design
+        assert isinstance(d, LoopDesign)
+        A, B = d.ltv.matrices(tt, d.loop)
+        K0 = d.reference_gains(tt)
+        Acl = np.asarray(A) - np.einsum("nim,nmj->nij",
+                                        np.asarray(B)[:, :, loop_inputs(d.loop)], K0)
+        fast, slow = GAUGE_STATES[d.loop]
+        fam = modal_family(tt, Acl, output=[fast, fast, slow, slow], reference=d.targets(tt))
+        s0 = 1.0 / balance(Acl[:1])[0]
+        spec = np.exp(-cumulative_trapezoid(d.sigma(tt), tt, axis=0, initial=0.0))
+        if len(self._bases) >= self.keep:
+            self._bases.pop(next(iter(self._bases)))
+        self._bases[key] = (fam, s0, spec)
+        return fam, s0, spec
+
+    def __call__(self, t: ArrayLike, x: ArrayLike) -> SpecDeviation:
+        """The deviation of the episode flown at times ``t`` (s) with SI states ``x``."""
+        tt = np.asarray(t, dtype=float)
+        xx = np.asarray(x, dtype=float)
+        if tt.ndim != 1 or tt.size < 2 or not np.all(np.diff(tt) > 0):
+            raise ValueError("t must be strictly increasing with at least 2 times")
+        if xx.shape != (tt.size, 4):
+            raise ValueError(f"x has shape {xx.shape}, expected {(tt.size, 4)}")
+        d = self.schedule.design
+        assert isinstance(d, LoopDesign)
+        fam, s0, spec = self._basis(tt)
+        z = fam.amplitudes(xx)[:, [0, 2]]
+        size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None],
+                                                 axis=0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ach = np.abs(z) / np.abs(z[0])
+        per: dict[str, float] = {}
+        for j, name in enumerate(PAIRS[d.loop]):
+            if (j not in d.specified or size[j] < self.min_fraction * size[1 - j]
+                    or size[j] == 0):
+                per[name] = float("nan")
+                continue
+            w = spec[:, j] > self.floor
+            per[name] = float(np.max(np.abs(np.log(ach[w, j] / spec[w, j]))))
+        vals = [v for v in per.values() if np.isfinite(v)]
+        return SpecDeviation(max(vals) if vals else float("nan"), per, np.asarray(ach),
+                             spec.copy(), np.asarray(size))
+
+
 def spec_deviation(schedule: GainSchedule, t: ArrayLike, x: ArrayLike,
                    floor: float = 1e-3, min_fraction: float = 0.05) -> SpecDeviation:
     """Modal-envelope deviation of a flown episode from the specification (module notes).
@@ -70,37 +149,9 @@ def spec_deviation(schedule: GainSchedule, t: ArrayLike, x: ArrayLike,
     Returns
     -------
     SpecDeviation
+
+    See Also
+    --------
+    SpecMeter : the same for many episodes of one design, its grid work done once.
     """
-    tt = np.asarray(t, dtype=float)
-    xx = np.asarray(x, dtype=float)
-    if tt.ndim != 1 or tt.size < 2 or not np.all(np.diff(tt) > 0):
-        raise ValueError("t must be strictly increasing with at least 2 times")
-    if xx.shape != (tt.size, 4):
-        raise ValueError(f"x has shape {xx.shape}, expected {(tt.size, 4)}")
-    if not 0 < floor < 1:
-        raise ValueError(f"floor={floor!r} must lie in (0, 1)")
-    d = schedule.design
-    if not isinstance(d, LoopDesign):
-        raise ValueError(f"schedule {schedule.name!r} carries no minor-circle design data")
-    A, B = d.ltv.matrices(tt, d.loop)
-    K0 = d.reference_gains(tt)
-    Acl = np.asarray(A) - np.einsum("nim,nmj->nij", np.asarray(B)[:, :, loop_inputs(d.loop)], K0)
-    fast, slow = GAUGE_STATES[d.loop]
-    fam = modal_family(tt, Acl, output=[fast, fast, slow, slow],
-                       reference=d.targets(tt))
-    z = fam.amplitudes(xx)[:, [0, 2]]
-    s0 = 1.0 / balance(Acl[:1])[0]
-    size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None], axis=0)
-    spec = np.exp(-cumulative_trapezoid(d.sigma(tt), tt, axis=0, initial=0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ach = np.abs(z) / np.abs(z[0])
-    per: dict[str, float] = {}
-    for j, name in enumerate(PAIRS[d.loop]):
-        if j not in d.specified or size[j] < min_fraction * size[1 - j] or size[j] == 0:
-            per[name] = float("nan")
-            continue
-        w = spec[:, j] > floor
-        per[name] = float(np.max(np.abs(np.log(ach[w, j] / spec[w, j]))))
-    vals = [v for v in per.values() if np.isfinite(v)]
-    return SpecDeviation(max(vals) if vals else float("nan"), per, np.asarray(ach),
-                         np.asarray(spec), np.asarray(size))
+    return SpecMeter(schedule, floor, min_fraction, keep=1)(t, x)
