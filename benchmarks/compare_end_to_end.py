@@ -1,0 +1,79 @@
+"""``hypergym compare`` end to end, batched against per-episode, as ratios in one process.
+
+    MPLBACKEND=Agg python benchmarks/compare_end_to_end.py [--episodes 20]
+
+Runs :func:`controllers.compare.runner.run_comparison` (serial, the default executor) on a
+slice of ``--all`` (:data:`SCENARIOS`: both entries, clean and disturbed, and a lateral and a
+longitudinal circle, one of them disturbed), for the designed controllers and then for the
+learned ones, once through the batched runner and once one episode at a time
+(``--per-episode``), each into an empty folder: every design, flight, metric and cache write
+is timed, as a user's run would pay it. The nominals are computed first and timed apart
+(each process computes a nominal once, and the second path would otherwise find them
+ready). Checks that both paths give the same ``results.json`` (wall times apart) and writes
+``benchmarks/results/compare_end_to_end.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from _timing import write_results
+
+SCENARIOS = ("shuttle", "shuttle-disturbed", "mc-lat-r0.5", "mc-long-r0.5-disturbed")
+DESIGNED = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
+LEARNED = ("ppo", "ppo-residual")
+
+
+def _strip(results: dict[str, Any]) -> dict[str, Any]:
+    """The results without what differs between two runs of the same work (wall times)."""
+    out = json.loads(json.dumps(results))
+    out["meta"].pop("wall_time_s", None)
+    return out
+
+
+def main() -> None:
+    """Time both paths for each controller group; print and write the results."""
+    from controllers.compare.runner import run_comparison
+    from controllers.compare.scenarios import scenarios
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=20)
+    args = parser.parse_args()
+    main_sc, sweep = scenarios(full=True)
+    by_name = {s.name: s for s in main_sc + sweep}
+    chosen = [by_name[n] for n in SCENARIOS]
+    t0 = time.perf_counter()
+    for sc in chosen:
+        sc.nominal()
+    nominal_s = time.perf_counter() - t0
+    groups: list[dict[str, Any]] = []
+    for label, names in (("designed", DESIGNED), ("learned", LEARNED)):
+        timing: dict[str, float] = {}
+        found: dict[str, Any] = {}
+        for path, batch in (("batched", True), ("per_episode", False)):
+            with tempfile.TemporaryDirectory() as tmp:
+                t = time.perf_counter()
+                found[path] = run_comparison(chosen, Path(tmp) / "out", episodes=args.episodes,
+                                             controllers=names, batch=batch, progress=True)
+                timing[path] = time.perf_counter() - t
+        groups.append({"group": label, "controllers": list(names), "batched_s": timing["batched"],
+                       "per_episode_s": timing["per_episode"],
+                       "speedup": timing["per_episode"] / timing["batched"],
+                       "equal": _strip(found["batched"]) == _strip(found["per_episode"])})
+    print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s (once per process)")
+    for g in groups:
+        print(f"{g['group']} ({', '.join(g['controllers'])}): per-episode "
+              f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s, "
+              f"{g['speedup']:.2f}x, equal {g['equal']}")
+    write_results(Path(__file__).parent / "results" / "compare_end_to_end.json",
+                  {"episodes": args.episodes, "scenarios": list(SCENARIOS),
+                   "nominal_s": nominal_s, "groups": groups})
+
+
+if __name__ == "__main__":
+    main()
