@@ -8,8 +8,10 @@ at the first step of training and at evaluation, and a zero state stays a zero o
 A *terminal penalty* can be added to the (scaled) reward of a step that terminates on a
 divergence limit (not of one truncated at the end of a window). Without it a diverged episode
 simply stops paying: its value after termination is zero, the best value there is when every
-reward is a cost, so from a large enough state a learner that bootstraps (SAC, TD3) finds
+reward is a cost, so from a large enough state a learner that bootstraps (SAC, TD3) could find
 diving out through the limits cheaper than regulating back. The penalty prices termination.
+Measured, it does not stop SAC's divergence on the minor circle (``benchmarks/rl_offpolicy.py``):
+that divergence has another cause. The default is no penalty.
 """
 
 from __future__ import annotations

@@ -157,7 +157,7 @@ def train_run(family_name: str, algo: str, seed: int, out: str | Path, *,
     budget = int(hyper.pop("n_timesteps") if timesteps is None else timesteps)
     hyper.pop("n_timesteps", None)
     eval_points = int(hyper.pop("eval_points", 5))
-    penalty = float(hyper.pop("terminal_penalty", 0.0))
+    penalty = hyper.pop("terminal_penalty", 0.0)  # validated, by name, by the wrapper
     if budget < 1:
         raise ValueError(f"timesteps must be a positive integer, got {budget!r}")
     norm = fam.normalizer()
