@@ -27,10 +27,11 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import multiprocessing as mp
-import operator
 import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
+
+from hypergym.envs.validate import positive_int
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -86,13 +87,7 @@ def check_executor(kind: Any, workers: Any = None, address: Any = None) -> int:
         raise ValueError(f"address={address!r} needs executor='dask', not {kind!r}")
     if workers is None:
         return default_workers()
-    try:  # an int or a numpy integer; not a bool, a float or a string
-        n = operator.index(workers)
-    except TypeError:
-        n = 0
-    if isinstance(workers, bool) or n < 1:
-        raise ValueError(f"workers={workers!r} must be a positive integer")
-    return n
+    return positive_int("workers", workers)
 
 
 @contextlib.contextmanager

@@ -10,6 +10,7 @@ import pytest
 
 import hypergym  # noqa: F401
 from hypergym.envs import ENV_IDS
+from hypergym.envs.validate import positive_int
 from hypergym.models.discretize import MAX_STEPS, EpisodeGrid
 
 LAT = "hypergym/MinorCircleLateral-v0"
@@ -153,3 +154,15 @@ def test_unknown_reset_option_is_refused_naming_it():
     env = gym.make(LAT)
     with pytest.raises(ValueError, match="colour"):
         env.reset(seed=0, options={"colour": 1})
+
+
+@pytest.mark.parametrize("value", [1, 7, np.int64(3), np.uint8(2)])
+def test_positive_int_accepts_python_and_numpy_integers(value):
+    assert positive_int("n", value) == int(value)
+    assert type(positive_int("n", value)) is int
+
+
+@pytest.mark.parametrize("value", [0, -2, True, np.bool_(True), 2.0, "2", None, float("nan")])
+def test_positive_int_refuses_by_name(value):
+    with pytest.raises(ValueError, match=r"^n=.* must be a positive integer$"):
+        positive_int("n", value)

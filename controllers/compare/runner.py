@@ -36,8 +36,6 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from controllers.compare.batch import fly_episode
 from controllers.compare.metrics import CRITERIA_KEYS, aggregate, episode_problem
 from controllers.compare.registry import REGISTRY
@@ -45,6 +43,7 @@ from controllers.compare.scenarios import CONTROLLERS, DEFAULT_SPEC, POLICY_DIR,
 from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_unit
 from controllers.engine import check_executor, open_executor, run_units
 from controllers.files import CorruptFileError, atomic_write_json, read_json
+from hypergym.envs.validate import positive_int
 
 __all__ = ["CorruptEpisodeWarning", "check_output", "design_notes", "fly_episode",
            "run_comparison"]
@@ -118,14 +117,6 @@ def _chunks(seeds: list[int], chunk: int | None) -> Iterator[tuple[int, ...]]:
         yield tuple(seeds[i:i + size])
 
 
-def _positive(name: str, value: Any) -> int:
-    """``value`` as a positive int (a numpy integer too), or a ValueError naming it."""
-    ok = isinstance(value, int | np.integer) and not isinstance(value, bool) and value >= 1
-    if not ok:
-        raise ValueError(f"{name}={value!r} must be a positive integer")
-    return int(value)
-
-
 def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: int,
                    controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
                    progress: bool = True, batch: bool = True, executor: str = "serial",
@@ -179,9 +170,9 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
     """
     from tqdm import tqdm
 
-    episodes = _positive("episodes", episodes)
+    episodes = positive_int("episodes", episodes)
     if chunk is not None:
-        chunk = _positive("chunk", chunk)
+        chunk = positive_int("chunk", chunk)
     unknown = sorted(set(controllers) - set(REGISTRY))
     if unknown:
         raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")

@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["as_actions", "choice", "flag", "is_int", "options_dict", "parse_seeds", "real",
-           "real_vector", "weight"]
+__all__ = ["as_actions", "choice", "flag", "is_int", "options_dict", "parse_seeds",
+           "positive_int", "real", "real_vector", "weight"]
 
 FloatArray = NDArray[np.float64]
 
@@ -145,6 +145,13 @@ def options_dict(options: Any) -> Mapping[str, Any]:
 def is_int(value: Any) -> bool:
     """Whether ``value`` is a Python or numpy integer (not a bool)."""
     return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+def positive_int(name: str, value: Any) -> int:
+    """``value`` as a positive int (a Python or numpy integer), or a ValueError naming it."""
+    if not is_int(value) or value < 1:
+        raise ValueError(f"{name}={value!r} must be a positive integer")
+    return int(value)
 
 
 def parse_seeds(seed: Any, n: int) -> list[int] | None:
