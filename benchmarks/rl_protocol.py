@@ -66,8 +66,15 @@ def main(argv: list[str] | None = None) -> None:
     if not args.report:
         jobs = jobs_for(args.out, plan(args.families, seeds), timesteps=args.timesteps,
                         curriculum=args.curriculum, ood=args.ood)
-        run_sweep(jobs, executor="dask" if args.address else args.executor,
-                  workers=args.workers, address=args.address)
+        statuses = run_sweep(jobs, executor="dask" if args.address else args.executor,
+                             workers=args.workers, address=args.address)
+        failed = [s for s in statuses if "FAILED" in s]
+        if failed:
+            # the tables leave out a run without results, so rewriting them now would drop
+            # its rows silently; --report writes them from what is finished
+            raise SystemExit(f"{len(failed)} of {len(statuses)} runs failed; the tables were "
+                             "not rewritten (--report writes them from the finished runs):\n"
+                             + "\n".join(failed))
     print(report(args.out))
     if args.ood:
         print(report_ood(args.out))

@@ -126,3 +126,25 @@ def test_a_sweep_resumes_with_nothing_left_to_do(sweep):
                       executor="serial", progress=False, on_status=lambda s: None)
     assert again == [f"minor_circle_lat ppo seed {s}: trained before, evaluated before"
                      for s in (0, 1)]
+
+
+def test_the_protocol_script_keeps_its_tables_when_a_run_failed(tmp_path, monkeypatch):
+    """A failed run stops the script before it rewrites the tables, which would drop its rows."""
+    import importlib.util
+    from pathlib import Path
+
+    import controllers.rl.sweep as sweep_module
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "rl_protocol.py"
+    spec = importlib.util.spec_from_file_location("rl_protocol_script", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    monkeypatch.setattr(sweep_module, "run_sweep", lambda jobs, **kw: [
+        "reentry_pitch ppo seed 0: OOD evaluated in 3 s",
+        "reentry_pitch ppo seed 1: FAILED (FileNotFoundError: policy.zip is missing)"])
+    (tmp_path / "results-ood.md").write_text("the earlier table\n")
+    with pytest.raises(SystemExit, match="1 of 2 runs failed"):
+        script.main(["--out", str(tmp_path), "--families", "reentry_pitch", "--algos", "ppo",
+                     "--ood"])
+    assert (tmp_path / "results-ood.md").read_text() == "the earlier table\n"
+    assert not (tmp_path / "results.md").exists()
