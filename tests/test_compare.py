@@ -85,6 +85,7 @@ def test_resume_flies_nothing_again(results, monkeypatch):
 
     monkeypatch.setattr(flights, "fly_episode", fail)
     monkeypatch.setattr(flights, "fly_batch", fail)
+    monkeypatch.setattr(flights, "fly_group", fail)
     again = run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
     # (compared as JSON text: the NaN of "no spec on disturbed runs" is not equal to itself)
     dump = json.dumps
@@ -102,6 +103,45 @@ def test_the_batched_runner_equals_the_per_episode_runner_bit_for_bit(results, t
                                                              sort_keys=True)
     for f in (tmp_path / "episodes").rglob("*.json"):  # and so is every cached episode
         assert f.read_text() == (results[0] / f.relative_to(tmp_path)).read_text()
+
+
+def test_one_unit_per_job_gives_the_grouped_results(results, tmp_path):
+    """``group=False`` (each controller through its own vector env) against the default (every
+    controller of a scenario through one): the same results and episode files."""
+    _, grouped = results
+    alone = run_comparison(FAST, tmp_path, episodes=3, controllers=CTRLS, progress=False,
+                           group=False)
+    dump = json.dumps
+    assert dump(alone["scenarios"], sort_keys=True) == dump(grouped["scenarios"],
+                                                            sort_keys=True)
+    for f in (tmp_path / "episodes").rglob("*.json"):
+        assert f.read_text() == (results[0] / f.relative_to(tmp_path)).read_text()
+
+
+def test_a_controller_added_later_flies_alone_with_the_same_results(results, tmp_path,
+                                                                     monkeypatch):
+    """A run of two controllers, then of three into the same folder: only the new one flies
+    (its group is rebuilt without the cached ones), and the results are a fresh run's."""
+    out, full = results
+    sc = [s for s in FAST if s.name == "shuttle-x100-disturbed"]
+    run_comparison(sc, tmp_path, episodes=3, controllers=("gms", "tv-lqr"), progress=False)
+    flown: list[tuple[str, ...]] = []
+    real = flights.fly_group
+
+    def counted(env, ctrls, seeds):
+        flown.append(tuple(c.name for c in ctrls))
+        assert env.num_envs == len(ctrls) * len(seeds)
+        return real(env, ctrls, seeds)
+
+    monkeypatch.setattr(flights, "fly_group", counted)
+    again = run_comparison(sc, tmp_path, episodes=3, controllers=("gms", "tv-lqr", "open-loop"),
+                           progress=False)
+    assert flown == [("open-loop",)]
+    for name in ("gms", "tv-lqr", "open-loop"):
+        assert json.dumps(again["scenarios"][sc[0].name]["controllers"][name]) == json.dumps(
+            full["scenarios"][sc[0].name]["controllers"][name])
+    for f in (tmp_path / "episodes").rglob("*.json"):
+        assert f.read_text() == (out / f.relative_to(tmp_path)).read_text()
 
 
 def test_report(results):
@@ -217,13 +257,13 @@ def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, m
 
     monkeypatch.setitem(REGISTRY, "ppo", dataclasses.replace(real, minor_circle=build))
     flown: list[int] = []
-    real_fly = flights.fly_batch
+    real_fly = flights.fly_group
 
-    def counting(env, ctrl, seeds):
-        flown.extend(seeds)
-        return real_fly(env, ctrl, seeds)
+    def counting(env, ctrls, seeds):
+        flown.extend(list(seeds) * len(ctrls))
+        return real_fly(env, ctrls, seeds)
 
-    monkeypatch.setattr(flights, "fly_batch", counting)
+    monkeypatch.setattr(flights, "fly_group", counting)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     run_comparison(sc, tmp_path, episodes=1, controllers=("ppo",), progress=False)
     assert flown == [0]  # the same file: read back

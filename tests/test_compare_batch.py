@@ -61,3 +61,44 @@ def test_a_nominal_longer_than_the_registered_limit_is_flown_to_its_end():
     assert len(a.t) == len(b.t) == n + 1
     np.testing.assert_array_equal(a.x, b.x)
     assert a.cost == b.cost
+
+
+def test_a_group_flies_each_controller_as_it_flies_alone():
+    """Three controllers through one vector env of 3 x 6 rows: each one's records are its
+    fly_batch records, also after the open loop's rows have all ended (it is then no longer
+    asked to act, and the others fly on)."""
+    from controllers.compare.batch import fly_group
+    from hypergym.envs.row_block import RowBlock
+
+    names = ("open-loop", "tv-lqr", "gms")
+    seeds = [2, 5, 9, 11]  # the open loop diverges on each of them (at 199 to 309 steps)
+    S = len(seeds)
+    venv = SC.make_vec_env(len(names) * S)
+    grouped = [build_controllers(SC, RowBlock(venv, c * S, S), (name,))[0][0]
+               for c, name in enumerate(names)]
+    calls = []
+    real_act = grouped[0].act
+    grouped[0].act = lambda obs, t: calls.append(len(obs)) or real_act(obs, t)
+    got = fly_group(venv, grouped, seeds)
+    for name, records in zip(names, got, strict=True):
+        alone = SC.make_vec_env(S)
+        (ctrl,), _ = build_controllers(SC, alone, (name,))
+        for a, b in zip(fly_batch(alone, ctrl, seeds), records, strict=True):
+            for field in ("t", "x", "controls", "action", "obs", "scales"):
+                np.testing.assert_array_equal(getattr(b, field), getattr(a, field),
+                                              err_msg=f"{name}: {field}")
+            assert (b.cost, b.terminated) == (a.cost, a.terminated)
+    assert max(len(r.t) for r in got[0]) < min(len(r.t) for r in got[1]) == 376
+    assert len(calls) == max(len(r.t) for r in got[0]) - 1 and set(calls) == {S}
+
+
+def test_bad_groups_are_named():
+    from controllers.compare.batch import fly_group
+
+    venv = SC.make_vec_env(5)
+    (ctrl,), _ = build_controllers(SC, venv, ("open-loop",))
+    with pytest.raises(ValueError, match=r"2 controller\(s\) and 2 seed\(s\) need a vector env "
+                                         r"of 4 sub-environments, got 5"):
+        fly_group(venv, [ctrl, ctrl], [0, 1])
+    with pytest.raises(ValueError, match=r"0 controller\(s\)"):
+        fly_group(venv, [], [0])

@@ -50,14 +50,14 @@ def test_a_corrupt_episode_is_named_and_flown_again(clean, tmp_path, content, re
     good = entry.read_bytes()
     entry.write_bytes(good[: len(good) // 2] if content is None else content)
     flown = []
-    real = flights.fly_batch
+    real = flights.fly_group
 
-    def counted(env, ctrl, seeds):
-        flown.append((ctrl.name, list(seeds)))
-        return real(env, ctrl, seeds)
+    def counted(env, ctrls, seeds):
+        flown.extend((ctrl.name, list(seeds)) for ctrl in ctrls)
+        return real(env, ctrls, seeds)
 
     mp = pytest.MonkeyPatch()
-    mp.setattr(flights, "fly_batch", counted)
+    mp.setattr(flights, "fly_group", counted)
     try:
         with pytest.warns(CorruptEpisodeWarning, match=str(entry)) as rec:
             again = run_comparison(SC, out, episodes=EPISODES, controllers=CTRLS,
@@ -106,6 +106,7 @@ def test_an_unusable_output_is_refused_before_any_episode(tmp_path, monkeypatch,
 
     monkeypatch.setattr(flights, "fly_episode", fail)
     monkeypatch.setattr(flights, "fly_batch", fail)
+    monkeypatch.setattr(flights, "fly_group", fail)
     a_file = tmp_path / "results.txt"
     a_file.write_text("not a folder")
     with pytest.raises(ValueError, match=r"output '.*results.txt' is a file, not a folder"):

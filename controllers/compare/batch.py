@@ -6,6 +6,8 @@ sub-environment ``i`` of the vector env reset with ``seed=seeds`` is the scalar 
 with ``seeds[i]`` (bit for bit, :mod:`hypergym.envs.ltv_vector`), and every controller's batched
 ``act`` gives row by row what its single call gives (``tests/test_policies.py``), so each
 episode's record equals the per-episode runner's bit for bit (``tests/test_compare_batch.py``).
+:func:`fly_group` flies several controllers' batches through one vector env, each on its own
+block of rows, with the same records as :func:`fly_batch` gives each alone.
 
 A sub-environment whose episode has ended (divergence, or the end of the program) keeps being
 stepped with the others: the vector env autoresets it and ignores its action, and its record
@@ -22,7 +24,7 @@ import numpy as np
 from controllers.compare.metrics import EpisodeRecord
 from controllers.protocol import Controller
 
-__all__ = ["fly_batch", "fly_episode"]
+__all__ = ["fly_batch", "fly_episode", "fly_group"]
 
 
 def fly_episode(env: Any, controller: Controller, seed: int) -> EpisodeRecord:
@@ -81,8 +83,47 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     n_env = int(venv.num_envs)
     if len(seeds) != n_env:
         raise ValueError(f"{len(seeds)} seeds for a vector env of {n_env} sub-environments")
-    obs, info = venv.reset(seed=[int(s) for s in seeds])
-    controller.reset(seed=int(seeds[0]))
+    return fly_group(venv, [controller], seeds)[0]
+
+
+def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
+              ) -> list[list[EpisodeRecord]]:
+    """:func:`fly_batch` of several controllers at once, each on its own block of rows.
+
+    Controller ``c`` flies rows ``c S .. (c + 1) S - 1`` of ``venv`` (``S = len(seeds)``),
+    reset with the seeds in order, and must have been built on that block
+    (:class:`~hypergym.envs.row_block.RowBlock`). A row's episode depends only on its seed and
+    its actions (the vector env is row by row), and each controller acts on the same rows at
+    the same times as it would alone, so each one's records are :func:`fly_batch`'s, bit for
+    bit; one env step serves every controller. A controller whose episodes have all ended is
+    no longer asked to act (its rows get zero actions, which the env ignores).
+
+    Parameters
+    ----------
+    venv : gymnasium.vector.VectorEnv
+        A scenario's native vector env of ``len(controllers) * len(seeds)`` rows.
+    controllers : sequence of Controller
+        One per block.
+    seeds : sequence of int
+        The seeds of every block.
+
+    Returns
+    -------
+    list of list of EpisodeRecord
+        Per controller, the episode of each seed.
+
+    Raises
+    ------
+    ValueError
+        If the vector env does not have one block of ``len(seeds)`` rows per controller.
+    """
+    n_env, S, C = int(venv.num_envs), len(seeds), len(controllers)
+    if C < 1 or S < 1 or n_env != C * S:
+        raise ValueError(f"{C} controller(s) and {S} seed(s) need a vector env of {C * S} "
+                         f"sub-environments, got {n_env}")
+    obs, info = venv.reset(seed=[int(s) for s in seeds] * C)
+    for ctrl in controllers:
+        ctrl.reset(seed=int(seeds[0]))
     base = venv.unwrapped
     scales = np.array(base.scales, dtype=np.float64)  # before an autoreset draws new ones
     n = int(base.n_steps)
@@ -96,12 +137,19 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
     length = np.full(n_env, n)
     terminated = np.zeros(n_env, dtype=bool)
     active = np.ones(n_env, dtype=bool)
+    blocks = [slice(c * S, (c + 1) * S) for c in range(C)]
+    flying = list(range(C))  # the controllers with an episode still going
+    a = np.zeros((n_env, m), dtype=np.float32)
     t[0], x[0] = info["t"], info["state"]
     k = 0
     every = True  # no episode has ended yet: every row is active (fewer numpy calls a step)
     while k < n:
         seen[k] = obs
-        a = controller.act(obs, t[k])
+        if C == 1:
+            a = controllers[0].act(obs, t[k])
+        else:
+            for c in flying:
+                a[blocks[c]] = controllers[c].act(obs[blocks[c]], t[k, blocks[c]])
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
         u[k] = info["controls"]
@@ -120,8 +168,12 @@ def fly_batch(venv: Any, controller: Controller, seeds: Sequence[int]) -> list[E
             every = bool(active.all())
             if not active.any():
                 break
+            if C > 1:
+                flying = [c for c in flying if active[blocks[c]].any()]
+                a = np.zeros((n_env, m), dtype=np.float32)  # the ended blocks' rows: zero
     length[active] = k
-    return [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
-                          u[:length[i], i].copy(), act[:length[i], i].copy(), float(cost[i]),
-                          bool(terminated[i]), float(base.config.dt),
-                          seen[:length[i], i].copy(), scales[i].copy()) for i in range(n_env)]
+    records = [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
+                             u[:length[i], i].copy(), act[:length[i], i].copy(), float(cost[i]),
+                             bool(terminated[i]), float(base.config.dt),
+                             seen[:length[i], i].copy(), scales[i].copy()) for i in range(n_env)]
+    return [records[b] for b in blocks]

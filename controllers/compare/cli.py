@@ -38,7 +38,8 @@ def _run(args: argparse.Namespace) -> int:
     results = run_comparison(main + sweep, args.output, episodes=episodes, controllers=names,
                              progress=not args.quiet, batch=not args.per_episode,
                              executor=args.executor, workers=args.workers,
-                             address=args.address, chunk=args.chunk)
+                             address=args.address, chunk=args.chunk,
+                             group=not args.ungrouped)
     path = write_report(results, args.output, [s.name for s in main], [s.name for s in sweep])
     print(path.read_text().split("## Figures")[0])
     print(f"report: {path}\nresults: {args.output}/results.json")
@@ -69,6 +70,10 @@ def register(sub: Any) -> None:
                    help="fly one episode at a time through the scalar env instead of each "
                         "controller's seeds as one batch through the vector env (the same "
                         "results, bit for bit; slower)")
+    p.add_argument("--ungrouped", action="store_true",
+                   help="send each controller's seeds as a job of its own, through its own "
+                        "vector env, instead of every controller of a scenario through one "
+                        "(the same results, bit for bit; more, smaller jobs for a cluster)")
     p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
                    help="where the work units (one controller, one scenario, a batch of "
                         "seeds) run: in this process (serial, the default), a pool of local "

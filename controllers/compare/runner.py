@@ -4,13 +4,16 @@ The work is cut into units, one controller on one scenario over a batch of seeds
 (:class:`~controllers.compare.units.WorkUnit`; ``chunk`` seeds at most, by default all of
 them), and each unit flies its seeds as one batch through the scenario's native vector env
 (``batch=False`` flies one episode at a time through the scalar env, with the same results bit
-for bit). The units run where the ``executor`` says (:mod:`controllers.engine`): in this
-process one after another (the default: no service, no extra process), in a pool of local
-processes, or on a Dask cluster, local or joined by address; the results, ``results.json``
-and the episode files are the same wherever they ran, apart from the wall time.
+for bit). The units of one scenario and seed batch travel as one job and fly through one
+vector env, each controller on its own rows (``group=False`` sends each unit alone; the
+results are the same bit for bit). The jobs run where the ``executor`` says
+(:mod:`controllers.engine`): in this process one after another (the default: no service, no
+extra process), in a pool of local processes, or on a Dask cluster, local or joined by
+address; the results, ``results.json`` and the episode files are the same wherever they ran,
+apart from the wall time.
 
 This process owns the cache: each episode's metrics are written to
-``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its unit comes back, and a
+``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its job comes back, and a
 rerun with the same ``DIR`` sends only the seeds the cache lacks, so an interrupted
 ``hypergym compare --all`` resumes where it stopped. A learned policy's episodes carry its
 file's fingerprint, so a policy republished under the same name is flown again rather than
@@ -40,7 +43,7 @@ from controllers.compare.batch import fly_episode
 from controllers.compare.metrics import CRITERIA_KEYS, aggregate, episode_problem
 from controllers.compare.registry import REGISTRY
 from controllers.compare.scenarios import CONTROLLERS, DEFAULT_SPEC, POLICY_DIR, Scenario
-from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_unit
+from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_units
 from controllers.engine import check_executor, open_executor, run_units
 from controllers.files import CorruptFileError, atomic_write_json, read_json
 from hypergym.envs.validate import positive_int
@@ -121,8 +124,8 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                    controllers: Sequence[str] = CONTROLLERS, seed0: int = 0,
                    progress: bool = True, batch: bool = True, executor: str = "serial",
                    workers: int | None = None, address: str | None = None,
-                   chunk: int | None = None, policy_dir: str | Path = POLICY_DIR
-                   ) -> dict[str, Any]:
+                   chunk: int | None = None, policy_dir: str | Path = POLICY_DIR,
+                   group: bool = True) -> dict[str, Any]:
     """Run (or resume) the comparison and return the results dictionary.
 
     Parameters
@@ -156,6 +159,11 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
         units spread one pair over several workers; each unit designs its controller again.
     policy_dir : str or Path
         Where the learned policies are (on a cluster: a path every worker can read).
+    group : bool
+        Send the units of one scenario and seed batch (every controller) as one job, flown
+        through one vector env (:func:`~controllers.compare.units.fly_units`: the same results
+        bit for bit, with one env step for all controllers), or each unit alone (``False``:
+        more, smaller jobs to spread over workers). Only with ``batch``.
 
     Returns
     -------
@@ -190,10 +198,11 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             "zeta": DEFAULT_SPEC.zeta, "kappa": DEFAULT_SPEC.kappa,
             "omega_min": DEFAULT_SPEC.omega_min}}}
     cache: dict[tuple[str, str, int], dict[str, Any] | None] = {}
-    units: list[WorkUnit] = []
+    jobs: list[tuple[WorkUnit, ...]] = []
     for sc in scenarios:
-        for name in controllers:
-            for part in _chunks(seeds, chunk):
+        for part in _chunks(seeds, chunk):
+            units = []
+            for name in controllers:
                 have = {}
                 for s in part:
                     m = cache[sc.name, name, s] = _cached(_cache_path(out, sc.name, name, s),
@@ -201,19 +210,22 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                     if m is not None:
                         have[s] = m.get("fingerprint")
                 units.append(WorkUnit(sc, name, part, have, batch, Path(policy_dir)))
+            jobs += [tuple(units)] if group and batch else [(u,) for u in units]
     done: dict[tuple[str, str], list[UnitResult]] = {}
     t_start = time.perf_counter()
     with tqdm(total=len(scenarios) * len(controllers) * len(seeds), unit="ep",
               disable=not progress) as bar, \
             open_executor(executor, workers=workers, address=address) as ex:
-        for res in run_units(ex, fly_unit, units):
-            u = res.unit
-            for s, m in res.metrics.items():  # written as each unit comes back: resumable
-                atomic_write_json(_cache_path(out, u.scenario.name, u.controller, s), m)
-                cache[u.scenario.name, u.controller, s] = m
-            done.setdefault((u.scenario.name, u.controller), []).append(res)
-            bar.set_postfix_str(f"{u.scenario.name} / {u.controller}")
-            bar.update(len(u.seeds))
+        for job in run_units(ex, fly_units, jobs):
+            for res in job:
+                u = res.unit
+                for s, m in res.metrics.items():  # written as each job comes back: resumable
+                    atomic_write_json(_cache_path(out, u.scenario.name, u.controller, s), m)
+                    cache[u.scenario.name, u.controller, s] = m
+                done.setdefault((u.scenario.name, u.controller), []).append(res)
+                bar.update(len(u.seeds))
+            bar.set_postfix_str(f"{job[0].unit.scenario.name} / "
+                                f"{', '.join(r.unit.controller for r in job)}")
     for sc in scenarios:
         per: dict[str, dict[int, dict[str, Any]]] = {}
         notes: dict[str, dict[str, list[str]]] = {}

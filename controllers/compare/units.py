@@ -17,7 +17,7 @@ fly_episode`, the missing seeds only). Both give the same metrics bit for bit.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -26,11 +26,12 @@ import numpy as np
 
 from controllers.compare import batch as flights
 from controllers.compare.handling import episode_gains, handling_metrics
-from controllers.compare.metrics import episode_metrics
+from controllers.compare.metrics import EpisodeRecord, episode_metrics
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
 from controllers.protocol import Controller
+from hypergym.envs.row_block import RowBlock
 
-__all__ = ["UnitResult", "WorkUnit", "design_notes", "fly_unit"]
+__all__ = ["UnitResult", "WorkUnit", "design_notes", "fly_unit", "fly_units"]
 
 
 @dataclass(frozen=True)
@@ -112,45 +113,151 @@ def fly_unit(unit: WorkUnit) -> UnitResult:
     -------
     UnitResult
     """
-    t0 = time.perf_counter()
+    (result,) = fly_units((unit,))
+    return result
+
+
+def _check_group(units: Sequence[WorkUnit]) -> None:
+    if not units:
+        raise ValueError("a group of work units needs at least one unit")
+    first = units[0]
+    for u in units[1:]:
+        if (u.scenario, u.seeds, u.batch) != (first.scenario, first.seeds, first.batch):
+            raise ValueError(f"the units of a group share their scenario, seeds and batch flag; "
+                             f"{u.controller!r} on {u.scenario.name!r} differs from "
+                             f"{first.controller!r} on {first.scenario.name!r}")
+
+
+def _build(unit: WorkUnit, env: Any) -> tuple[Controller | None, str | None]:
+    kwargs = {} if unit.policy_dir is None else {"policy_dir": unit.policy_dir}
+    built, skipped = build_controllers(unit.scenario, env, (unit.controller,), **kwargs)
+    return (built[0], None) if built else (None, skipped[0])
+
+
+def _missing(unit: WorkUnit, ctrl: Controller) -> list[int]:
+    # a learned policy's episodes are cached with its file's fingerprint: a republished
+    # policy of the same name is flown again, not read back
+    mark = getattr(ctrl, "fingerprint", None)
+    return [int(s) for s in unit.seeds if s not in unit.cached or unit.cached[s] != mark]
+
+
+def _metrics(unit: WorkUnit, env: Any, ctrl: Controller, records: dict[int, EpisodeRecord],
+             gains: dict[int, Any], missing: list[int]) -> dict[int, dict[str, Any]]:
+    """The metrics of the ``missing`` seeds from their records and gains along them."""
     sc = unit.scenario
-    seeds = [int(s) for s in unit.seeds]
-    env = sc.make_vec_env(len(seeds)) if unit.batch else sc.make_env()
+    check = None if sc.disturbed else spec_function(sc)
+    error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
+    to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
+    mark = getattr(ctrl, "fingerprint", None)
+    flown = list(records)
+    hq = dict(zip(flown, handling_metrics(env, [records[s] for s in flown],
+                                          [gains[s] for s in flown]), strict=True))
+    metrics: dict[int, dict[str, Any]] = {}
+    for s in missing:
+        m = episode_metrics(records[s], check, error_index, to_obs) | hq[s]
+        if mark is not None:
+            m["fingerprint"] = mark
+        metrics[s] = m
+    return metrics
+
+
+def _fly_alone(unit: WorkUnit) -> UnitResult:
+    """The unit's missing seeds one episode at a time through the scalar env."""
+    t0 = time.perf_counter()
+    env = unit.scenario.make_env()
     try:
-        kwargs = {} if unit.policy_dir is None else {"policy_dir": unit.policy_dir}
-        built, skipped = build_controllers(sc, env, (unit.controller,), **kwargs)
-        if not built:
-            return UnitResult(unit, skipped[0], {}, None, {}, time.perf_counter() - t0)
-        (ctrl,) = built
-        # a learned policy's episodes are cached with its file's fingerprint: a republished
-        # policy of the same name is flown again, not read back
-        mark = getattr(ctrl, "fingerprint", None)
-        missing = [s for s in seeds if s not in unit.cached or unit.cached[s] != mark]
-        metrics: dict[int, dict[str, Any]] = {}
-        if missing:
-            check = None if sc.disturbed else spec_function(sc)
-            error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
-            to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
-            # the controller is linearised where it acted, before the next reset re-solves a
-            # TV-LQR for another episode
-            if unit.batch:
-                records = dict(zip(seeds, flights.fly_batch(env, ctrl, seeds), strict=True))
-                gains = dict(zip(seeds, episode_gains(ctrl, [records[s] for s in seeds],
-                                                      to_obs, batch=True), strict=True))
-            else:
-                records, gains = {}, {}
-                for s in missing:
-                    records[s] = flights.fly_episode(env, ctrl, s)
-                    (gains[s],) = episode_gains(ctrl, [records[s]], to_obs, batch=False)
-            flown = list(records)
-            hq = dict(zip(flown, handling_metrics(env, [records[s] for s in flown],
-                                                  [gains[s] for s in flown]), strict=True))
-            for s in missing:
-                m = episode_metrics(records[s], check, error_index, to_obs) | hq[s]
-                if mark is not None:
-                    m["fingerprint"] = mark
-                metrics[s] = m
-        return UnitResult(unit, None, design_notes(ctrl), mark, metrics,
-                          time.perf_counter() - t0)
+        ctrl, skipped = _build(unit, env)
+        if ctrl is None:
+            return UnitResult(unit, skipped, {}, None, {}, time.perf_counter() - t0)
+        missing = _missing(unit, ctrl)
+        to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
+        records, gains = {}, {}
+        for s in missing:
+            records[s] = flights.fly_episode(env, ctrl, s)
+            (gains[s],) = episode_gains(ctrl, [records[s]], to_obs, batch=False)
+        metrics = _metrics(unit, env, ctrl, records, gains, missing) if missing else {}
+        return UnitResult(unit, None, design_notes(ctrl), getattr(ctrl, "fingerprint", None),
+                          metrics, time.perf_counter() - t0)
     finally:
         env.close()
+
+
+def _built_on_blocks(units: Sequence[WorkUnit], venv: Any
+                     ) -> list[tuple[Controller | None, str | None, RowBlock]]:
+    S = len(units[0].seeds)
+    out = []
+    for c, unit in enumerate(units):
+        block = RowBlock(venv, c * S, S)
+        ctrl, skipped = _build(unit, block)
+        out.append((ctrl, skipped, block))
+    return out
+
+
+def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
+    """:func:`fly_unit` of units of one scenario and one seed batch, flown together.
+
+    With ``batch``, every unit whose controller could be built and lacks seeds in the cache
+    flies through one vector env, on its own block of rows
+    (:func:`~controllers.compare.batch.fly_group`): the same metrics, bit for bit, as each
+    unit flown alone, with one env step for all of them. The controllers are built on their
+    blocks of an env with a block per unit; if some unit then has nothing to fly (a skipped
+    controller, a fully cached one), the others are built again on a smaller env. Without
+    ``batch``, each unit flies its missing seeds one episode at a time.
+
+    Parameters
+    ----------
+    units : sequence of WorkUnit
+        Sharing their scenario, seeds and ``batch`` flag.
+
+    Returns
+    -------
+    list of UnitResult
+        In the units' order. ``wall_time_s`` is the group's, shared out equally.
+
+    Raises
+    ------
+    ValueError
+        If the group is empty or its units differ in scenario, seeds or ``batch``.
+    """
+    _check_group(units)
+    if not units[0].batch:
+        return [_fly_alone(u) for u in units]
+    t0 = time.perf_counter()
+    sc = units[0].scenario
+    seeds = [int(s) for s in units[0].seeds]
+    S = len(seeds)
+    venv = sc.make_vec_env(len(units) * S)
+    try:
+        built = _built_on_blocks(units, venv)
+        flying = [c for c, (ctrl, _, _) in enumerate(built)
+                  if ctrl is not None and _missing(units[c], ctrl)]
+        metrics: dict[int, dict[int, dict[str, Any]]] = {}
+        if flying:
+            env = venv
+            if len(flying) < len(units):  # the flyers built again, on blocks of their own env
+                env = sc.make_vec_env(len(flying) * S)
+                for c, again in zip(flying, _built_on_blocks([units[c] for c in flying], env),
+                                    strict=True):
+                    built[c] = again
+            try:
+                ctrls = [ctrl for c in flying if (ctrl := built[c][0]) is not None]
+                groups = flights.fly_group(env, ctrls, seeds)
+                for c, ctrl, records in zip(flying, ctrls, groups, strict=True):
+                    block = built[c][2]
+                    to_obs = np.asarray(block.config.to_obs, dtype=float)
+                    # the controller is linearised where it acted, before the next reset
+                    # re-solves a TV-LQR for another episode
+                    gains = episode_gains(ctrl, records, to_obs, batch=True)
+                    metrics[c] = _metrics(units[c], block, ctrl,
+                                          dict(zip(seeds, records, strict=True)),
+                                          dict(zip(seeds, gains, strict=True)),
+                                          _missing(units[c], ctrl))
+            finally:
+                if env is not venv:
+                    env.close()
+        share = (time.perf_counter() - t0) / len(units)
+        return [UnitResult(u, skipped, {} if ctrl is None else design_notes(ctrl),
+                           getattr(ctrl, "fingerprint", None), metrics.get(c, {}), share)
+                for c, (u, (ctrl, skipped, _)) in enumerate(zip(units, built, strict=True))]
+    finally:
+        venv.close()
