@@ -92,30 +92,29 @@ def test_resume_flies_nothing_again(results, monkeypatch):
     assert dump(again["scenarios"], sort_keys=True) == dump(r["scenarios"], sort_keys=True)
 
 
+def _assert_same_run(out, results, expected_out, expected):
+    """Two runs' results (as JSON text: a NaN is not equal to itself) and episode files."""
+    dump = json.dumps
+    assert dump(results["scenarios"], sort_keys=True) == dump(expected["scenarios"],
+                                                              sort_keys=True)
+    for f in (out / "episodes").rglob("*.json"):  # and so is every cached episode
+        assert f.read_text() == (expected_out / f.relative_to(out)).read_text()
+
+
 def test_the_batched_runner_equals_the_per_episode_runner_bit_for_bit(results, tmp_path):
     """Every scenario kind (re-entry and both loops, clean and disturbed), every designed
     controller: the per-episode runner's results, as JSON text, are the batched runner's."""
-    _, batched = results
     serial = run_comparison(FAST, tmp_path, episodes=3, controllers=CTRLS, progress=False,
                             batch=False)
-    dump = json.dumps
-    assert dump(serial["scenarios"], sort_keys=True) == dump(batched["scenarios"],
-                                                             sort_keys=True)
-    for f in (tmp_path / "episodes").rglob("*.json"):  # and so is every cached episode
-        assert f.read_text() == (results[0] / f.relative_to(tmp_path)).read_text()
+    _assert_same_run(tmp_path, serial, *results)
 
 
 def test_one_unit_per_job_gives_the_grouped_results(results, tmp_path):
     """``group=False`` (each controller through its own vector env) against the default (every
     controller of a scenario through one): the same results and episode files."""
-    _, grouped = results
     alone = run_comparison(FAST, tmp_path, episodes=3, controllers=CTRLS, progress=False,
                            group=False)
-    dump = json.dumps
-    assert dump(alone["scenarios"], sort_keys=True) == dump(grouped["scenarios"],
-                                                            sort_keys=True)
-    for f in (tmp_path / "episodes").rglob("*.json"):
-        assert f.read_text() == (results[0] / f.relative_to(tmp_path)).read_text()
+    _assert_same_run(tmp_path, alone, *results)
 
 
 def test_a_controller_added_later_flies_alone_with_the_same_results(results, tmp_path,

@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 from hypergym.envs.core import LTVCore
 from hypergym.envs.ltv_env import check_render_mode
 from hypergym.envs.spec import EnvParams, EnvSpec
-from hypergym.envs.validate import as_actions, is_int, options_dict, parse_seeds
+from hypergym.envs.validate import as_actions, is_int, options_dict, parse_seeds, row_index
 from hypergym.envs.vector_step import BatchStep
 from hypergym.models.discretize import CHUNK
 
@@ -124,11 +124,10 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         ValueError
             For an index outside ``0 .. num_envs - 1``.
         """
-        if not is_int(index) or not 0 <= index < self.num_envs:
-            raise ValueError(f"index={index!r} must be an integer in 0..{self.num_envs - 1}")
+        index = row_index("index", index, self.num_envs)
         if not self.core.rngs:
             raise RuntimeError("call reset() before transitions()")
-        return self.core.episode_transitions(int(index)).table()
+        return self.core.episode_transitions(index).table()
 
     @property
     def scales(self) -> FloatArray:

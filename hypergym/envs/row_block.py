@@ -18,7 +18,7 @@ from gymnasium.vector import VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from hypergym.envs.validate import is_int
+from hypergym.envs.validate import is_int, row_index
 
 __all__ = ["RowBlock"]
 
@@ -82,10 +82,8 @@ class RowBlock(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]
         ValueError
             For an index outside ``0 .. num_envs - 1``.
         """
-        if not is_int(index) or not 0 <= index < self.num_envs:
-            raise ValueError(f"index={index!r} must be an integer in 0..{self.num_envs - 1}")
         result: tuple[NDArray[np.float64], NDArray[np.float64]] = self.parent.transitions(
-            self.start + int(index))
+            self.start + row_index("index", index, self.num_envs))
         return result
 
     def reset(self, *, seed: Any = None, options: Any = None) -> Any:

@@ -154,6 +154,13 @@ def positive_int(name: str, value: Any) -> int:
     return int(value)
 
 
+def row_index(name: str, value: Any, n: int) -> int:
+    """``value`` as an int in ``0 .. n - 1`` (a Python or numpy integer), or a ValueError."""
+    if not is_int(value) or not 0 <= value < n:
+        raise ValueError(f"{name}={value!r} must be an integer in 0..{n - 1}")
+    return int(value)
+
+
 def parse_seeds(seed: Any, n: int) -> list[int] | None:
     """The sub-environment seeds of ``reset(seed=...)``: None, an int, or ``n`` ints.
 
