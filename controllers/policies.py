@@ -28,7 +28,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from controllers.design.lqr import TVLQRSolution, discrete_tvlqr
+from controllers.design.lqr import TVLQRSolution, discrete_tvlqr_stack
 from controllers.design.schedule import GainSchedule
 
 __all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "env_io", "state_from_obs"]
@@ -257,26 +257,31 @@ class TVLQR:
         self._rows = np.empty(0, dtype=np.intp)
         self._on_steps: NDArray[np.intp] | None = None  # the step index at every step's time
 
-    def _solve(self, Phi: NDArray[np.float64], Gamma: NDArray[np.float64]) -> TVLQRSolution:
+    def _solve(self, models: list[tuple[NDArray[np.float64], NDArray[np.float64]]]
+               ) -> list[TVLQRSolution]:
+        """The solutions of models ``(Phi, Gamma)``, in one backward pass."""
         cfg = self.env.config
         m = len(self._u_max)
+        Phi = np.stack([F for F, _ in models])
+        Gamma = np.stack([G[:, :, :m] for _, G in models])
         # the environment charges x_{k+1}, k = 0..N-1: terminal weight Q dt, and x_0 is fixed
-        return discrete_tvlqr(Phi, Gamma[:, :, :m], cfg.Q, cfg.R, cfg.dt, Q_f=cfg.Q * cfg.dt,
-                              t0=float(cfg.t0))
+        return discrete_tvlqr_stack(Phi, Gamma, cfg.Q, cfg.R, cfg.dt, Q_f=cfg.Q * cfg.dt,
+                                    t0=float(cfg.t0))
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
         """Recompute the gains for the environment's current episode(s) (after its reset)."""
         if not self._vector:
-            self.solution = self._solve(*self.env.transitions())
+            (self.solution,) = self._solve([self.env.transitions()])
             return
-        # sub-environments with the same scale factors have the same model: solved once
-        by_scales: dict[tuple[float, ...], TVLQRSolution] = {}
-        self.solutions = []
-        for i in range(self.env.num_envs):
-            key = tuple(self.env.scales[i].tolist())
-            if key not in by_scales:
-                by_scales[key] = self._solve(*self.env.transitions(i))
-            self.solutions.append(by_scales[key])
+        # sub-environments with the same scale factors have the same model: solved once, and
+        # the distinct models together (each solution is the single call's, bit for bit)
+        first: dict[tuple[float, ...], int] = {}
+        keys = [tuple(row) for row in self.env.scales.tolist()]
+        for i, key in enumerate(keys):
+            first.setdefault(key, i)
+        solved = dict(zip(first, self._solve([self.env.transitions(i) for i in first.values()]),
+                          strict=True))
+        self.solutions = [solved[key] for key in keys]
         self.solution = self.solutions[0]
         self._gains = np.stack([s.K for s in self.solutions])
         self._rows = np.arange(len(self._gains))

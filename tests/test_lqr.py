@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from controllers.design import continuous_tvlqr, discrete_tvlqr
+from controllers.design import continuous_tvlqr, discrete_tvlqr, discrete_tvlqr_stack
 
 
 def _zoh(A, B, dt):
@@ -93,3 +93,31 @@ def test_two_state_fast_path_equals_general_recursion():
     general = discrete_tvlqr(Phi3, Gam3, Q3, R, DT, Q_f=Qf3)
     np.testing.assert_allclose(fast.K, general.K[:, :, :2], rtol=1e-11, atol=1e-14)
     np.testing.assert_allclose(fast.P, general.P[:, :2, :2], rtol=1e-11, atol=1e-14)
+
+
+@pytest.mark.parametrize(("n", "m"), [(2, 1), (4, 2), (5, 1)])
+def test_a_stack_of_plants_gives_each_single_solution_bit_for_bit(n, m):
+    """Seven random plants of 40 steps, solved together and one by one (the 2x1 recursion on
+    arrays of entries against floats; the general one on stacked matrices)."""
+    rng = np.random.default_rng(n + 10 * m)
+    M, N = 7, 40
+    Phi = np.eye(n) + 0.05 * rng.standard_normal((M, N, n, n))
+    Gam = 0.1 * rng.standard_normal((M, N, n, m))
+    Qn, Rm = np.diag(rng.uniform(0.5, 2.0, n)), np.diag(rng.uniform(0.5, 2.0, m))
+    stack = discrete_tvlqr_stack(Phi, Gam, Qn, Rm, DT, Q_f=Qn * DT, t0=2.0)
+    assert len(stack) == M
+    for i, sol in enumerate(stack):
+        single = discrete_tvlqr(Phi[i], Gam[i], Qn, Rm, DT, Q_f=Qn * DT, t0=2.0)
+        for field in ("t", "K", "P"):
+            np.testing.assert_array_equal(getattr(sol, field), getattr(single, field))
+    assert not np.array_equal(stack[0].K, stack[1].K)  # the plants differ
+
+
+def test_a_bad_stack_is_named():
+    F, G = np.eye(2)[None, None], np.ones((1, 1, 2, 1))
+    with pytest.raises(ValueError, match=r"Phi must be \(M, N, n, n\) and Gamma \(M, N, n, m\)"):
+        discrete_tvlqr_stack(F[0], G[0], Q, R, DT)
+    with pytest.raises(ValueError, match=r"got \(1, 1, 2, 2\), \(1, 2, 2, 1\)"):
+        discrete_tvlqr_stack(F, np.ones((1, 2, 2, 1)), Q, R, DT)
+    with pytest.raises(ValueError, match="dt"):
+        discrete_tvlqr_stack(F, G, Q, R, float("nan"))

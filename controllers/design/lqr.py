@@ -34,8 +34,7 @@ from scipy.integrate import solve_ivp
 
 from controllers.gms.clock import FloatArray
 
-__all__ = ["TVLQRSolution", "continuous_tvlqr", "discrete_tvlqr"]
-
+__all__ = ["TVLQRSolution", "continuous_tvlqr", "discrete_tvlqr", "discrete_tvlqr_stack"]
 
 
 @dataclass(frozen=True)
@@ -107,6 +106,15 @@ def _check_weights(Q: ArrayLike, R: ArrayLike, n: int, m: int) -> tuple[FloatArr
     return Qa, Ra
 
 
+def _check_models(Ph: FloatArray, Ga: FloatArray, dt: float) -> None:
+    if (Ph.ndim != 4 or Ga.ndim != 4 or Ph.shape[:2] != Ga.shape[:2]
+            or Ph.shape[2] != Ph.shape[3] or Ga.shape[2] != Ph.shape[2]):
+        raise ValueError(f"Phi must be (M, N, n, n) and Gamma (M, N, n, m); got {Ph.shape}, "
+                         f"{Ga.shape}")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt={dt!r} s must be positive")
+
+
 def discrete_tvlqr(Phi: ArrayLike, Gamma: ArrayLike, Q: ArrayLike, R: ArrayLike, dt: float,
                    Q_f: ArrayLike | None = None, t0: float = 0.0) -> TVLQRSolution:
     """Backward Riccati recursion for the sampled LTV plant.
@@ -133,56 +141,107 @@ def discrete_tvlqr(Phi: ArrayLike, Gamma: ArrayLike, Q: ArrayLike, R: ArrayLike,
     Ph, Ga = np.asarray(Phi, dtype=float), np.asarray(Gamma, dtype=float)
     if Ph.ndim != 3 or Ga.ndim != 3 or Ph.shape[0] != Ga.shape[0] or Ph.shape[1] != Ph.shape[2]:
         raise ValueError(f"Phi must be (N, n, n) and Gamma (N, n, m); got {Ph.shape}, {Ga.shape}")
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt={dt!r} s must be positive")
-    N, n, _ = Ph.shape
-    m = Ga.shape[2]
+    (sol,) = discrete_tvlqr_stack(Ph[None], Ga[None], Q, R, dt, Q_f, t0)
+    return sol
+
+
+def discrete_tvlqr_stack(Phi: ArrayLike, Gamma: ArrayLike, Q: ArrayLike, R: ArrayLike,
+                         dt: float, Q_f: ArrayLike | None = None, t0: float = 0.0
+                         ) -> list[TVLQRSolution]:
+    """:func:`discrete_tvlqr` of ``M`` plants on one time grid, in one backward pass.
+
+    Each solution is the single call's on that plant, bit for bit: the recursion runs on all
+    plants at once with elementwise operations, numpy's stacked ``matmul`` (each item as the
+    single product rounds) and the stacked ``linalg.solve`` (LAPACK on each item), and the
+    single call is this one with ``M = 1`` (``tests/test_lqr.py``).
+
+    Parameters
+    ----------
+    Phi : array_like, shape (M, N, n, n)
+        State transitions of each plant over each step.
+    Gamma : array_like, shape (M, N, n, m)
+        Input matrices.
+    Q, R, dt, Q_f, t0
+        As :func:`discrete_tvlqr`, shared by every plant.
+
+    Returns
+    -------
+    list of TVLQRSolution
+        One per plant.
+    """
+    Ph, Ga = np.asarray(Phi, dtype=float), np.asarray(Gamma, dtype=float)
+    _check_models(Ph, Ga, dt)
+    M, N, n, _ = Ph.shape
+    m = Ga.shape[3]
     Qa, Ra = _check_weights(Q, R, n, m)
-    P = np.zeros((N + 1, n, n))
-    P[N] = np.zeros((n, n)) if Q_f is None else np.asarray(Q_f, dtype=float)
-    K = np.zeros((N, m, n))
+    P = np.zeros((M, N + 1, n, n))
+    P[:, N] = np.zeros((n, n)) if Q_f is None else np.asarray(Q_f, dtype=float)
+    K = np.zeros((M, N, m, n))
     if n == 2 and m == 1:
-        _riccati_2x1(Ph, Ga[:, :, 0], Qa * dt, float(Ra[0, 0]) * dt, P, K)
-        return TVLQRSolution(t0 + dt * np.arange(N + 1), K, P)
-    for k in range(N - 1, -1, -1):
-        Pn, F, G = P[k + 1], Ph[k], Ga[k]
-        K[k] = np.linalg.solve(Ra * dt + G.T @ Pn @ G, G.T @ Pn @ F)
-        Pk = Qa * dt + F.T @ Pn @ (F - G @ K[k])
-        P[k] = 0.5 * (Pk + Pk.T)
-    return TVLQRSolution(t0 + dt * np.arange(N + 1), K, P)
+        _riccati_2x1(Ph, Ga[..., 0], Qa * dt, float(Ra[0, 0]) * dt, P, K)
+    else:
+        for k in range(N - 1, -1, -1):
+            Pn, F, G = P[:, k + 1], Ph[:, k], Ga[:, k]
+            GT = np.swapaxes(G, -1, -2)
+            K[:, k] = np.linalg.solve(Ra * dt + GT @ Pn @ G, GT @ Pn @ F)
+            Pk = Qa * dt + np.swapaxes(F, -1, -2) @ Pn @ (F - G @ K[:, k])
+            P[:, k] = 0.5 * (Pk + np.swapaxes(Pk, -1, -2))
+    t = t0 + dt * np.arange(N + 1)
+    return [TVLQRSolution(t, K[i], P[i]) for i in range(M)]
 
 
 def _riccati_2x1(Ph: FloatArray, G: FloatArray, Qd: FloatArray, r: float, P: FloatArray,
                  K: FloatArray) -> None:
-    """The recursion of :func:`discrete_tvlqr` for two states and one input, in floats.
+    """The recursion of :func:`discrete_tvlqr_stack` for two states and one input, by entry.
 
-    The same arithmetic as the general loop without the small-matrix overhead (about 30x
-    faster on the environments' 11,100-step horizons); ``P`` and ``K`` are filled in place.
+    ``Ph (M, N, 2, 2)``, ``G (M, N, 2)``; ``P (M, N + 1, 2, 2)`` (its last step set) and
+    ``K (M, N, 1, 2)`` are filled in place. The same arithmetic as the general loop without
+    the small-matrix overhead (about 30x faster on the environments' 11,100-step horizons),
+    written once for both kinds of number: Python floats for one plant (the fastest), arrays
+    of the ``M`` plants' entries otherwise; an elementwise float64 operation rounds as the
+    float operation does, so each plant's numbers are the same either way.
     """
+    M, N = G.shape[:2]
+    f11: Any
+    p11: Any  # float or (M,) array, as the entries
+    p12: Any
+    p22: Any
+    if M == 1:  # lists of floats, entry by entry
+        f11, f12, f21, f22 = (Ph[0, :, i, j].tolist() for i, j in ((0, 0), (0, 1), (1, 0),
+                                                                   (1, 1)))
+        g1s, g2s = G[0, :, 0].tolist(), G[0, :, 1].tolist()
+        p11, p12, p22 = float(P[0, -1, 0, 0]), float(P[0, -1, 0, 1]), float(P[0, -1, 1, 1])
+    else:  # (N, M) arrays, a step's entries of every plant contiguous
+        f11, f12, f21, f22 = (np.ascontiguousarray(Ph[:, :, i, j].T)
+                              for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+        g1s, g2s = np.ascontiguousarray(G[:, :, 0].T), np.ascontiguousarray(G[:, :, 1].T)
+        p11, p12, p22 = P[:, -1, 0, 0].copy(), P[:, -1, 0, 1].copy(), P[:, -1, 1, 1].copy()
     q11, q12, q22 = float(Qd[0, 0]), float(0.5 * (Qd[0, 1] + Qd[1, 0])), float(Qd[1, 1])
-    p11, p12, p22 = float(P[-1, 0, 0]), float(P[-1, 0, 1]), float(P[-1, 1, 1])
-    Phl, Gl = Ph.tolist(), G.tolist()
-    for k in range(len(Phl) - 1, -1, -1):
-        (f11, f12), (f21, f22) = Phl[k]
-        g1, g2 = Gl[k]
+    out = np.empty((5, N, M))  # k1, k2, p11, p12, p22 of every step
+    k1s, k2s, p11s, p12s, p22s = out
+    for k in range(N - 1, -1, -1):
+        a, b, c, d = f11[k], f12[k], f21[k], f22[k]
+        g1, g2 = g1s[k], g2s[k]
         # P G, G'P G, G'P F
         pg1, pg2 = p11 * g1 + p12 * g2, p12 * g1 + p22 * g2
         gpg = g1 * pg1 + g2 * pg2
-        gpf1, gpf2 = pg1 * f11 + pg2 * f21, pg1 * f12 + pg2 * f22
+        gpf1, gpf2 = pg1 * a + pg2 * c, pg1 * b + pg2 * d
         s = r + gpg
         k1, k2 = gpf1 / s, gpf2 / s
         # P_k = Qd + F'P (F - G K)
-        a11, a12 = f11 - g1 * k1, f12 - g1 * k2
-        a21, a22 = f21 - g2 * k1, f22 - g2 * k2
+        a11, a12 = a - g1 * k1, b - g1 * k2
+        a21, a22 = c - g2 * k1, d - g2 * k2
         b11, b12 = p11 * a11 + p12 * a21, p11 * a12 + p12 * a22
         b21, b22 = p12 * a11 + p22 * a21, p12 * a12 + p22 * a22
-        n11 = q11 + f11 * b11 + f21 * b21
-        n12 = q12 + f11 * b12 + f21 * b22
-        n21 = q12 + f12 * b11 + f22 * b21
-        n22 = q22 + f12 * b12 + f22 * b22
+        n11 = q11 + a * b11 + c * b21
+        n12 = q12 + a * b12 + c * b22
+        n21 = q12 + b * b11 + d * b21
+        n22 = q22 + b * b12 + d * b22
         p11, p12, p22 = n11, 0.5 * (n12 + n21), n22
-        K[k, 0, 0], K[k, 0, 1] = k1, k2
-        P[k, 0, 0], P[k, 0, 1], P[k, 1, 0], P[k, 1, 1] = p11, p12, p12, p22
+        k1s[k], k2s[k], p11s[k], p12s[k], p22s[k] = k1, k2, p11, p12, p22
+    K[:, :, 0, 0], K[:, :, 0, 1] = k1s.T, k2s.T
+    P[:, :N, 0, 0], P[:, :N, 0, 1], P[:, :N, 1, 0], P[:, :N, 1, 1] = p11s.T, p12s.T, p12s.T, \
+        p22s.T
 
 
 def continuous_tvlqr(A: Callable[[float], FloatArray], B: Callable[[float], FloatArray],

@@ -283,16 +283,21 @@ class LTVCore:
         new = j != self.slot_j[own]
         if new.any():
             envs, js = own[new], j[new]
-            starts = js * CHUNK
+            # environments with the same scale factors entering the same chunk (the same
+            # seeds flown by several controllers) share one discretisation of it
+            _, first, which = np.unique(np.column_stack([self.scales[envs], js]), axis=0,
+                                        return_index=True, return_inverse=True)
+            reps, rjs = envs[first], js[first]
+            starts = rjs * CHUNK
             lens = np.minimum(starts + CHUNK, self.spec.n_steps) - starts
             steps = np.concatenate([np.arange(s, s + n) for s, n in zip(starts, lens,
                                                                           strict=True)])
-            scales = np.repeat(self.scales[envs], lens, axis=0)
+            scales = np.repeat(self.scales[reps], lens, axis=0)
             rows = transition_rows(*self.spec.plant.system(steps, tuple(scales.T),
                                                             self.with_gusts), self.spec.dt)
             ends = np.cumsum(lens)
-            for e, n, end in zip(envs, lens, ends, strict=True):
-                self.slots[e, :n] = rows[end - n:end]
+            for e, r in zip(envs, np.ravel(which), strict=True):
+                self.slots[e, :lens[r]] = rows[ends[r] - lens[r]:ends[r]]
             self.slot_j[envs] = js
         return own
 
