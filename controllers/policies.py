@@ -31,7 +31,8 @@ from numpy.typing import NDArray
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr_stack
 from controllers.design.schedule import GainSchedule
 
-__all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "env_io", "state_from_obs"]
+__all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "act_jointly", "env_io",
+           "feedback_groups", "state_from_obs"]
 
 _DEG = math.pi / 180.0
 
@@ -220,14 +221,25 @@ class ScheduledFeedback:
         """
         if np.ndim(obs) != 2:
             return _feedback(self.gains(t), obs, self._to_state, self._u_max, self._cols)
-        k = self._steps.steps(t)
+        return _feedback(self.batch_gains(t, self._steps.steps(t)), obs,
+                         *self.feedback_key[1:])
+
+    @property
+    def feedback_key(self) -> tuple[Any, ...]:
+        """How a batch's gains become actions: :func:`_feedback`'s scaling arguments.
+
+        With the gains' shape ``(m, n)``, its first item, for :func:`feedback_groups`.
+        """
+        return self._law.K.shape[1:], self._to_state, self._u_max, self._cols, self._in_order
+
+    def batch_gains(self, t: NDArray[np.float64], k: NDArray[np.intp] | None
+                    ) -> NDArray[np.float64]:
+        """Gains ``(N, m, n)`` at times ``t (N,)``, whose steps ``k`` (or None) are given."""
         if k is None:
-            K = self.gains(t)
-        else:
-            if self._on_steps is None:
-                self._on_steps = self.gains(self._steps.times)
-            K = self._on_steps.take(k, axis=0)
-        return _feedback(K, obs, self._to_state, self._u_max, self._cols, self._in_order)
+            return self.gains(t)
+        if self._on_steps is None:
+            self._on_steps = self.gains(self._steps.times)
+        return self._on_steps.take(k, axis=0)
 
 
 class TVLQR:
@@ -302,17 +314,32 @@ class TVLQR:
             if np.ndim(obs) != 2 or len(obs) != len(self._gains):
                 raise ValueError(f"a TV-LQR on a vector env of {len(self._gains)} acts on its "
                                  f"whole batch, got observations of shape {np.shape(obs)}")
-            # every sub-environment's solution has the same time grid: one index per row,
-            # tabulated at the environment's step times (the same values: _StepTimes)
-            k = self._steps.steps(t)
-            if k is None:
-                index = self.solution.step_index(t)
-            else:
-                if self._on_steps is None:
-                    self._on_steps = self.solution.step_index(self._steps.times)
-                index = self._on_steps.take(k)
-            K = self._gains[self._rows, index]
-        return _feedback(K, obs, self._to_state, self._u_max, self._cols, True)
+            K = self.batch_gains(t, self._steps.steps(t))
+        return _feedback(K, obs, *self.feedback_key[1:])
+
+    @property
+    def feedback_key(self) -> tuple[Any, ...]:
+        """How a batch's gains become actions: :func:`_feedback`'s scaling arguments.
+
+        With the gains' shape ``(m, n)``, its first item, for :func:`feedback_groups`.
+        """
+        return (len(self._u_max), len(self._to_state)), self._to_state, self._u_max, \
+            self._cols, True
+
+    def batch_gains(self, t: NDArray[np.float64], k: NDArray[np.intp] | None
+                    ) -> NDArray[np.float64]:
+        """Gains ``(N, m, n)`` of the vector env's rows at times ``t (N,)`` (steps ``k``)."""
+        if self.solution is None or self._gains is None:
+            raise RuntimeError("call reset() after the vector env's reset before act()")
+        # every sub-environment's solution has the same time grid: one index per row,
+        # tabulated at the environment's step times (the same values: _StepTimes)
+        if k is None:
+            index = self.solution.step_index(t)
+        else:
+            if self._on_steps is None:
+                self._on_steps = self.solution.step_index(self._steps.times)
+            index = self._on_steps.take(k)
+        return np.asarray(self._gains[self._rows, index])
 
 
 class ZeroControl:
@@ -337,3 +364,71 @@ class ZeroControl:
         if np.ndim(obs) == 2:
             return np.zeros((len(obs), self.n_actions), dtype=np.float32)
         return np.zeros(self.n_actions, dtype=np.float32)
+
+
+def _same_key(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
+    return all(np.array_equal(x, y) if isinstance(x, np.ndarray) else x == y
+               for x, y in zip(a, b, strict=True))
+
+
+def feedback_groups(controllers: list[Any], env: Any) -> list[list[int]]:
+    """Controllers that can act on their rows of ``env`` in one :func:`act_jointly` call.
+
+    State-feedback controllers (:class:`ScheduledFeedback`, and :class:`TVLQR` on a vector
+    env) whose gains have one shape and whose commands are scaled alike are grouped, in order;
+    any other controller is a group of its own.
+
+    Parameters
+    ----------
+    controllers : list of Controller
+        Built on blocks of ``env``'s rows, with its step times.
+    env : gymnasium.vector.VectorEnv
+        Their env (its step times).
+
+    Returns
+    -------
+    list of list of int
+        Indices into ``controllers``.
+    """
+    groups: list[list[int]] = []
+    keys: list[tuple[Any, ...]] = []
+    times = _StepTimes(env).times
+    for i, c in enumerate(controllers):
+        steps = getattr(c, "_steps", None)
+        linear = (isinstance(c, ScheduledFeedback) or (isinstance(c, TVLQR) and c._vector)) and \
+            steps is not None and np.array_equal(steps.times, times)
+        if linear:
+            key = c.feedback_key
+            for g, k in zip(groups, keys, strict=True):
+                if k and _same_key(k, key):
+                    g.append(i)
+                    break
+            else:
+                groups.append([i])
+                keys.append(key)
+        else:
+            groups.append([i])
+            keys.append(())
+    return groups
+
+
+def act_jointly(controllers: list[Any], obs: NDArray[Any], t: NDArray[np.float64],
+                rows: list[slice]) -> NDArray[np.float32]:
+    """The actions of several state-feedback controllers (one of :func:`feedback_groups`).
+
+    Controller ``i`` acts on ``obs[rows[i]]`` at times ``t[rows[i]]``; the result stacks their
+    actions in that order. Each row is what the controller's own ``act`` gives, bit for bit:
+    the gains are the ones it looks up, and :func:`_feedback` is row by row (elementwise
+    operations and a stacked ``matmul``), so one call on all the rows is each call on its own.
+    """
+    index = np.concatenate([np.arange(r.start, r.stop) for r in rows])
+    tt = t[index]
+    k = controllers[0]._steps.steps(tt)  # the same step grid (feedback_groups)
+    K = np.concatenate([c.batch_gains(tt[a:b], None if k is None else k[a:b])
+                        for c, (a, b) in zip(controllers, _bounds(rows), strict=True)])
+    return _feedback(K, obs[index], *controllers[0].feedback_key[1:])
+
+
+def _bounds(rows: list[slice]) -> list[tuple[int, int]]:
+    ends = np.cumsum([r.stop - r.start for r in rows]).tolist()
+    return list(zip([0, *ends[:-1]], ends, strict=True))

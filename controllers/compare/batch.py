@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from controllers.compare.metrics import EpisodeRecord
+from controllers.policies import act_jointly, feedback_groups
 from controllers.protocol import Controller
 
 __all__ = ["fly_batch", "fly_episode", "fly_group"]
@@ -95,8 +96,10 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
     (:class:`~hypergym.envs.row_block.RowBlock`). A row's episode depends only on its seed and
     its actions (the vector env is row by row), and each controller acts on the same rows at
     the same times as it would alone, so each one's records are :func:`fly_batch`'s, bit for
-    bit; one env step serves every controller. A controller whose episodes have all ended is
-    no longer asked to act (its rows get zero actions, which the env ignores).
+    bit; one env step serves every controller. State-feedback controllers act together, in one
+    call on all their rows (:func:`controllers.policies.act_jointly`, row by row their own
+    actions). A controller whose episodes have all ended is no longer asked to act (its rows
+    get zero actions, which the env ignores).
 
     Parameters
     ----------
@@ -138,7 +141,11 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
     terminated = np.zeros(n_env, dtype=bool)
     active = np.ones(n_env, dtype=bool)
     blocks = [slice(c * S, (c + 1) * S) for c in range(C)]
+    # state-feedback controllers act together, in one call on all their rows (the same
+    # actions: act_jointly); the others one by one
+    together = feedback_groups(list(controllers), venv) if C > 1 else [[0]]
     flying = list(range(C))  # the controllers with an episode still going
+    calls = _calls(together, flying, blocks)
     a = np.zeros((n_env, m), dtype=np.float32)
     t[0], x[0] = info["t"], info["state"]
     k = 0
@@ -148,8 +155,12 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
         if C == 1:
             a = controllers[0].act(obs, t[k])
         else:
-            for c in flying:
-                a[blocks[c]] = controllers[c].act(obs[blocks[c]], t[k, blocks[c]])
+            for grp, rows in calls:
+                if len(grp) == 1:
+                    a[rows] = controllers[grp[0]].act(obs[rows], t[k, rows])
+                else:
+                    a[rows] = act_jointly([controllers[c] for c in grp], obs, t[k],
+                                          [blocks[c] for c in grp])
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
         u[k] = info["controls"]
@@ -170,6 +181,7 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
                 break
             if C > 1:
                 flying = [c for c in flying if active[blocks[c]].any()]
+                calls = _calls(together, flying, blocks)
                 a = np.zeros((n_env, m), dtype=np.float32)  # the ended blocks' rows: zero
     length[active] = k
     records = [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
@@ -177,3 +189,17 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
                              bool(terminated[i]), float(base.config.dt),
                              seen[:length[i], i].copy(), scales[i].copy()) for i in range(n_env)]
     return [records[b] for b in blocks]
+
+
+def _calls(together: list[list[int]], flying: list[int], blocks: list[slice]
+           ) -> list[tuple[list[int], Any]]:
+    """The act calls of a step: each group's flying controllers, with the rows they fill."""
+    out: list[tuple[list[int], Any]] = []
+    for grp in together:
+        live = [c for c in grp if c in flying]
+        if len(live) == 1:
+            out.append((live, blocks[live[0]]))
+        elif live:
+            out.append((live, np.concatenate([np.arange(blocks[c].start, blocks[c].stop)
+                                              for c in live])))
+    return out
