@@ -2,15 +2,22 @@
 
     MPLBACKEND=Agg python benchmarks/compare_end_to_end.py [--episodes 20]
 
-Runs :func:`controllers.compare.runner.run_comparison` (serial, the default executor) on a
-slice of ``--all`` (:data:`SCENARIOS`: both entries, clean and disturbed, and a lateral and a
-longitudinal circle, one of them disturbed), for the designed controllers and then for the
-learned ones, once through the batched runner and once one episode at a time
-(``--per-episode``), each into an empty folder: every design, flight, metric and cache write
-is timed, as a user's run would pay it. The nominals are computed first and timed apart
-(each process computes a nominal once, and the second path would otherwise find them
-ready). Checks that both paths give the same ``results.json`` (wall times apart) and writes
-``benchmarks/results/compare_end_to_end.json``.
+Runs :func:`controllers.compare.runner.run_comparison` on a slice of ``--all``
+(:data:`SCENARIOS`: both entries, clean and disturbed, and a lateral and a longitudinal
+circle, one of them disturbed), for the designed controllers and then for the learned ones,
+each into an empty folder, so that every design, flight, metric and cache write is timed as a
+user's run pays it:
+
+* ``per_episode``: one episode at a time through the scalar env (``--per-episode``), serial;
+* ``batched``: the default, every controller of a scenario through one vector env, serial;
+* ``processes``: the default on a pool of ``--workers`` local processes
+  (``--executor processes``), whose start-up, imports and nominals (each worker computes the
+  nominals of its scenarios) are inside its time.
+
+The serial paths share this process's nominals and imports, so both are done first and timed
+apart: the nominals of the scenarios, and the import of torch and stable-baselines3 (which
+the first learned run would otherwise pay alone). Checks that every path gives the same
+``results.json`` (wall times apart) and writes ``benchmarks/results/compare_end_to_end.json``.
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     main_sc, sweep = scenarios(full=True)
     by_name = {s.name: s for s in main_sc + sweep}
@@ -51,29 +59,42 @@ def main() -> None:
     for sc in chosen:
         sc.nominal()
     nominal_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    import controllers.rl  # noqa: F401  (torch and stable-baselines3)
+
+    import_s = time.perf_counter() - t0
     groups: list[dict[str, Any]] = []
     for label, names in (("designed", DESIGNED), ("learned", LEARNED)):
         timing: dict[str, float] = {}
         found: dict[str, Any] = {}
-        for path, batch in (("batched", True), ("per_episode", False)):
+        paths = (("batched", {}), ("processes", {"executor": "processes",
+                                                  "workers": args.workers}),
+                 ("per_episode", {"batch": False}))
+        for path, kwargs in paths:
             with tempfile.TemporaryDirectory() as tmp:
                 t = time.perf_counter()
                 found[path] = run_comparison(chosen, Path(tmp) / "out", episodes=args.episodes,
-                                             controllers=names, batch=batch, progress=True)
+                                             controllers=names, progress=True, **kwargs)
                 timing[path] = time.perf_counter() - t
-        groups.append({"group": label, "controllers": list(names), "batched_s": timing["batched"],
-                       "per_episode_s": timing["per_episode"],
-                       "speedup": timing["per_episode"] / timing["batched"],
-                       "equal": _strip(found["batched"]) == _strip(found["per_episode"])})
-    print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s (once per process)")
+        base = timing["per_episode"]
+        groups.append({"group": label, "controllers": list(names),
+                       "batched_s": timing["batched"], "processes_s": timing["processes"],
+                       "per_episode_s": base, "speedup": base / timing["batched"],
+                       "speedup_processes": base / timing["processes"],
+                       "equal": all(_strip(found[p]) == _strip(found["per_episode"])
+                                    for p in ("batched", "processes"))})
+    print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s, imports of torch and "
+          f"stable-baselines3: {import_s:.1f} s (once per process)")
     for g in groups:
         print(f"{g['group']} ({', '.join(g['controllers'])}): per-episode "
-              f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s, "
-              f"{g['speedup']:.2f}x, equal {g['equal']}")
+              f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s "
+              f"({g['speedup']:.2f}x), {args.workers} processes {g['processes_s']:.1f} s "
+              f"({g['speedup_processes']:.2f}x), equal {g['equal']}")
     write_results(Path(__file__).parent / "results" / "compare_end_to_end.json",
                   {"episodes": args.episodes, "scenarios": list(SCENARIOS),
-                   "nominal_s": nominal_s, "groups": groups})
+                   "workers": args.workers, "nominal_s": nominal_s, "import_s": import_s,
+                   "groups": groups})
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":  # the process pool spawns: the guard is needed
     main()
