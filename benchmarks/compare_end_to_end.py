@@ -67,9 +67,9 @@ def main() -> None:
     for label, names in (("designed", DESIGNED), ("learned", LEARNED)):
         timing: dict[str, float] = {}
         found: dict[str, Any] = {}
-        paths = (("batched", {}), ("processes", {"executor": "processes",
-                                                  "workers": args.workers}),
-                 ("per_episode", {"batch": False}))
+        paths: tuple[tuple[str, dict[str, Any]], ...] = (
+            ("batched", {}), ("processes", {"executor": "processes", "workers": args.workers}),
+            ("per_episode", {"batch": False}))
         for path, kwargs in paths:
             with tempfile.TemporaryDirectory() as tmp:
                 t = time.perf_counter()

@@ -183,3 +183,30 @@ def test_the_batched_lateral_grouping_is_the_root_by_root_one():
     dutch, roll = _groups_root_by_root(eig, vec)
     np.testing.assert_array_equal(np.stack([d1, d2], axis=1), dutch)
     np.testing.assert_array_equal(np.stack([r1, r2], axis=1), roll)
+
+
+def test_controllers_that_flew_together_are_linearised_as_each_alone():
+    """group_gains on the TV-LQR, two scheduled designs and the open loop after fly_group: each
+    record's gains equal episode_gains of its controller alone, bit for bit."""
+    from controllers.compare.batch import fly_group
+    from controllers.policies import feedback_groups
+    from hypergym.envs.row_block import RowBlock
+
+    sc = Scenario("mc-lat-fast-disturbed", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
+                  env_kwargs={"randomize": True})
+    names, seeds = ("tv-lqr", "open-loop", "gms", "frozen-8"), [3, 4, 5]
+    S = len(seeds)
+    venv = sc.make_vec_env(len(names) * S)
+    ctrls = [build_controllers(sc, RowBlock(venv, i * S, S), (n,))[0][0]
+             for i, n in enumerate(names)]
+    flown = fly_group(venv, ctrls, seeds)
+    to_obs = np.asarray(venv.unwrapped.config.to_obs, dtype=float)
+    groups = feedback_groups(ctrls, venv)
+    assert groups == [[0, 2, 3], [1]]
+    together = hq.group_gains(ctrls, groups, flown, to_obs)
+    for c, ctrl in enumerate(ctrls):
+        alone = hq.episode_gains(ctrl, flown[c], to_obs, batch=True)
+        assert len(together[c]) == S
+        for a, b in zip(alone, together[c], strict=True):
+            np.testing.assert_array_equal(a, b)
+    assert np.abs(together[0][0]).max() > 0  # the TV-LQR's gains are not zero

@@ -13,6 +13,7 @@ from scipy.integrate import quad_vec
 from scipy.linalg import expm
 
 from hypergym.models.discretize import (
+    ARRAY_CHUNKS,
     CHUNK,
     EpisodeGrid,
     LazyTransitions,
@@ -112,6 +113,22 @@ def test_lazy_chunks_are_the_table_whatever_the_order(ltv):
     np.testing.assert_array_equal(Phi, full_Phi)
     np.testing.assert_array_equal(Gamma, full_Gamma)
     assert Gamma.shape[-1] == 2 and Phi.shape[0] == n and lazy.n_steps == n
+
+
+def test_the_whole_table_is_its_chunks_over_several_calls(ltv):
+    """A table longer than one call of array() (ARRAY_CHUNKS chunks): its rows are the
+    chunks', computed one at a time."""
+    n = ARRAY_CHUNKS * CHUNK + 2 * CHUNK + 9
+    grid = EpisodeGrid(0.0, 0.01, n)
+
+    def model(k):
+        A, B = ltv.matrices(grid.midpoints(k), "long")
+        return A, B, None
+
+    table = LazyTransitions(model, grid, cache=False).array()
+    lazy = LazyTransitions(model, grid)
+    by_chunk = np.concatenate([lazy.chunk(j) for j in range(lazy.n_chunks)])
+    assert table.shape[0] == n and table.tobytes() == by_chunk.tobytes()
 
 
 @pytest.mark.parametrize("scale", [1e-3, 0.1, 1.0, 10.0, 30.0])

@@ -52,10 +52,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controllers.compare.metrics import HQ_KEYS, EpisodeRecord
+from controllers.policies import act_jointly
 from controllers.protocol import Controller
 
-__all__ = ["OBS_STEP", "SAMPLES", "band", "episode_gains", "handling_metrics", "local_gains",
-           "pair_damping", "sample_steps"]
+__all__ = ["OBS_STEP", "SAMPLES", "band", "episode_gains", "group_gains", "handling_metrics",
+           "local_gains", "pair_damping", "sample_steps"]
 
 FloatArray = NDArray[np.float64]
 SAMPLES = 200
@@ -136,6 +137,58 @@ def episode_gains(controller: Controller, records: list[EpisodeRecord], to_obs: 
                             np.array([records[i].t[steps[i, j]] for i in rows]), to_obs)
                 for j in range(steps.shape[1])]
     return [np.stack([g[i] for g in per_slot]) for i in rows]
+
+
+class _Together:
+    """Several state-feedback controllers as one, acting on their blocks of rows in order."""
+
+    def __init__(self, controllers: list[Controller], size: int) -> None:
+        self.controllers = controllers
+        self.rows = [slice(i * size, (i + 1) * size) for i in range(len(controllers))]
+
+    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
+        return act_jointly(self.controllers, obs, t, self.rows)
+
+
+def group_gains(controllers: list[Controller], groups: list[list[int]],
+                records: list[list[EpisodeRecord]], to_obs: FloatArray
+                ) -> list[list[FloatArray]]:
+    """:func:`episode_gains` (batched) of controllers that flew together, group by group.
+
+    The controllers of a group of :func:`~controllers.policies.feedback_groups` are
+    linearised together, one :func:`~controllers.policies.act_jointly` call per sample and
+    state on all their rows (row by row each one's own ``act``: the same numbers as
+    linearising each alone); any other controller alone.
+
+    Parameters
+    ----------
+    controllers : list of Controller
+        Each built on its block of one vector env, of the same size.
+    groups : list of list of int
+        :func:`~controllers.policies.feedback_groups` of ``controllers``.
+    records : list of list of EpisodeRecord
+        Each controller's records, one per row of its block.
+    to_obs : ndarray, shape (n,)
+        State-to-observation scales.
+
+    Returns
+    -------
+    list of list of ndarray
+        Per controller, each record's gains ``(SAMPLES, m, n)``.
+    """
+    out: list[list[FloatArray]] = [[] for _ in controllers]
+    for grp in groups:
+        if len(grp) == 1:
+            (c,) = grp
+            out[c] = episode_gains(controllers[c], records[c], to_obs, batch=True)
+            continue
+        size = len(records[grp[0]])
+        joint = _Together([controllers[c] for c in grp], size)
+        gains = episode_gains(joint, [r for c in grp for r in records[c]], to_obs,  # type: ignore[arg-type]
+                              batch=True)
+        for i, c in enumerate(grp):
+            out[c] = gains[i * size:(i + 1) * size]
+    return out
 
 
 def pair_damping(s1: NDArray[np.complex128], s2: NDArray[np.complex128]

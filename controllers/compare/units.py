@@ -25,9 +25,10 @@ from typing import Any
 import numpy as np
 
 from controllers.compare import batch as flights
-from controllers.compare.handling import episode_gains, handling_metrics
+from controllers.compare.handling import episode_gains, group_gains, handling_metrics
 from controllers.compare.metrics import EpisodeRecord, episode_metrics
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
+from controllers.policies import feedback_groups
 from controllers.protocol import Controller
 from hypergym.envs.row_block import RowBlock
 
@@ -241,13 +242,14 @@ def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
                     built[c] = again
             try:
                 ctrls = [ctrl for c in flying if (ctrl := built[c][0]) is not None]
-                groups = flights.fly_group(env, ctrls, seeds)
-                for c, ctrl, records in zip(flying, ctrls, groups, strict=True):
+                flown = flights.fly_group(env, ctrls, seeds)
+                # the controllers are linearised where they acted, before the next reset
+                # re-solves a TV-LQR for another episode
+                to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
+                all_gains = group_gains(ctrls, feedback_groups(ctrls, env), flown, to_obs)
+                for c, ctrl, records, gains in zip(flying, ctrls, flown, all_gains,
+                                                   strict=True):
                     block = built[c][2]
-                    to_obs = np.asarray(block.config.to_obs, dtype=float)
-                    # the controller is linearised where it acted, before the next reset
-                    # re-solves a TV-LQR for another episode
-                    gains = episode_gains(ctrl, records, to_obs, batch=True)
                     metrics[c] = _metrics(units[c], block, ctrl,
                                           dict(zip(seeds, records, strict=True)),
                                           dict(zip(seeds, gains, strict=True)),

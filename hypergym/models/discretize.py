@@ -317,6 +317,9 @@ class EpisodeGrid:
 
 CHUNK = 64
 """Steps discretised at a time by :class:`LazyTransitions`."""
+ARRAY_CHUNKS = 64
+"""Chunks discretised at a time by :meth:`LazyTransitions.array` (4,096 steps: the
+intermediate arrays stay small)."""
 
 
 class LazyTransitions:
@@ -385,7 +388,11 @@ class LazyTransitions:
         """``[Phi_k, Gamma_k]`` of every step, ``(n_steps, n, n + m)`` (computed once, kept)."""
         full = self._chunks.get(-1)
         if full is None:
-            full = np.concatenate([self.chunk(j) for j in range(self.n_chunks)])
+            # many chunks per call of the model and of zoh: both are row by row, so the rows
+            # are the chunks' (which :meth:`chunk` gives), with less per-call overhead
+            n, c = self.grid.n_steps, self.steps_per_chunk * ARRAY_CHUNKS
+            full = np.concatenate([transition_rows(*self.model(np.arange(a, min(a + c, n))),
+                                                   self.grid.dt) for a in range(0, n, c)])
             if self.cache:
                 self._chunks[-1] = full
         return full
