@@ -15,9 +15,11 @@ user's run pays it:
   nominals of its scenarios) are inside its time.
 
 The serial paths share this process's nominals and imports, so both are done first and timed
-apart: the nominals of the scenarios, and the import of torch and stable-baselines3 (which
-the first learned run would otherwise pay alone). Checks that every path gives the same
-``results.json`` (wall times apart) and writes ``benchmarks/results/compare_end_to_end.json``.
+apart: the nominals of the scenarios, and the imports of torch, stable-baselines3 and
+``torch._dynamo`` (which the first policy load imports, through the optimizer that SB3's
+``load`` builds): the first learned run would otherwise pay them alone. Checks that every
+path gives the same ``results.json`` (wall times apart) and writes
+``benchmarks/results/compare_end_to_end.json``.
 """
 
 from __future__ import annotations
@@ -60,6 +62,8 @@ def main() -> None:
         sc.nominal()
     nominal_s = time.perf_counter() - t0
     t0 = time.perf_counter()
+    import torch._dynamo  # noqa: F401  (imported by the first optimizer SB3's load builds)
+
     import controllers.rl  # noqa: F401  (torch and stable-baselines3)
 
     import_s = time.perf_counter() - t0
@@ -83,8 +87,8 @@ def main() -> None:
                        "speedup_processes": base / timing["processes"],
                        "equal": all(_strip(found[p]) == _strip(found["per_episode"])
                                     for p in ("batched", "processes"))})
-    print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s, imports of torch and "
-          f"stable-baselines3: {import_s:.1f} s (once per process)")
+    print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s, imports of torch, "
+          f"stable-baselines3 and torch._dynamo: {import_s:.1f} s (once per process)")
     for g in groups:
         print(f"{g['group']} ({', '.join(g['controllers'])}): per-episode "
               f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s "
