@@ -9,7 +9,10 @@ from hypergym.trajectories.dynamics import (
     specific_energy,
 )
 from hypergym.trajectories.entry import (
+    GENERIC_ALPHA_SCHEDULE,
     QEGGuidance,
+    generic_alpha_schedule,
+    generic_entry,
     shallow_glide_entry,
     shuttle_entry,
     steep_ballistic_entry,
@@ -32,6 +35,7 @@ from hypergym.trajectories.simulate import EndConditions, Guidance, simulate_ent
 __all__ = [
     "BETTS_HEAT_LIMITED",
     "BETTS_UNCONSTRAINED",
+    "GENERIC_ALPHA_SCHEDULE",
     "STATE_NAMES",
     "EndConditions",
     "EntryEndpoints",
@@ -42,6 +46,8 @@ __all__ = [
     "betts_earth",
     "betts_max_crossrange",
     "entry_rhs",
+    "generic_alpha_schedule",
+    "generic_entry",
     "min_heat_load_entry",
     "point_mass_rates",
     "shallow_glide_entry",

@@ -3,6 +3,9 @@
 * :func:`shuttle_entry` flies the Orbiter's angle-of-attack schedule (against Mach) from the
   entry interface, with the bank angle modulated by :class:`QEGGuidance` to hold a
   quasi-equilibrium glide, until Mach 2.5.
+* :func:`generic_entry` flies the generic delta-wing vehicle (as a pitch-trimmed point mass,
+  :func:`~hypergym.vehicles.trimmed.generic_point_mass`) along its own angle-of-attack
+  schedule with the same guidance, with bank reversals, from 7 km/s to Mach 5.
 * :func:`steep_ballistic_entry` and :func:`shallow_glide_entry` are the special cases of
   theory section 1 (steep ballistic entry in an exponential atmosphere; shallow gliding entry
   whose long-period oscillation makes the pitch equation a damped Mathieu equation).
@@ -11,9 +14,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.interpolate import PchipInterpolator
 
 from hypergym import units
 from hypergym.atmosphere import Atmosphere, betts_exponential, ussa1976
@@ -23,7 +28,10 @@ from hypergym.trajectories.simulate import EndConditions, Guidance, simulate_ent
 from hypergym.vehicles import Vehicle, shuttle_alpha_schedule, shuttle_orbiter
 
 __all__ = [
+    "GENERIC_ALPHA_SCHEDULE",
     "QEGGuidance",
+    "generic_alpha_schedule",
+    "generic_entry",
     "shallow_glide_entry",
     "shuttle_entry",
     "steep_ballistic_entry",
@@ -48,7 +56,13 @@ class QEGGuidance:
     sigma_ref)``, ``H_s = -rho / rho'`` is the local density scale height and ``h_eq' =
     H_s (2v / (r (g - v^2/r)) + 2/v) v'`` the equilibrium sink rate. ``cos sigma`` is clipped
     to ``[cos sigma_max, 1]``; the bank is negative (lift turned to the north for an eastward
-    heading) and has no reversals.
+    heading) until the first of the ``reversals``.
+
+    A bank reversal at speed ``v_r`` rolls the lift vector through wings level to the other
+    side while the speed falls through ``[v_r + w/2, v_r - w/2]`` (``w = reversal_width``):
+    the bank is the glide's magnitude times ``sin(pi/2 clip(2 (v - v_r) / w, -1, 1))`` for
+    each reversal, so it stays smooth (the linear models along the entry differentiate it)
+    and its rate peaks at about ``pi |sigma| |v'| / w`` mid-reversal.
 
     Parameters
     ----------
@@ -62,6 +76,12 @@ class QEGGuidance:
         Flight-path-angle tracking gain (1/s).
     k_h : float
         Altitude-error gain (1/s).
+    alpha_schedule : callable
+        Angle of attack (rad) against Mach number.
+    reversals : tuple of float
+        Speeds (m/s) of the bank reversals, decreasing; none by default.
+    reversal_width : float
+        Speed fallen during one reversal (m/s).
     """
 
     vehicle: Vehicle
@@ -72,6 +92,26 @@ class QEGGuidance:
     k_gamma: float = 0.05
     k_h: float = 0.01
     alpha_schedule: object = field(default=shuttle_alpha_schedule, repr=False)
+    reversals: tuple[float, ...] = ()
+    reversal_width: float = 300.0
+
+    def __post_init__(self) -> None:
+        r = np.asarray(self.reversals, dtype=float)
+        if not (np.isfinite(self.reversal_width) and self.reversal_width > 0):
+            raise ValueError(f"reversal_width={self.reversal_width!r} m/s must be positive")
+        if r.ndim != 1 or not np.all(np.isfinite(r)) or np.any(r <= 0) or np.any(
+                np.diff(r) > -self.reversal_width):
+            raise ValueError(f"reversals={self.reversals!r} must be positive speeds (m/s), "
+                             f"decreasing by more than reversal_width={self.reversal_width} "
+                             "m/s from one to the next")
+
+    def bank_sign(self, v: float) -> float:
+        """The factor of the bank magnitude at speed ``v`` (m/s): -1 before any reversal."""
+        sign = -1.0
+        for v_r in self.reversals:
+            sign *= float(np.sin(0.5 * np.pi * np.clip(2.0 * (v - v_r) / self.reversal_width,
+                                                       -1.0, 1.0)))
+        return sign
 
     def __call__(self, t: float, y: NDArray[np.float64]) -> tuple[float, float]:
         """Return ``(alpha, bank)`` (rad) at time ``t`` (s) and state ``y``."""
@@ -100,7 +140,9 @@ class QEGGuidance:
                      + self.k_h * h_s * np.log(rho / rho_eq) / v)
         need = deficit * np.cos(gam) + self.k_gamma * v * (gamma_ref - gam)
         cos_bank = np.clip(need / max(lift, 1e-12), np.cos(self.bank_max), 1.0)
-        return alpha, -float(np.arccos(cos_bank))
+        if not self.reversals:
+            return alpha, -float(np.arccos(cos_bank))
+        return alpha, self.bank_sign(v) * float(np.arccos(cos_bank))
 
 
 def shuttle_entry(
@@ -148,14 +190,102 @@ def shuttle_entry(
     -------
     EntryProfile
     """
-    veh = vehicle or shuttle_orbiter()
+    return _glide(vehicle or shuttle_orbiter(), atmosphere, planet,
+                  (altitude, velocity, flight_path_angle, heading), final_mach,
+                  "Shuttle entry (QEG)", rtol, n_samples, bank_ref=bank_ref)
+
+
+def _glide(vehicle: Vehicle, atmosphere: Atmosphere | None, planet: Planet | None,
+           start: tuple[float, float, float, float], final_mach: float, name: str,
+           rtol: float, n_samples: int, **guidance: Any) -> EntryProfile:
+    """A :class:`QEGGuidance` entry from ``(h, v, gamma, psi)`` to ``final_mach``.
+
+    It starts at zero longitude and latitude; the default atmosphere is USSA 1976, the default
+    planet Betts' Earth.
+    """
     atm: Atmosphere = atmosphere or ussa1976()
     pl = planet or betts_earth()
-    guidance = QEGGuidance(veh, atm, pl, bank_ref=bank_ref)
-    y0 = np.array([altitude, 0.0, 0.0, velocity, flight_path_angle, heading, 0.0])
-    return simulate_entry(y0, guidance, EndConditions(mach=final_mach, floor=1000.0),
-                          veh, atm, pl, name="Shuttle entry (QEG)",
-                          rtol=rtol, n_samples=n_samples)
+    h, v, gam, psi = start
+    y0 = np.array([h, 0.0, 0.0, v, gam, psi, 0.0])
+    return simulate_entry(y0, QEGGuidance(vehicle, atm, pl, **guidance),
+                          EndConditions(mach=final_mach, floor=1000.0), vehicle, atm, pl,
+                          name=name, rtol=rtol, n_samples=n_samples)
+
+
+GENERIC_ALPHA_SCHEDULE: tuple[tuple[float, float], ...] = (
+    (5.0, 12.0), (8.0, 12.0), (16.0, 22.0), (30.0, 22.0))
+"""Angle of attack (deg) against Mach number of the generic vehicle's entry (chosen here).
+
+22 deg at high speed keeps the lift coefficient (0.35) and the drag up while the heating is
+highest, and stays under the 24 deg above which the vehicle's ``C_n,beta`` turns negative (the
+vehicle's module notes); 12 deg at the end is near its best lift-to-drag ratio (3.5 at 5 to
+10 deg). The elevon trims every point of it (-4.3 to -7.7 deg).
+"""
+
+
+def generic_alpha_schedule(mach: Any) -> Any:
+    """Angle of attack (rad) of :data:`GENERIC_ALPHA_SCHEDULE` at Mach ``mach``.
+
+    A monotone cubic (PCHIP) through the table, held constant outside it.
+    """
+    m, a = np.array(GENERIC_ALPHA_SCHEDULE).T
+    return np.deg2rad(PchipInterpolator(m, a)(np.clip(mach, m[0], m[-1])))
+
+
+def generic_entry(
+    *,
+    vehicle: Vehicle | None = None,
+    atmosphere: Atmosphere | None = None,
+    planet: Planet | None = None,
+    altitude: float = 400_000.0 * units.FT,
+    velocity: float = 7_000.0,
+    flight_path_angle: float = float(np.deg2rad(-1.0)),
+    heading: float = float(np.deg2rad(90.0)),
+    final_mach: float = 5.0,
+    bank_ref: float = float(np.deg2rad(50.0)),
+    reversals: tuple[float, ...] = (5_000.0, 3_000.0),
+    reversal_width: float = 300.0,
+    rtol: float = 1e-10,
+    n_samples: int = 4001,
+) -> EntryProfile:
+    """The generic delta-wing vehicle's entry, from 400,000 ft and 7 km/s to Mach 5.
+
+    Quasi-equilibrium glide (:class:`QEGGuidance`) along :func:`generic_alpha_schedule`, with
+    bank reversals. The vehicle is a cruise vehicle (Mach 5-8), not an orbiter: the entry
+    starts below orbital speed and ends at the low end of its cruise band, where its
+    hypersonic (Newtonian and Lees) aerodynamics stop being a fair model.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        Default :func:`~hypergym.vehicles.trimmed.generic_point_mass` (58.5 lb/ft^2).
+    atmosphere, planet
+        Default the 1976 U.S. Standard Atmosphere and Betts' Earth.
+    altitude, velocity, flight_path_angle, heading : float
+        Initial state (m, m/s, rad, rad from north).
+    final_mach : float
+        Nominal end.
+    bank_ref : float
+        Reference bank of the equilibrium glide (rad).
+    reversals, reversal_width
+        Speeds of the bank reversals and the speed fallen during each (m/s), see
+        :class:`QEGGuidance`.
+    rtol : float
+        Integration tolerance.
+    n_samples : int
+        Samples of the returned profile.
+
+    Returns
+    -------
+    EntryProfile
+    """
+    from hypergym.vehicles.trimmed import generic_point_mass
+
+    return _glide(vehicle or generic_point_mass(), atmosphere, planet,
+                  (altitude, velocity, flight_path_angle, heading), final_mach,
+                  "generic vehicle entry (QEG, bank reversals)", rtol, n_samples,
+                  bank_ref=bank_ref, alpha_schedule=generic_alpha_schedule,
+                  reversals=tuple(reversals), reversal_width=reversal_width)
 
 
 def _constant_controls(alpha: float, bank: float) -> Guidance:
