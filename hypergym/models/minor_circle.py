@@ -59,12 +59,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 from scipy.optimize import linear_sum_assignment
 
+from hypergym.atmosphere import Atmosphere
+from hypergym.flight.planet import Planet
 from hypergym.flight.rigid_body import (
     RigidBodyParams,
     from_local,
@@ -75,6 +78,7 @@ from hypergym.flight.rigid_body import (
 )
 from hypergym.flight.rk4 import rk4_step
 from hypergym.trajectories.minor_circle import MinorCircleProfile
+from hypergym.vehicles.generic import GenericVehicle
 
 __all__ = [
     "LATERAL",
@@ -82,6 +86,7 @@ __all__ = [
     "STEP_SCALE",
     "LinearisationCheck",
     "MinorCircleLTV",
+    "Nominal6DoF",
     "check_times",
     "linearisation_check",
     "local_jacobian",
@@ -403,17 +408,47 @@ class LinearisationCheck:
         return float(slope)
 
 
-def linearisation_check(profile: MinorCircleProfile, *, start_index: int = 0,
+class Nominal6DoF(Protocol):
+    """A nominal of the 6-DoF model that :func:`linearisation_check` can fly.
+
+    A :class:`~hypergym.trajectories.MinorCircleProfile`, or an entry's
+    :class:`~hypergym.models.entry_6dof.EntryNominal`.
+    """
+
+    @property
+    def t(self) -> FloatArray: ...  # noqa: D102
+
+    @property
+    def states(self) -> FloatArray: ...  # noqa: D102
+
+    @property
+    def vehicle(self) -> GenericVehicle: ...  # noqa: D102
+
+    @property
+    def planet(self) -> Planet: ...  # noqa: D102
+
+    @property
+    def atmosphere(self) -> Atmosphere: ...  # noqa: D102
+
+    def control_at(self, t: ArrayLike) -> FloatArray: ...  # noqa: D102
+
+
+class _StateMatrices(Protocol):
+    @property
+    def A(self) -> FloatArray: ...
+
+
+def linearisation_check(profile: Nominal6DoF, *, start_index: int = 0,
                         duration: float = 2.0, dt: float = 0.005,
                         sizes: ArrayLike = (1e-3, 1e-4),
                         direction: ArrayLike | None = None,
-                        ltv: MinorCircleLTV | None = None) -> LinearisationCheck:
+                        ltv: _StateMatrices | None = None) -> LinearisationCheck:
     """Linear against nonlinear perturbation responses (see the module notes).
 
     Parameters
     ----------
-    profile : MinorCircleProfile
-        The nominal; the runs start at ``profile.t[start_index]`` from its trim state.
+    profile : MinorCircleProfile or EntryNominal
+        The nominal; the runs start at ``profile.t[start_index]`` from its state there.
     duration, dt : float
         Length and fixed RK4 step (s).
     sizes : array_like
@@ -422,15 +457,19 @@ def linearisation_check(profile: MinorCircleProfile, *, start_index: int = 0,
         Perturbation direction in the nondimensional local states (``u/V``, angles, rates
         times ``L/(2V)``; heading and position entries in rad and m); default
         ``delta u/V = delta alpha = delta beta = 1``, ``delta p_hat = 0.1``.
-    ltv : MinorCircleLTV, optional
-        The profile's LTV model (computed if not given).
+    ltv : MinorCircleLTV or EntryLTV, optional
+        The profile's LTV model (computed if not given, for a minor-circle profile only).
 
     Returns
     -------
     LinearisationCheck
     """
     params = RigidBodyParams(profile.vehicle, profile.planet, profile.atmosphere)
-    ltv = ltv if ltv is not None else minor_circle_ltv(profile)
+    if ltv is None:
+        if not isinstance(profile, MinorCircleProfile):
+            raise ValueError("pass the nominal's LTV model as ltv= (it is computed here for "
+                             "a MinorCircleProfile only)")
+        ltv = minor_circle_ltv(profile)
     A_spline = CubicSpline(profile.t, ltv.A, axis=0)
     sizes = np.asarray(sizes, dtype=float)
     t0 = float(profile.t[start_index])
