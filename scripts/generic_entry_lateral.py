@@ -1,0 +1,106 @@
+"""The generic vehicle's entry and its lateral-directional LTV model: a figure and a summary.
+
+    MPLBACKEND=Agg python scripts/generic_entry_lateral.py [--out reports/generic_entry]
+
+Flies :func:`hypergym.trajectories.generic_entry`, lifts it to the 6-DoF model
+(:func:`hypergym.models.entry_6dof.entry_nominal`), linearises it
+(:func:`~hypergym.models.entry_6dof.entry_ltv`) and writes into ``--out``:
+
+* ``lateral.png``: altitude and speed, bank and roll attitude, the controls that fly the
+  nominal, and the frozen lateral modes along the entry (Dutch roll frequency and damping,
+  roll/spiral roots);
+* ``summary.json``: the entry's figures, the modes at a few points, and the linearisation
+  check (two perturbation sizes at two start times: the relative error and its slope).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+
+from hypergym.models.entry_6dof import entry_ltv, entry_nominal
+from hypergym.models.minor_circle import linearisation_check
+from hypergym.trajectories import generic_entry
+
+CHECK_TIMES = (520.0, 910.0)
+"""Start times (s) of the linearisation checks: the glide before and after the first
+reversal."""
+
+
+def main() -> None:
+    """Compute, plot and write the summary."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="reports/generic_entry")
+    args = parser.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    entry = generic_entry()
+    nominal = entry_nominal(entry)
+    ltv = entry_ltv(nominal)
+    t = nominal.t
+    raw = np.linalg.eigvals(ltv.A_lat)
+    order = np.argsort(-np.abs(raw.imag), axis=1, kind="stable")
+    ev = np.take_along_axis(raw, order, axis=1)  # the Dutch roll pair first
+    dutch = ev[:, 0]
+    w_n = np.abs(dutch)
+    zeta = -dutch.real / w_n
+    rest = ev[:, 2:]
+    checks = []
+    for tc in CHECK_TIMES:
+        k = int(np.argmin(np.abs(t - tc)))
+        chk = linearisation_check(nominal, start_index=k, duration=2.0, dt=0.005,
+                                  sizes=(1e-3, 1e-4), ltv=ltv)
+        checks.append({"t0_s": float(t[k]), "sizes": chk.sizes.tolist(),
+                       "relative_error": chk.relative_error.tolist(),
+                       "relative_error_lat": chk.relative_error_lat.tolist(),
+                       "slope": chk.order})
+    mach = np.asarray(entry.interpolate("mach", t=t))
+    q = np.asarray(entry.interpolate("dynamic_pressure", t=t))
+    summary = {
+        "time_of_flight_s": float(entry.t[-1]), "downrange_km":
+            float(entry.longitude[-1] * entry.planet.radius / 1e3),
+        "nominal_start_s": float(t[0]), "nominal_start_mach": float(mach[0]),
+        "dynamic_pressure_pa": [float(q.min()), float(q.max())],
+        "peak_heat_rate_w_cm2": float(np.max(entry.heat_rate) / 1e4),
+        "peak_load_factor_g": float(np.max(entry.load_factor)),
+        "deflections_deg": {n: [float(np.rad2deg(nominal.control[:, i].min())),
+                                float(np.rad2deg(nominal.control[:, i].max()))]
+                            for i, n in ((1, "elevon"), (2, "aileron"), (3, "rudder"))},
+        "dutch_roll_rad_s": [float(w_n.min()), float(w_n.max())],
+        "dutch_roll_damping": [float(zeta.min()), float(zeta.max())],
+        "largest_real_part_1_s": float(ev.real.max()),
+        "linearisation_checks": checks, "wall_time_s": time.perf_counter() - t0}
+    fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    ax[0].plot(entry.t, entry.altitude / 1e3, label="altitude (km)")
+    ax[0].plot(entry.t, entry.velocity / 1e2, label="speed (100 m/s)")
+    ax[0].axvline(t[0], color="k", lw=0.8, ls=":", label="nominal starts (10 lb/ft^2)")
+    ax[1].plot(entry.t, np.rad2deg(entry.bank), label="bank (deg)")
+    ax[1].plot(t, np.rad2deg(nominal.local[:, 7]), "--", label="roll attitude phi (deg)")
+    for i, name in ((1, "elevon"), (2, "aileron"), (3, "rudder")):
+        ax[2].plot(t, np.rad2deg(nominal.control[:, i]), label=f"{name} (deg)")
+    ax[3].plot(t, w_n, label="Dutch roll frequency (rad/s)")
+    ax[3].plot(t, 10 * zeta, label="10 x Dutch roll damping ratio")
+    ax[3].plot(t, rest.real.max(axis=1), label="largest roll/spiral real part (1/s)")
+    for a in ax:
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3)
+    ax[-1].set_xlabel("time (s)")
+    fig.suptitle("Generic vehicle entry: lateral-directional LTV model")
+    fig.tight_layout()
+    fig.savefig(out / "lateral.png", dpi=120)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(json.dumps(summary, indent=2))
+
+
+if __name__ == "__main__":
+    main()
