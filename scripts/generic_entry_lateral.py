@@ -9,8 +9,12 @@ Flies :func:`hypergym.trajectories.generic_entry`, lifts it to the 6-DoF model
 * ``lateral.png``: altitude and speed, bank and roll attitude, the controls that fly the
   nominal, and the frozen lateral modes along the entry (Dutch roll frequency and damping,
   roll/spiral roots);
-* ``summary.json``: the entry's figures, the modes at a few points, and the linearisation
-  check (two perturbation sizes at two start times: the relative error and its slope).
+* ``summary.json``: the entry's figures, the frozen modes, the linearisation check (two
+  perturbation sizes at two start times: the relative error and its slope), and the GMS
+  analysis of the lateral modes (:func:`controllers.gms.solve_linear` on the lateral block):
+  its turning points along the whole entry, and on three segments a Dutch roll upset (1 deg of
+  sideslip in the frozen Dutch roll mode) against ``solve_ivp`` on the splined model, for
+  GMS-fast (frozen amplitude) and GMS-total (with the slow factor).
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import argparse
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 import numpy as np
@@ -26,14 +31,43 @@ import numpy as np
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
+from scipy.integrate import solve_ivp
 
-from hypergym.models.entry_6dof import entry_ltv, entry_nominal
+from controllers.gms import solve_linear
+from hypergym.models.entry_6dof import EntryLTV, entry_ltv, entry_nominal
 from hypergym.models.minor_circle import linearisation_check
 from hypergym.trajectories import generic_entry
 
 CHECK_TIMES = (520.0, 910.0)
 """Start times (s) of the linearisation checks: the glide before and after the first
 reversal."""
+SEGMENTS = ((260.0, 540.0), (700.0, 1040.0), (1300.0, 1594.0))
+"""Intervals (s) of the GMS accuracy table: after the roll-in, between the reversals, and the
+last one to Mach 5."""
+
+
+def dutch_roll_upset(ltv: EntryLTV, t0: float, t1: float) -> dict[str, Any]:
+    """GMS of a Dutch roll upset on ``[t0, t1]`` against ``solve_ivp`` (max errors over the
+    interval, relative to each state's largest value)."""
+    sel = (ltv.t >= t0) & (ltv.t <= t1)
+    tg, A = ltv.t[sel], ltv.A_lat[sel]
+    w, V = np.linalg.eig(A[0])
+    j = int(np.argmax(np.abs(w.imag)))
+    x0 = 2.0 * (V[:, j] / V[0, j] * np.deg2rad(1.0)).real  # 1 deg of sideslip
+    sol = solve_linear(tg, A=A, x0=x0, system="lateral")
+    ref = solve_ivp(lambda tt, x: ltv.matrices(tt, "lat")[0] @ x, (tg[0], tg[-1]), x0,
+                    t_eval=tg, rtol=1e-11, atol=1e-15, method="DOP853")
+    dr = [i for i, label in enumerate(sol.labels) if label == "dutch roll"]
+    scale = np.abs(ref.y.T).max(axis=0)
+    out: dict[str, Any] = {"t0_s": float(tg[0]), "t1_s": float(tg[-1]),
+                           "cycles": float(abs(w[j].imag) * (tg[-1] - tg[0]) / (2 * np.pi)),
+                           "dutch_roll_valid": bool(sol.valid_clocks[:, dr].all()),
+                           "slowness_max": float(np.nanmax(sol.slowness[:, dr]))}
+    for name, part in (("fast", sol.fast_contributions), ("total", sol.contributions)):
+        x = np.nansum(part[:, dr], axis=1).real
+        err = np.abs(x - ref.y.T).max(axis=0) / scale
+        out[f"{name}_error"] = dict(zip(("beta", "p", "r", "phi"), err.tolist(), strict=True))
+    return out
 
 
 def main() -> None:
@@ -45,7 +79,7 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     entry = generic_entry()
-    nominal = entry_nominal(entry)
+    nominal = entry_nominal(entry, n_points=1601)
     ltv = entry_ltv(nominal)
     t = nominal.t
     raw = np.linalg.eigvals(ltv.A_lat)
@@ -79,7 +113,13 @@ def main() -> None:
         "dutch_roll_rad_s": [float(w_n.min()), float(w_n.max())],
         "dutch_roll_damping": [float(zeta.min()), float(zeta.max())],
         "largest_real_part_1_s": float(ev.real.max()),
-        "linearisation_checks": checks, "wall_time_s": time.perf_counter() - t0}
+        "linearisation_checks": checks}
+    whole = solve_linear(t, A=ltv.A_lat, x0=np.array([np.deg2rad(1.0), 0.0, 0.0, 0.0]),
+                         system="lateral")
+    summary["turning_points"] = [{"t_s": tp.time, "kind": tp.kind, "modes": list(tp.modes)}
+                                 for tp in whole.turning_points]
+    summary["dutch_roll_upsets"] = [dutch_roll_upset(ltv, a, b) for a, b in SEGMENTS]
+    summary["wall_time_s"] = time.perf_counter() - t0
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
     ax[0].plot(entry.t, entry.altitude / 1e3, label="altitude (km)")
     ax[0].plot(entry.t, entry.velocity / 1e2, label="speed (100 m/s)")
