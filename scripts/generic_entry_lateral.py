@@ -33,7 +33,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from scipy.integrate import solve_ivp
 
-from controllers.gms import solve_linear
+from controllers.gms import modal_growth, solve_linear
 from hypergym.models.entry_6dof import EntryLTV, entry_ltv, entry_nominal
 from hypergym.models.minor_circle import linearisation_check
 from hypergym.trajectories import generic_entry
@@ -118,6 +118,14 @@ def main() -> None:
                          system="lateral")
     summary["turning_points"] = [{"t_s": tp.time, "kind": tp.kind, "modes": list(tp.modes)}
                                  for tp in whole.turning_points]
+    dr = [i for i, label in enumerate(whole.labels) if label == "dutch roll"]
+    growth = modal_growth(t, whole.contributions, output=0)[1:-1, dr[0]]
+    frozen = whole.clocks[1:-1, dr[0]].real
+    summary["dutch_roll_sideslip_growth_1_s"] = [float(np.nanmin(growth)),
+                                                 float(np.nanmax(growth))]
+    summary["frozen_dutch_roll_unstable_s"] = (
+        [float(t[1:-1][frozen > 0].min()), float(t[1:-1][frozen > 0].max())]
+        if np.any(frozen > 0) else None)
     summary["dutch_roll_upsets"] = [dutch_roll_upset(ltv, a, b) for a, b in SEGMENTS]
     summary["wall_time_s"] = time.perf_counter() - t0
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)

@@ -59,3 +59,32 @@ def test_a_dutch_roll_upset_is_the_numerical_solution_to_first_order(ltv):
     e_fast = np.abs(fast - ref.y.T).max(axis=0) / scale
     assert e_total.max() < 3e-3
     assert np.all(e_fast > 1.5 * e_total)
+
+
+def test_the_dutch_roll_decays_where_its_frozen_root_is_unstable(ltv):
+    """At the start of the nominal the frozen Dutch roll root has a positive real part, yet
+    its sideslip amplitude decays (the dynamic pressure rises fast there, and the amplitude
+    with it falls): GMS's growth rate (modal_growth) is negative, and so is the slope of
+    log |beta| through the numerical solution's peaks over the first 40 s (measured: -0.01578
+    against -0.01574 1/s); the test allows 5 %."""
+    from scipy.signal import find_peaks
+
+    from controllers.gms import modal_growth
+
+    sel = ltv.t <= ltv.t[0] + 40.0
+    tg, A = ltv.t[sel], ltv.A_lat[sel]
+    w, V = np.linalg.eig(A[0])
+    j = int(np.argmax(np.abs(w.imag)))
+    assert w[j].real > 0  # frozen: unstable
+    x0 = 2.0 * (V[:, j] / V[0, j] * np.deg2rad(1.0)).real
+    sol = solve_linear(tg, A=A, x0=x0, system="lateral")
+    dr = [i for i, label in enumerate(sol.labels) if label == "dutch roll"]
+    g = modal_growth(tg, sol.contributions, output=0)[:, dr[0]]
+    assert np.nanmax(g[1:-1]) < 0
+    dense = np.linspace(tg[0], tg[-1], 8001)
+    ref = solve_ivp(lambda tt, x: ltv.matrices(tt, "lat")[0] @ x, (tg[0], tg[-1]), x0,
+                    t_eval=dense, rtol=1e-11, atol=1e-15, method="DOP853")
+    peaks, _ = find_peaks(np.abs(ref.y[0]))
+    slope = np.polyfit(dense[peaks], np.log(np.abs(ref.y[0][peaks])), 1)[0]
+    assert slope < 0
+    assert slope == pytest.approx(float(np.mean(g[1:-1])), rel=0.05)

@@ -98,3 +98,47 @@ def test_stable_vehicle_has_no_critical_altitude():
             C_L_alpha=1.0, C_D=1.0, C_m_alpha_dot=0.0, C_m_q=0.0, sigma=1.0, beta=1e-4,
             rho_s=1.0, reference_area=1.0, reference_length=1.0, mass=1.0,
             flight_path_angle=-0.5, h0=1.0, kappa=3.0)
+
+
+def test_modal_growth_of_a_constant_system_is_the_real_part():
+    """x' = A x with A constant: each mode's amplitude is |c v_k| e^{Re(lambda) t}, so the
+    growth rate is Re(lambda) exactly (the derivative of a straight line)."""
+    from controllers.gms import modal_growth, solve_linear
+
+    t = np.linspace(0.0, 20.0, 401)
+    A = np.array([[-0.1, 2.0, 0.0], [-2.0, -0.1, 0.3], [0.0, 0.0, -0.5]])
+    sol = solve_linear(t, A=np.repeat(A[None], t.size, 0), x0=np.array([1.0, 0.0, 1.0]))
+    g = modal_growth(t, sol.contributions, output=0)
+    np.testing.assert_allclose(g, np.broadcast_to(sol.clocks.real, g.shape), atol=1e-9)
+
+
+def test_modal_growth_is_the_scalar_amplitude_criterion_for_one_oscillator():
+    """y'' + w1 y' + w0 y = 0 with slowly varying coefficients, as a companion system: the
+    growth of the oscillation's y amplitude equals R 6.4's d ln(amplitude)/dt (an independent
+    formula, Liouville-Green). Both amplitudes are first order, so they may differ at second
+    order in the slowness (about 1e-3 here, so about 1e-6 of the rate); measured: 4.5e-8
+    against a slow part of 3.7e-3. The test allows 1e-3 of the slow part."""
+    from controllers.gms import modal_growth, solve_linear
+
+    t = np.linspace(0.0, 200.0, 4001)
+    w1 = 0.02 + 0.01 * np.sin(0.01 * t)
+    w0 = (2.0 + np.sin(0.015 * t)) ** 2
+    A = np.zeros((t.size, 2, 2))
+    A[:, 0, 1], A[:, 1, 0], A[:, 1, 1] = 1.0, -w0, -w1
+    sol = solve_linear(t, A=A, x0=np.array([1.0, 0.0]))
+    g = modal_growth(t, sol.contributions, output=0)[:, 0]
+    ref = amplitude_criterion(t, w1, w0).growth_rate
+    inner = slice(50, -50)  # away from the grid ends (one-sided differences)
+    slow = ref - (-w1 / 2)  # the part of the rate that the slow variation adds
+    assert np.abs(slow[inner]).max() > 0.2 * np.abs(w1 / 2).max()  # a real slow part
+    assert np.nanmax(sol.slowness) < 2e-3
+    assert np.abs(g[inner] - ref[inner]).max() < 1e-3 * np.abs(slow[inner]).max()
+
+
+def test_modal_growth_bad_input():
+    from controllers.gms import modal_growth
+
+    with pytest.raises(ValueError, match=r"contributions must be \(N, n, n\)"):
+        modal_growth(np.arange(5.0), np.zeros((5, 2)), 0)
+    with pytest.raises(ValueError, match="output=2 must be a state index in 0..1"):
+        modal_growth(np.arange(5.0), np.zeros((5, 2, 2)), 2)

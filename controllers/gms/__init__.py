@@ -33,6 +33,7 @@ from controllers.gms.stability import (
     AmplitudeCriterion,
     SteepEntryStability,
     amplitude_criterion,
+    modal_growth,
     steep_entry_stability,
 )
 from controllers.gms.tracking import track_branches
@@ -65,6 +66,7 @@ __all__ = [
     "label_modes",
     "liouville_invariant",
     "locate_sign_changes",
+    "modal_growth",
     "particular_solution",
     "resonance_measure",
     "series_frequency_response",

@@ -1,6 +1,7 @@
 r"""Stability of slowly varying oscillations (R section 6).
 
-The amplitude-decay criterion, and the critical altitude of a steep entry.
+The amplitude-decay criterion, its form for a vector system's modes, and the critical altitude
+of a steep entry.
 
 For ``y'' + omega_1 y' + omega_0 y = 0`` the Liouville substitution
 ``y = z exp(-1/2 int omega_1)`` gives ``z'' + Omega z = 0`` with
@@ -42,12 +43,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from controllers.gms.clock import FloatArray
+from controllers.gms.clock import FloatArray, grid_derivative
 
 __all__ = [
     "AmplitudeCriterion",
     "SteepEntryStability",
     "amplitude_criterion",
+    "modal_growth",
     "steep_entry_stability",
 ]
 
@@ -119,6 +121,53 @@ def amplitude_criterion(x: ArrayLike, omega1: ArrayLike, omega0: ArrayLike) -> A
     idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0))[0]
     onsets = xs[idx] - g[idx] * (xs[idx + 1] - xs[idx]) / (g[idx + 1] - g[idx])
     return AmplitudeCriterion(xs, Omega, rate, decaying, onsets)
+
+
+def modal_growth(t: ArrayLike, contributions: ArrayLike, output: int) -> FloatArray:
+    r"""The amplitude-decay criterion of each mode of a vector GMS solution, in one output.
+
+    Mode ``j`` contributes :math:`c_j(t)\, v_j(t)\, e^{\int \lambda_j}` (a column of
+    :attr:`~controllers.gms.GMSLinearSolution.contributions`); its amplitude in output ``k``
+    is the modulus of component ``k``, which the fast phase does not change, so its growth
+    rate
+
+    .. math:: g_j(t) = \frac{d}{dt} \ln |c_j v_{j,k}| + \mathrm{Re}\,\lambda_j
+
+    is the frozen decay rate plus the slow variation of the amplitude and of the mode shape.
+    The mode decays in that output where ``g_j < 0``: R 6.4's criterion for a scalar
+    equation's single output, for a vector system's modes.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        The solution's grid.
+    contributions : array_like of complex, shape (N, n, n)
+        ``contributions[i, j]``: mode ``j``'s term (a state vector) at ``t[i]``.
+    output : int
+        The state whose amplitude is measured.
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+        ``g_j(t)`` (1/units of ``t``); NaN where the term is NaN (past a turning point) or
+        zero (a mode the initial state does not excite).
+
+    Raises
+    ------
+    ValueError
+        For shapes that do not match, or an output outside the states.
+    """
+    tt = np.asarray(t, dtype=float)
+    c = np.asarray(contributions)
+    if c.ndim != 3 or c.shape[0] != tt.size or c.shape[1] != c.shape[2]:
+        raise ValueError(f"contributions must be (N, n, n) on the grid of {tt.size} points, "
+                         f"got {c.shape}")
+    if not (isinstance(output, int | np.integer) and 0 <= output < c.shape[2]):
+        raise ValueError(f"output={output!r} must be a state index in 0..{c.shape[2] - 1}")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_amp = np.log(np.abs(c[:, :, output]))
+    log_amp[~np.isfinite(log_amp)] = np.nan
+    return np.asarray(grid_derivative(log_amp, tt), dtype=float)
 
 
 @dataclass(frozen=True)
