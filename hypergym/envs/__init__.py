@@ -9,7 +9,9 @@ One generic scalar env, :class:`~hypergym.envs.ltv_env.LTVEnv`, and one native v
   :class:`MinorCircleEnv` (``hypergym/MinorCircleLongitudinal-v0``,
   ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) and their native vector envs
   :class:`MinorCircleLongitudinalVectorEnv`, :class:`MinorCircleLateralVectorEnv` and
-  :class:`MinorCircleVectorEnv`.
+  :class:`MinorCircleVectorEnv`;
+* :class:`ReentryLateralEnv` (``hypergym/ReentryLateral-v0``, the generic vehicle's entry)
+  and :class:`ReentryLateralVectorEnv`.
 
 ``import hypergym`` registers the ids (:mod:`hypergym.envs.registration`); the environment
 classes and the cost weights are imported from here lazily, so registering stays cheap.
@@ -22,6 +24,7 @@ from typing import Any
 
 from hypergym.envs.registration import (
     ENV_IDS,
+    REENTRY_LATERAL_ID,
     REENTRY_PITCH_ID,
     REENTRY_PITCH_MAX_EPISODE_STEPS,
     register_envs,
@@ -31,6 +34,7 @@ __all__ = [
     "DEFAULT_Q",
     "DEFAULT_R",
     "ENV_IDS",
+    "REENTRY_LATERAL_ID",
     "REENTRY_PITCH_ID",
     "REENTRY_PITCH_MAX_EPISODE_STEPS",
     "MinorCircleEnv",
@@ -39,6 +43,8 @@ __all__ = [
     "MinorCircleLongitudinalEnv",
     "MinorCircleLongitudinalVectorEnv",
     "MinorCircleVectorEnv",
+    "ReentryLateralEnv",
+    "ReentryLateralVectorEnv",
     "ReentryPitchEnv",
     "ReentryPitchVectorEnv",
     "register_envs",
@@ -53,6 +59,8 @@ _LAZY = {
     "MinorCircleLateralVectorEnv": "hypergym.envs.minor_circle",
     "MinorCircleLongitudinalVectorEnv": "hypergym.envs.minor_circle",
     "MinorCircleVectorEnv": "hypergym.envs.minor_circle",
+    "ReentryLateralEnv": "hypergym.envs.reentry_lateral",
+    "ReentryLateralVectorEnv": "hypergym.envs.reentry_lateral",
     "ReentryPitchEnv": "hypergym.envs.reentry_pitch",
     "ReentryPitchVectorEnv": "hypergym.envs.reentry_pitch",
 }

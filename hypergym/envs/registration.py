@@ -13,6 +13,7 @@ __all__ = [
     "MINOR_CIRCLE_ID",
     "MINOR_CIRCLE_LATERAL_ID",
     "MINOR_CIRCLE_LONGITUDINAL_ID",
+    "REENTRY_LATERAL_ID",
     "REENTRY_PITCH_ID",
     "REENTRY_PITCH_MAX_EPISODE_STEPS",
     "register_envs",
@@ -40,7 +41,9 @@ _MINOR_CIRCLE_VECTOR = {
     MINOR_CIRCLE_LATERAL_ID: "hypergym.envs.minor_circle:MinorCircleLateralVectorEnv",
     MINOR_CIRCLE_ID: "hypergym.envs.minor_circle:MinorCircleVectorEnv",
 }
-ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE)
+REENTRY_LATERAL_ID = "hypergym/ReentryLateral-v0"
+"""Id of :class:`~hypergym.envs.reentry_lateral.ReentryLateralEnv`."""
+ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE, REENTRY_LATERAL_ID)
 """Every registered id."""
 
 
@@ -59,3 +62,8 @@ def register_envs() -> None:
         if env_id not in registry:
             register(id=env_id, entry_point=entry,
                      vector_entry_point=_MINOR_CIRCLE_VECTOR[env_id])
+    # the entry ends its episodes itself at Mach 5 (its length depends on dt)
+    if REENTRY_LATERAL_ID not in registry:
+        register(id=REENTRY_LATERAL_ID,
+                 entry_point="hypergym.envs.reentry_lateral:ReentryLateralEnv",
+                 vector_entry_point="hypergym.envs.reentry_lateral:ReentryLateralVectorEnv")
