@@ -34,7 +34,7 @@ import matplotlib.pyplot as plt
 from scipy.integrate import solve_ivp
 
 from controllers.gms import modal_growth, solve_linear
-from hypergym.models.entry_6dof import EntryLTV, entry_ltv, entry_nominal
+from hypergym.models.entry_6dof import EntryLTV, EntryNominal, entry_ltv, entry_nominal
 from hypergym.models.minor_circle import linearisation_check
 from hypergym.trajectories import generic_entry
 
@@ -68,6 +68,21 @@ def dutch_roll_upset(ltv: EntryLTV, t0: float, t1: float) -> dict[str, Any]:
         err = np.abs(x - ref.y.T).max(axis=0) / scale
         out[f"{name}_error"] = dict(zip(("beta", "p", "r", "phi"), err.tolist(), strict=True))
     return out
+
+
+def directional_stability(nominal: EntryNominal) -> tuple[list[float], list[float]]:
+    """Ranges of ``C_n,beta`` and ``C_n,beta,dyn = C_n,beta cos(alpha) - (I_z / I_x) C_l,beta
+    sin(alpha)`` (per rad) along the nominal, at its deflections (central differences in beta;
+    the table is linear in it)."""
+    gv, y = nominal.vehicle, nominal.local
+    mach = np.asarray(nominal.profile.interpolate("mach", t=nominal.t))
+    rates = np.zeros((len(y), 3))
+    h = 1e-6
+    d = (gv.aero.coefficients(y[:, 1], h, mach, rates, nominal.control[:, 1:])
+         - gv.aero.coefficients(y[:, 1], -h, mach, rates, nominal.control[:, 1:])) / (2 * h)
+    cnb, clb = d[:, 5], d[:, 3]
+    dyn = cnb * np.cos(y[:, 1]) - gv.Izz / gv.Ixx * clb * np.sin(y[:, 1])
+    return [float(cnb.min()), float(cnb.max())], [float(dyn.min()), float(dyn.max())]
 
 
 def main() -> None:
@@ -127,6 +142,7 @@ def main() -> None:
         [float(t[1:-1][frozen > 0].min()), float(t[1:-1][frozen > 0].max())]
         if np.any(frozen > 0) else None)
     summary["dutch_roll_upsets"] = [dutch_roll_upset(ltv, a, b) for a, b in SEGMENTS]
+    summary["cn_beta"], summary["cn_beta_dynamic"] = directional_stability(nominal)
     summary["wall_time_s"] = time.perf_counter() - t0
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
     ax[0].plot(entry.t, entry.altitude / 1e3, label="altitude (km)")

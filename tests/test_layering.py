@@ -35,7 +35,8 @@ ENVS_PHYSICS = ("hypergym.models.pitch", "hypergym.models.minor_circle",
                 "scipy.integrate")
 """Physics that :mod:`hypergym.envs` must not import: the environments own no physics."""
 ENVS_MAY_IMPORT_MODELS = ("hypergym.models.plant", "hypergym.models.discretize",
-                          "hypergym.models.pitch_plant", "hypergym.models.minor_circle_plant")
+                          "hypergym.models.pitch_plant", "hypergym.models.minor_circle_plant",
+                          "hypergym.models.entry_plant")
 """The only parts of :mod:`hypergym.models` that :mod:`hypergym.envs` may import: the plants
 and their discretisation (not the package itself, which re-exports the models)."""
 

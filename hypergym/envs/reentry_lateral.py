@@ -20,8 +20,7 @@ from hypergym.envs.minor_circle import LOOP_WEIGHTS
 from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
 from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
 from hypergym.models.discretize import EpisodeGrid
-from hypergym.models.entry_6dof import EntryNominal
-from hypergym.models.entry_plant import entry_plant, generic_entry_nominal
+from hypergym.models.entry_plant import EntryNominal, entry_plant, generic_entry_nominal
 
 __all__ = ["DEFAULT_DT", "ReentryLateralEnv", "ReentryLateralParams", "ReentryLateralVectorEnv"]
 
@@ -125,8 +124,8 @@ class ReentryLateralEnv(LTVEnv):
     ## Starting State
 
     The nominal starts where the dynamic pressure reaches 10 lb/ft^2 (t = 157 s, Mach 24.9):
-    before it the surfaces cannot fly the bank history and an orbiter uses its reaction jets,
-    which are not modelled (:data:`hypergym.models.entry_6dof.Q_MIN`). Each state is uniform
+    before it the surfaces cannot fly the bank history and an orbiter rolls with its reaction
+    jets, which are not modelled (:data:`hypergym.models.entry_6dof.Q_MIN`). Each state is uniform
     within ``initial_bounds`` (1 deg, 1 deg/s, 0.5 deg/s, 1 deg), unless
     ``reset(options={"initial_state": x0})`` sets it (SI). ``randomize`` draws the scale
     factors of :data:`~hypergym.models.minor_circle_plant.MC_SCALE_KEYS` at every reset.

@@ -144,12 +144,14 @@ def _continuous(q: FloatArray) -> FloatArray:
 
 
 Q_MIN = 479.0
-"""Dynamic pressure (Pa, 10 lb/ft^2) from which the nominal starts: the Shuttle's entry
-handed roll from the reaction jets to the ailerons at this value (the yaw jets stayed on to
-Mach 1, the rudder being shielded at high angle of attack). Above the entry interface the
-generic vehicle's surfaces cannot give the bank history's angular accelerations (at 2 Pa they
-would need deflections far beyond their limits), so the nominal, and the envs built on it,
-begin after the jet phase."""
+"""Dynamic pressure (Pa, 10 lb/ft^2) from which the nominal starts. Public accounts of the
+Shuttle's entry put the hand-over of roll from the reaction jets to the ailerons at about this
+value (pitch jets off at about 20 lb/ft^2; yaw jets kept to low supersonic speed, Mach 3.5 or
+Mach 1 by account, the rudder used below about Mach 5; theory.md). Near the entry interface
+the generic vehicle's surfaces cannot give the bank history's angular accelerations (at 2 Pa
+they would need deflections far beyond their limits), so the nominal, and the envs built on
+it, begin after the roll-jet phase. From there its fin and rudder fly the nominal's yaw within
+their limits (at most 9.9 deg of rudder), so no yaw jets are modelled."""
 
 
 def entry_nominal(profile: EntryProfile, vehicle: GenericVehicle | None = None, *,

@@ -22,7 +22,7 @@ from hypergym.models.entry_6dof import EntryNominal, entry_nominal
 from hypergym.models.minor_circle_plant import MinorCirclePlant
 from hypergym.models.plant import Signal
 
-__all__ = ["EntryPlant", "entry_plant", "generic_entry_nominal"]
+__all__ = ["EntryNominal", "EntryPlant", "entry_plant", "generic_entry_nominal"]
 
 FloatArray = NDArray[np.float64]
 
