@@ -2,16 +2,18 @@
 
 A :class:`WorkUnit` holds everything a worker process needs (the scenario, the controller's
 name, its seeds, the policy folder, and what the driver's cache already holds for those
-seeds), and :func:`fly_unit` is the whole job: it builds the scenario's environment, designs
-or loads the controller, flies the seeds the cache lacks and returns their metrics. It reads
-and writes no file but the policy files, so a unit runs the same in this process, in a pool of
-local processes, or on a remote Dask worker (:mod:`controllers.engine`); the driver
+seeds). :func:`fly_units` is the whole job for the units of one scenario and seed batch
+(:func:`fly_unit` for one): it builds the scenario's environment, designs or loads the
+controllers, flies the seeds the cache lacks and returns their metrics. It reads and writes
+no file but the policy files, so a job runs the same in this process, in a pool of local
+processes, or on a remote Dask worker (:mod:`controllers.engine`); the driver
 (:func:`~controllers.compare.runner.run_comparison`) owns the cache.
 
-A unit flies through the scenario's native vector env (:func:`~controllers.compare.batch.
-fly_batch`: every seed of the unit when any of them is missing) or, with ``batch=False``,
-one episode at a time through its scalar env (:func:`~controllers.compare.batch.
-fly_episode`, the missing seeds only). Both give the same metrics bit for bit.
+The units fly through one native vector env of the scenario, a block of rows per controller
+(:func:`~controllers.compare.batch.fly_group`: every seed of a unit when any of them is
+missing) or, with ``batch=False``, one episode at a time through its scalar env
+(:func:`~controllers.compare.batch.fly_episode`, the missing seeds only). Both give the same
+metrics bit for bit, and so does each unit flown alone.
 """
 
 from __future__ import annotations

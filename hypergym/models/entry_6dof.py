@@ -19,19 +19,21 @@ generic vehicle (:func:`~hypergym.trajectories.generic_entry`) to the 6-DoF mode
 
 The forces are not matched: the point mass flies the trimmed lift and drag, the 6-DoF model
 adds the deflections' and rates' forces, so the 6-DoF model flown from the nominal drifts
-from it slowly (the perturbations it measures are small against that drift over seconds).
+from it slowly. The linearisation check differences two 6-DoF runs and linearises about the
+one actually flown, so that drift does not enter it.
 
 Linear model
 ------------
 :func:`entry_ltv` differentiates the local-coordinate dynamics about the nominal with the
 minor circle's :func:`~hypergym.models.minor_circle.local_jacobian` (the same steps): the
-longitudinal block ``(V, alpha, q, theta)`` with the elevon, the lateral block ``(beta, p, r,
-phi)`` (sideslip, inertial body roll and yaw rates, roll Euler angle relative to north-east-
-down; rad, rad/s) with aileron and rudder (rad, right aileron trailing edge down positive as
-in the panel model), both as functions of time. The bank reversals appear as the swing of
-``phi`` and as the time variation of every entry that depends on it. The vehicle has no
-reaction jets modelled: the nominal starts where the dynamic pressure reaches :data:`Q_MIN`,
-after the jet phase (its notes).
+longitudinal block ``(V, alpha, q, theta)`` with the elevon, and the lateral block
+``(beta, p, r, phi)`` (sideslip, inertial body roll and yaw rates, roll Euler angle relative
+to north-east-down; rad, rad/s) with aileron and rudder, both as functions of time. The
+deflections are in rad; positive is right aileron trailing edge down (left one up) and rudder
+trailing edge to the left, the panel model's right-handed hinge rotations. The bank
+reversals appear as the swing of ``phi`` and as the time variation of every entry that
+depends on it. No reaction jets are modelled: the nominal starts where the dynamic pressure
+reaches :data:`Q_MIN`, after the roll-jet phase (its notes).
 
 :func:`~hypergym.models.minor_circle.linearisation_check` checks it against the 6-DoF model,
 as for the minor circle: the linear model's error against the nonlinear difference shrinks in
