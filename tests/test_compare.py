@@ -9,7 +9,7 @@ import pytest
 import controllers.compare.batch as flights
 from controllers.compare import Scenario, run_comparison, write_report
 from controllers.compare.metrics import EpisodeRecord, episode_metrics, pitch_spec_check
-from controllers.compare.scenarios import MC_DISTURBED, scenarios
+from controllers.compare.scenarios import ENTRY_LATERAL, MC_DISTURBED, scenarios
 
 # 100x compression: 111 steps per episode, quick; eps = 1e-2 minor circles: 112 steps
 FAST = [Scenario("shuttle-x100", "shuttle", compression=100.0),
@@ -18,7 +18,9 @@ FAST = [Scenario("shuttle-x100", "shuttle", compression=100.0),
         Scenario("mc-long-fast", "minor-circle", loop="long", r_bar=0.5, eps=1e-2),
         Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2),
         Scenario("mc-lat-fast-disturbed", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
-                 env_kwargs=MC_DISTURBED)]
+                 env_kwargs=MC_DISTURBED),
+        # the generic entry's lateral loop at 1 s steps: 1,437 steps
+        Scenario("entry-lat-fast", ENTRY_LATERAL, loop="lat", env_kwargs={"dt": 1.0})]
 CTRLS = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
 
 
@@ -28,7 +30,8 @@ def results(tmp_path_factory):
     return out, run_comparison(FAST, out, episodes=3, controllers=CTRLS, progress=False)
 
 
-@pytest.mark.parametrize("scenario", ["shuttle-x100", "mc-long-fast", "mc-lat-fast"])
+@pytest.mark.parametrize("scenario", ["shuttle-x100", "mc-long-fast", "mc-lat-fast",
+                                      "entry-lat-fast"])
 def test_no_design_beats_lqr_on_the_clean_linear_model(results, scenario):
     _, r = results
     clean = r["scenarios"][scenario]["controllers"]
@@ -49,6 +52,8 @@ def test_scenario_lists_cover_every_circle_loop_and_eps():
     assert eps[0] == 1e-4 and eps[-1] == 1e-2
     demo_main, demo_sweep = scenarios(full=False)
     assert len(demo_main) < len(main) and len(demo_sweep) < len(sweep)
+    assert {"entry-lat", "entry-lat-disturbed"} <= names and "entry-lat" in {
+        s.name for s in demo_main}
     # the sweep point at the default eps is the main scenario itself (flown once)
     assert "mc-lat-r0.5" in {s.name for s in demo_sweep} & {s.name for s in demo_main}
 
@@ -270,3 +275,18 @@ def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, m
     assert flown == [0, 0]  # another file under the same name: flown again
     cached = json.loads((tmp_path / "episodes" / "mc-lat-fast" / "ppo" / "0.json").read_text())
     assert cached["fingerprint"] == "policy-b"
+
+
+def test_the_entry_lateral_scenario_flies_its_own_env_and_skips_missing_policies(results):
+    """The generic entry's lateral loop flies hypergym/ReentryLateral-v0 with the designs
+    made on its own LTV model; the learned controllers have no policies for the
+    reentry_lateral family yet and are skipped, by name, not borrowed from the circle."""
+    _, r = results
+    sc = next(s for s in FAST if s.name == "entry-lat-fast")
+    assert sc.env_id == "hypergym/ReentryLateral-v0"
+    flown = r["scenarios"]["entry-lat-fast"]["controllers"]
+    assert set(flown) == set(CTRLS)
+    from controllers.compare.scenarios import build_controllers
+
+    _, skipped = build_controllers(sc, sc.make_env(), ("ppo", "gms"))
+    assert len(skipped) == 1 and "ppo_reentry_lateral" in skipped[0]

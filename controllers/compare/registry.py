@@ -67,8 +67,14 @@ class BuildContext:
 
     @property
     def family(self) -> str:
-        """``"reentry_pitch"``, ``"minor_circle_long"`` or ``"minor_circle_lat"``."""
+        """The scenario's RL family, as in ``policies/<algo>_<family>/``.
+
+        ``"reentry_pitch"``, ``"minor_circle_long"``, ``"minor_circle_lat"``, or
+        ``"reentry_lateral"`` (the generic entry; no learned policies yet).
+        """
         loop = self.scenario.loop
+        if self.scenario.profile == "generic-entry":
+            return "reentry_lateral"
         return "reentry_pitch" if loop is None else f"minor_circle_{loop}"
 
 

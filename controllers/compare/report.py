@@ -279,7 +279,8 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
     spec = meta["spec"]
     clean = [s for s in main if not results["scenarios"][s]["disturbed"]]
     lines = [
-        "# Controller comparison: re-entry pitch and minor-circle loops", "",
+        "# Controller comparison: re-entry pitch, minor-circle loops, generic entry lateral",
+        "",
         f"{meta['episodes']} Monte Carlo episodes per scenario and controller (seeds "
         f"{meta['seeds'][0]}-{meta['seeds'][-1]}: the same initial states, parameter draws and "
         f"disturbances for every controller); wall time {meta['wall_time_s']:.0f} s.",

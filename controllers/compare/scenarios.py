@@ -119,8 +119,9 @@ class Scenario:
     env_kwargs : dict
         Make-kwargs of the environment.
     loop : {None, "long", "lat"}
-        None for a re-entry scenario; the minor-circle loop otherwise (``profile`` is then
-        ``"minor-circle"``).
+        None for a re-entry pitch scenario; the minor-circle loop otherwise (``profile`` is then
+        ``"minor-circle"``), or ``"lat"`` with ``profile`` :data:`ENTRY_LATERAL`: the generic
+        vehicle's entry, lateral loop (``hypergym/ReentryLateral-v0``).
     r_bar, eps : float
         The minor circle and the speed of its speed program.
     """
@@ -136,6 +137,8 @@ class Scenario:
     @property
     def env_id(self) -> str:
         """The registered environment the scenario flies."""
+        if self.profile == ENTRY_LATERAL:
+            return "hypergym/ReentryLateral-v0"
         if self.loop is None:
             return "hypergym/ReentryPitch-v0"
         return {"long": "hypergym/MinorCircleLongitudinal-v0",
@@ -147,7 +150,14 @@ class Scenario:
         return is_disturbed(self.env_kwargs)
 
     def nominal(self) -> Any:
-        """The scenario's nominal: a (compressed) EntryProfile or a MinorCircleProfile."""
+        """The scenario's nominal.
+
+        A (compressed) EntryProfile, a MinorCircleProfile, or the generic entry's EntryNominal.
+        """
+        if self.profile == ENTRY_LATERAL:
+            from hypergym.models.entry_plant import generic_entry_nominal
+
+            return generic_entry_nominal()
         if self.loop is not None:
             from hypergym.trajectories import cached_profile
 
@@ -183,6 +193,8 @@ class Scenario:
                             **self.env_kwargs)
 
 
+ENTRY_LATERAL = "generic-entry"
+"""``Scenario.profile`` of the generic vehicle's entry, flown laterally."""
 MC_CIRCLES = (1.0, 0.5, 0.1)
 """Normalised radii of the minor-circle scenarios."""
 MC_EPS_SWEEP = (1e-4, 3e-4, 1e-3, 3e-3, 1e-2)
@@ -211,7 +223,8 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
     main, sweep : list of Scenario
         ``main``: re-entry (Shuttle, Betts' heat-limited optimum) clean and disturbed, and the
         minor circles ``r_bar`` in {1.0, 0.5, 0.1}, longitudinal and lateral, at
-        ``eps = 1e-3`` clean and disturbed (the demo disturbs ``r_bar = 0.5`` only).
+        ``eps = 1e-3`` clean and disturbed (the demo disturbs ``r_bar = 0.5`` only), and the
+        generic vehicle's entry, lateral loop, clean (and disturbed with ``full``).
         ``sweep``: the Shuttle entry compressed in time, and the minor circles over ``eps``
         (the demo sweeps ``r_bar = 0.5`` only).
     """
@@ -223,6 +236,10 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
     for loop in ("long", "lat"):
         main += [_mc(loop, r) for r in MC_CIRCLES]
         main += [_mc(loop, r, disturbed=True) for r in (MC_CIRCLES if full else (0.5,))]
+    main.append(Scenario("entry-lat", ENTRY_LATERAL, loop="lat"))
+    if full:
+        main.append(Scenario("entry-lat-disturbed", ENTRY_LATERAL, loop="lat",
+                             env_kwargs=MC_DISTURBED))
     factors = (1.0, 3.0, 10.0, 30.0, 100.0) if full else (1.0, 10.0, 100.0)
     sweep = [Scenario(f"shuttle-x{f:g}", "shuttle", compression=f) for f in factors]
     eps_values = MC_EPS_SWEEP if full else (1e-4, 1e-3, 1e-2)
@@ -310,12 +327,13 @@ def _pitch(name: str, make: Callable[[Any, tuple[float, float]], Any]) -> Factor
 
 
 def _circle(name: str) -> Factory:
-    """A minor-circle factory: the cached schedule of kind ``name`` on the surfaces only."""
+    """A minor-circle or entry-lateral factory: the cached schedule of kind ``name``.
+
+    On the surfaces only.
+    """
 
     def build(ctx: BuildContext) -> Controller:
-        sc = ctx.scenario
-        return ScheduledFeedback(mc_schedule(sc.loop, sc.r_bar, sc.eps, name), ctx.env,
-                                 name=name)
+        return ScheduledFeedback(schedule_of(ctx.scenario, name), ctx.env, name=name)
 
     return build
 
@@ -335,9 +353,32 @@ def mc_schedule(loop: str, r_bar: float, eps: float, kind: str) -> Any:
     ``kind``: ``"gms"``, ``"gms-order0"``, ``"frozen-8"`` or ``"frozen-4-nearest"``, all with
     the specification :data:`MC_SPEC`.
     """
+    return _vector_schedule(_mc_model(r_bar, eps), loop, kind)
+
+
+@cache
+def entry_lateral_schedule(kind: str) -> Any:
+    """The generic entry's lateral gain schedule of kind ``kind`` (cached).
+
+    As :func:`mc_schedule`, on :func:`hypergym.models.entry_6dof.entry_ltv` of the env's
+    nominal.
+    """
+    from hypergym.models.entry_6dof import entry_ltv
+    from hypergym.models.entry_plant import generic_entry_nominal
+
+    return _vector_schedule(entry_ltv(generic_entry_nominal()), "lat", kind)
+
+
+def schedule_of(scenario: Scenario, kind: str) -> Any:
+    """The gain schedule of kind ``kind`` for a minor-circle or entry-lateral scenario."""
+    if scenario.profile == ENTRY_LATERAL:
+        return entry_lateral_schedule(kind)
+    return mc_schedule(str(scenario.loop), scenario.r_bar, scenario.eps, kind)
+
+
+def _vector_schedule(ltv: Any, loop: str, kind: str) -> Any:
     from controllers.design import minor_circle as mc
 
-    ltv = _mc_model(r_bar, eps)
     if kind == "gms":
         return mc.gms_schedule(ltv, loop, MC_SPEC, 1)  # type: ignore[arg-type]
     if kind == "gms-order0":
@@ -358,7 +399,7 @@ def spec_function(scenario: Scenario) -> SpecCheck:
         return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
     from controllers.design.spec_deviation import SpecMeter
 
-    meter = SpecMeter(mc_schedule(scenario.loop, scenario.r_bar, scenario.eps, "gms-order0"),
+    meter = SpecMeter(schedule_of(scenario, "gms-order0"),
                       floor=MC_SPEC_FLOOR)
     return lambda rec: float(meter(rec.t, rec.x).deviation)
 
