@@ -113,7 +113,7 @@ class Scenario:
     name : str
         Label in reports.
     profile : str
-        Key of :func:`profile_by_name`.
+        Key of :func:`profile_by_name`, ``"minor-circle"``, or :data:`ENTRY_LATERAL`.
     compression : float
         Time compression of the profile (1 = the real flight).
     env_kwargs : dict
