@@ -15,7 +15,7 @@ from hypergym.envs import ENV_IDS
 
 # short programs and windows, so that terminations, truncations and autoresets all happen
 FAST = {"hypergym/ReentryPitch-v0": {"dt": 0.5, "max_episode_steps": 2220},
-        "hypergym/ReentryLateral-v0": {"dt": 0.5}}
+        "hypergym/ReentryLateral-v0": {"dt": 0.5}, "hypergym/Reentry-v0": {"dt": 0.5}}
 DEFAULT_FAST = {"eps": 1e-2}
 NOISY = {"turbulence": "severe", "randomize": True, "sensor_noise": 1e-3}
 N = 3

@@ -50,3 +50,25 @@ def test_bad_input_is_named():
         gym.make(ID, eps=1e-3)
     with pytest.raises(ValueError, match="dt"):
         gym.make(ID, dt=float("nan"))
+
+
+def test_the_coupled_env_is_the_eight_state_block_with_the_lateral_one_inside(env):
+    """hypergym/Reentry-v0: A, B of the eight states (elevon, aileron, rudder) against
+    entry_ltv's coupled local model rows 0-7, and its lateral corner is the lateral env's."""
+    coupled = gym.make("hypergym/Reentry-v0")
+    assert coupled.action_space.shape == (3,) and coupled.observation_space.shape == (12,)
+    plant = coupled.unwrapped.config.plant
+    ltv = entry_ltv(generic_entry_nominal())
+    k = np.array([20, 7000, 14000])
+    A, B, _ = plant.system(k, plant.nominal_scales, False)
+    A12, B12 = ltv.matrices(plant.grid.midpoints(k), "coupled")
+    for a, b in ((A, A12[:, :8, :8]), (B, B12[:, :8, 1:])):
+        scale = np.abs(b).max(axis=(1, 2), keepdims=True)
+        assert np.all(np.abs(a - b) <= 1e-6 * scale)
+    lat = env.unwrapped.config.plant
+    A_lat, B_lat, _ = lat.system(k, lat.nominal_scales, False)
+    np.testing.assert_allclose(A[:, 4:, 4:], A_lat, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(B[:, 4:, 1:], B_lat, rtol=1e-12, atol=1e-15)
+    assert np.abs(A[:, :4, 4:]).max() > 0  # the bank couples the loops
+    with pytest.raises(TypeError, match="loop"):
+        gym.make("hypergym/ReentryLateral-v0", loop="coupled")

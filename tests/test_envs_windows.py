@@ -9,7 +9,7 @@ import pytest
 import hypergym  # noqa: F401
 from hypergym.envs import ENV_IDS
 
-KW = {"hypergym/ReentryPitch-v0": {}, "hypergym/ReentryLateral-v0": {}}
+KW = {"hypergym/ReentryPitch-v0": {}, "hypergym/ReentryLateral-v0": {}, "hypergym/Reentry-v0": {}}
 DEFAULT_KW = {"eps": 1e-3}
 
 

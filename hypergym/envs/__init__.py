@@ -10,8 +10,9 @@ One generic scalar env, :class:`~hypergym.envs.ltv_env.LTVEnv`, and one native v
   ``hypergym/MinorCircleLateral-v0``, ``hypergym/MinorCircle-v0``) and their native vector envs
   :class:`MinorCircleLongitudinalVectorEnv`, :class:`MinorCircleLateralVectorEnv` and
   :class:`MinorCircleVectorEnv`;
-* :class:`ReentryLateralEnv` (``hypergym/ReentryLateral-v0``, the generic vehicle's entry)
-  and :class:`ReentryLateralVectorEnv`.
+* :class:`ReentryLateralEnv` and the coupled :class:`ReentryEnv`
+  (``hypergym/ReentryLateral-v0``, ``hypergym/Reentry-v0``: the generic vehicle's entry) and
+  :class:`ReentryLateralVectorEnv`, :class:`ReentryVectorEnv`.
 
 ``import hypergym`` registers the ids (:mod:`hypergym.envs.registration`); the environment
 classes and the cost weights are imported from here lazily, so registering stays cheap.
@@ -43,10 +44,12 @@ __all__ = [
     "MinorCircleLongitudinalEnv",
     "MinorCircleLongitudinalVectorEnv",
     "MinorCircleVectorEnv",
+    "ReentryEnv",
     "ReentryLateralEnv",
     "ReentryLateralVectorEnv",
     "ReentryPitchEnv",
     "ReentryPitchVectorEnv",
+    "ReentryVectorEnv",
     "register_envs",
 ]
 
@@ -59,7 +62,9 @@ _LAZY = {
     "MinorCircleLateralVectorEnv": "hypergym.envs.minor_circle",
     "MinorCircleLongitudinalVectorEnv": "hypergym.envs.minor_circle",
     "MinorCircleVectorEnv": "hypergym.envs.minor_circle",
+    "ReentryEnv": "hypergym.envs.reentry_lateral",
     "ReentryLateralEnv": "hypergym.envs.reentry_lateral",
+    "ReentryVectorEnv": "hypergym.envs.reentry_lateral",
     "ReentryLateralVectorEnv": "hypergym.envs.reentry_lateral",
     "ReentryPitchEnv": "hypergym.envs.reentry_pitch",
     "ReentryPitchVectorEnv": "hypergym.envs.reentry_pitch",

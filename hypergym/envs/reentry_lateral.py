@@ -1,9 +1,10 @@
-r"""``hypergym/ReentryLateral-v0``: the lateral-directional loop along the generic vehicle's entry.
+r"""``hypergym/ReentryLateral-v0`` and ``hypergym/Reentry-v0``: the generic vehicle's entry.
 
-The environment is the minor-circle lateral loop's machinery (:mod:`hypergym.envs.minor_circle`:
-the same parts of the 6-DoF linearisation, scale factors, Dryden channels, weights and limits)
-on an entry (:class:`~hypergym.models.entry_plant.EntryPlant` about
-:func:`~hypergym.models.entry_plant.generic_entry_nominal`).
+The lateral-directional loop, and the coupled longitudinal and lateral loops, along the generic
+vehicle's entry. The environments are the minor-circle loops' machinery
+(:mod:`hypergym.envs.minor_circle`: the same parts of the 6-DoF linearisation, scale factors,
+Dryden channels, weights and limits) on an entry (:class:`~hypergym.models.entry_plant.EntryPlant`
+about :func:`~hypergym.models.entry_plant.generic_entry_nominal`).
 """
 
 from __future__ import annotations
@@ -19,10 +20,12 @@ from hypergym.envs.ltv_vector import LTVVectorEnv
 from hypergym.envs.minor_circle import LOOP_WEIGHTS
 from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
 from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
+from hypergym.envs.validate import choice
 from hypergym.models.discretize import EpisodeGrid
 from hypergym.models.entry_plant import EntryNominal, entry_plant, generic_entry_nominal
 
-__all__ = ["DEFAULT_DT", "ReentryLateralEnv", "ReentryLateralParams", "ReentryLateralVectorEnv"]
+__all__ = ["DEFAULT_DT", "ReentryEnv", "ReentryLateralEnv", "ReentryLateralParams",
+           "ReentryLateralVectorEnv", "ReentryVectorEnv"]
 
 DEG = math.pi / 180.0
 DEFAULT_DT = 0.1
@@ -31,15 +34,17 @@ DEFAULT_DT = 0.1
 
 @dataclass(frozen=True)
 class ReentryLateralParams(EnvParams):
-    """The make-kwargs of ``hypergym/ReentryLateral-v0`` and their defaults.
+    """The make-kwargs of ``hypergym/ReentryLateral-v0`` and ``Reentry-v0``, with defaults.
 
-    See :class:`ReentryLateralEnv`, ``## Arguments``; :meth:`spec` validates them.
+    See :class:`ReentryLateralEnv`, ``## Arguments``; :meth:`spec` validates them. ``loop``
+    is set by the class: ``"lat"``, or ``"coupled"`` for :class:`ReentryEnv`.
     """
 
     family = "ReentryLateral-v0"
 
     dt: float = DEFAULT_DT
     profile: EntryNominal | None = None
+    loop: str = "lat"
 
     def spec(self) -> EnvSpec:
         """The validated :class:`~hypergym.envs.spec.EnvSpec`.
@@ -55,19 +60,21 @@ class ReentryLateralParams(EnvParams):
             nominal = self.profile
         else:
             raise ValueError(f"profile must be an EntryNominal, got {type(self.profile).__name__}")
-        lw = LOOP_WEIGHTS["lat"]
+        loop = choice("loop", self.loop, ("lat", "coupled"))
+        lw = LOOP_WEIGHTS[loop]
         dt = positive_dt(self.dt)
         grid = EpisodeGrid.span(float(nominal.t[0]), float(nominal.t[-1]), dt)
-        plant = entry_plant(nominal, "lat", grid)
+        plant = entry_plant(nominal, loop, grid)
         lims = nominal.vehicle.limits
-        u_max = np.array([float(np.max(np.abs(lims.delta_a))),
-                          float(np.max(np.abs(lims.delta_r)))])
-        common = self.common(n=4, m=2, horizon=grid.n_steps * dt, limits=lw["limits"],
+        surf_max = {1: lims.delta_e, 2: lims.delta_a, 3: lims.delta_r}
+        u_max = np.array([float(np.max(np.abs(surf_max[i]))) for i in plant.input_columns])
+        n, m = len(lw["angle"]), len(u_max)
+        common = self.common(n=n, m=m, horizon=grid.n_steps * dt, limits=lw["limits"],
                              initial_bounds=lw["init"],
                              Q=np.diag(1.0 / np.asarray(lw["q_scale"]) ** 2),
-                             R=np.diag(1.0 / np.full(2, 5 * DEG) ** 2))
+                             R=np.diag(1.0 / np.full(m, 5 * DEG) ** 2))
         lim = common["limits"]
-        to_obs = np.full(4, 1.0 / DEG)
+        to_obs = np.array([1.0 / DEG if a else 1.0 for a in lw["angle"]])
         sched = plant.schedule
         high = np.concatenate([lim * to_obs, [1.0, ceil_bound(10.0, sched[:, 0]), 180.0,
                                               ceil_bound(10.0, sched[:, 2])]])
@@ -75,7 +82,8 @@ class ReentryLateralParams(EnvParams):
         names = (*(s.name for s in plant.states), "progress", "mach", "bank_deg",
                  "dynamic_pressure_kPa")
         return EnvSpec(
-            name="ReentryLateral-v0", plant=plant, obs_names=names, to_obs=to_obs,
+            name="ReentryLateral-v0" if loop == "lat" else "Reentry-v0", plant=plant,
+            obs_names=names, to_obs=to_obs,
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
             scale_ranges=dict(MC_SCALE_RANGES), draws=parse_randomize(self.randomize,
                                                                       MC_SCALE_RANGES),
@@ -158,6 +166,29 @@ class ReentryLateralEnv(LTVEnv):
     params_type = ReentryLateralParams
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}  # noqa: RUF012
 
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(loop="lat", **kwargs)
+
+
+class ReentryEnv(ReentryLateralEnv):
+    """``hypergym/Reentry-v0``: the coupled longitudinal and lateral loops of the entry.
+
+    States ``[du (m/s), d_alpha, dq, d_theta, d_beta, dp, dr, d_phi]`` with their coupling
+    (the bank couples the pitch and yaw kinematics), actions elevon, aileron and rudder
+    (fractions of 30, 15 and 20 deg), the minor-circle coupled loop's weights and limits.
+    Every other argument and convention is that of :class:`ReentryLateralEnv`.
+
+    >>> import gymnasium as gym
+    >>> import hypergym
+    >>> env = gym.make("hypergym/Reentry-v0")
+    >>> env.action_space.shape, env.observation_space.shape
+    ((3,), (12,))
+    """
+
+    def __init__(self, **kwargs: Any) -> None:
+        # past ReentryLateralEnv's __init__, which fixes the lateral loop
+        LTVEnv.__init__(self, loop="coupled", **kwargs)
+
 
 class ReentryLateralVectorEnv(LTVVectorEnv):
     """Native vector env of ``hypergym/ReentryLateral-v0``: ``num_envs`` :class:`ReentryLateralEnv`.
@@ -171,4 +202,14 @@ class ReentryLateralVectorEnv(LTVVectorEnv):
                 "autoreset_mode": LTVVectorEnv.metadata["autoreset_mode"]}
 
     def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
-        super().__init__(num_envs, **kwargs)
+        super().__init__(num_envs, loop="lat", **kwargs)
+
+
+class ReentryVectorEnv(LTVVectorEnv):
+    """Native vector env of ``hypergym/Reentry-v0``: ``num_envs`` :class:`ReentryEnv`."""
+
+    params_type = ReentryLateralParams
+    metadata = ReentryLateralVectorEnv.metadata
+
+    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+        super().__init__(num_envs, loop="coupled", **kwargs)

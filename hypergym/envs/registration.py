@@ -13,6 +13,7 @@ __all__ = [
     "MINOR_CIRCLE_ID",
     "MINOR_CIRCLE_LATERAL_ID",
     "MINOR_CIRCLE_LONGITUDINAL_ID",
+    "REENTRY_ID",
     "REENTRY_LATERAL_ID",
     "REENTRY_PITCH_ID",
     "REENTRY_PITCH_MAX_EPISODE_STEPS",
@@ -43,7 +44,10 @@ _MINOR_CIRCLE_VECTOR = {
 }
 REENTRY_LATERAL_ID = "hypergym/ReentryLateral-v0"
 """Id of :class:`~hypergym.envs.reentry_lateral.ReentryLateralEnv`."""
-ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE, REENTRY_LATERAL_ID)
+REENTRY_ID = "hypergym/Reentry-v0"
+"""Id of the coupled :class:`~hypergym.envs.reentry_lateral.ReentryEnv`."""
+_ENTRY = {REENTRY_LATERAL_ID: "ReentryLateral", REENTRY_ID: "Reentry"}
+ENV_IDS = (REENTRY_PITCH_ID, *_MINOR_CIRCLE, *_ENTRY)
 """Every registered id."""
 
 
@@ -62,8 +66,9 @@ def register_envs() -> None:
         if env_id not in registry:
             register(id=env_id, entry_point=entry,
                      vector_entry_point=_MINOR_CIRCLE_VECTOR[env_id])
-    # the entry ends its episodes itself at Mach 5 (its length depends on dt)
-    if REENTRY_LATERAL_ID not in registry:
-        register(id=REENTRY_LATERAL_ID,
-                 entry_point="hypergym.envs.reentry_lateral:ReentryLateralEnv",
-                 vector_entry_point="hypergym.envs.reentry_lateral:ReentryLateralVectorEnv")
+    # the generic entry's envs end their episodes themselves at Mach 5 (the length depends
+    # on dt)
+    for env_id, cls in _ENTRY.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=f"hypergym.envs.reentry_lateral:{cls}Env",
+                     vector_entry_point=f"hypergym.envs.reentry_lateral:{cls}VectorEnv")
