@@ -33,6 +33,8 @@ one thread, flew other last bits). A file recorded since carries the key
 :data:`TOLERANCE` (they moved by 1e-10 typically, 8e-8 at most relative, in the held full
 deflections), the re-entry runs still bit for bit.
 The AVX2 file was re-recorded then; the first file was not (no AVX-512 machine was at hand).
+The generic entry's envs (:data:`ADDED_SINCE_FIRST`) were added to the AVX2 file later the same
+day; the first file does not have them.
 """
 
 from __future__ import annotations
@@ -115,7 +117,14 @@ BASE: dict[str, dict[str, Any]] = {
     "hypergym/MinorCircleLongitudinal-v0": {"eps": 1e-2},
     "hypergym/MinorCircleLateral-v0": {"eps": 1e-2},
     "hypergym/MinorCircle-v0": {"eps": 1e-2, "thrust": True},
+    # the generic entry's envs at 0.5 s steps (2,875 steps: the held full deflections end
+    # the episodes, and the vector env autoresets)
+    "hypergym/ReentryLateral-v0": {"dt": 0.5},
+    "hypergym/Reentry-v0": {"dt": 0.5},
 }
+ADDED_SINCE_FIRST = ("hypergym/ReentryLateral-v0", "hypergym/Reentry-v0")
+"""Ids registered after the first file was recorded (2026-12-18, on the AVX2 machine): they
+are pinned in the AVX2 file only."""
 VECTOR_KW: dict[str, dict[str, Any]] = {"hypergym/ReentryPitch-v0": {"max_episode_steps": 150}}
 CASES: dict[str, dict[str, Any]] = {
     "clean": {},
