@@ -30,6 +30,7 @@ import numpy as np
 
 matplotlib.use("Agg")
 
+import gymnasium as gym
 import matplotlib.pyplot as plt
 from scipy.integrate import solve_ivp
 
@@ -85,6 +86,32 @@ def directional_stability(nominal: EntryNominal) -> tuple[list[float], list[floa
     return [float(cnb.min()), float(cnb.max())], [float(dyn.min()), float(dyn.max())]
 
 
+def spec_window() -> dict[str, Any]:
+    """The comparison's specification check on the GMS design, clean entry, seed 0: the
+    deviation per pair and the interval over which each pair is measured (while the specified
+    envelope is above the check's floor)."""
+    from controllers.compare.batch import fly_episode
+    from controllers.compare.scenarios import (
+        ENTRY_LATERAL,
+        MC_SPEC_FLOOR,
+        Scenario,
+        build_controllers,
+        schedule_of,
+    )
+    from controllers.design.spec_deviation import SpecMeter
+
+    sc = Scenario("entry-lat", ENTRY_LATERAL, loop="lat")
+    env = sc.make_env()
+    (gms,), _ = build_controllers(sc, env, ("gms",))
+    rec = fly_episode(env, gms, 0)
+    dev = SpecMeter(schedule_of(sc, "gms-order0"), floor=MC_SPEC_FLOOR)(rec.t, rec.x)
+    window = {}
+    for j, name in enumerate(dev.per_pair):
+        on = np.nonzero(dev.specified[:, j] > MC_SPEC_FLOOR)[0]
+        window[name] = [float(rec.t[on[0]]), float(rec.t[on[-1]])]
+    return {"per_pair": dev.per_pair, "measured_s": window}
+
+
 def main() -> None:
     """Compute, plot and write the summary."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -93,6 +120,14 @@ def main() -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    env = gym.make("hypergym/ReentryLateral-v0")  # builds the entry and its nominal
+    make_s = time.perf_counter() - t0
+    env.reset(seed=0)
+    open_loop_steps, done = 0, False
+    while not done:
+        _, _, term, trunc, _ = env.step(np.zeros(2, dtype=np.float32))
+        open_loop_steps += 1
+        done = term or trunc
     entry = generic_entry()
     nominal = entry_nominal(entry, n_points=1601)
     ltv = entry_ltv(nominal)
@@ -143,6 +178,8 @@ def main() -> None:
         if np.any(frozen > 0) else None)
     summary["dutch_roll_upsets"] = [dutch_roll_upset(ltv, a, b) for a, b in SEGMENTS]
     summary["cn_beta"], summary["cn_beta_dynamic"] = directional_stability(nominal)
+    summary["env_make_s"], summary["open_loop_steps_seed0"] = make_s, open_loop_steps
+    summary["gms_spec_check_seed0"] = spec_window()
     summary["wall_time_s"] = time.perf_counter() - t0
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
     ax[0].plot(entry.t, entry.altitude / 1e3, label="altitude (km)")
