@@ -31,8 +31,8 @@ from numpy.typing import NDArray
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr_stack
 from controllers.design.schedule import GainSchedule
 
-__all__ = ["TVLQR", "ScheduledFeedback", "ZeroControl", "act_jointly", "env_io",
-           "feedback_groups", "state_from_obs"]
+__all__ = ["TVLQR", "ScheduledFeedback", "StepTimes", "ZeroControl", "env_io",
+           "feedback_actions", "state_from_obs"]
 
 _DEG = math.pi / 180.0
 
@@ -77,7 +77,7 @@ class _SampledLaw:
         return np.asarray((1.0 - f_) * self.K[i_] + f_ * self.K[i_ + 1])
 
 
-class _StepTimes:
+class StepTimes:
     """The times ``t0 + k dt`` of an environment's steps, to find the steps of a batch's times.
 
     A batch of observations comes at the times the environment gives, which are these floats
@@ -128,7 +128,7 @@ def _matrix_actions(K: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[n
     return np.asarray(np.matmul(K, x[..., None])[..., 0])
 
 
-def _feedback(K: NDArray[np.float64], obs: NDArray[Any], to_state: NDArray[np.float64],
+def feedback_actions(K: NDArray[np.float64], obs: NDArray[Any], to_state: NDArray[np.float64],
               u_max: NDArray[np.float64], cols: NDArray[np.intp], in_order: bool = False
               ) -> NDArray[np.float32]:
     """Normalised, clipped ``u = -K x`` on the action columns ``cols`` (others zero).
@@ -203,7 +203,7 @@ class ScheduledFeedback:
             raise ValueError(f"columns {self._cols.tolist()} must lie in "
                              f"0..{len(self._u_max) - 1} (the environment's actions)")
         self._in_order = bool(np.array_equal(self._cols, np.arange(len(self._u_max))))
-        self._steps = _StepTimes(env)
+        self._steps = StepTimes(env)
         self._on_steps: NDArray[np.float64] | None = None  # the law at every step's time
 
     def reset(self, profile: Any = None, seed: int | None = None) -> None:
@@ -217,18 +217,19 @@ class ScheduledFeedback:
         """Normalised command at observation ``obs`` and time ``t`` (s), or a batch.
 
         A batch at the environment's step times takes the gains tabulated there (the same
-        values: :class:`_StepTimes`).
+        values: :class:`StepTimes`).
         """
         if np.ndim(obs) != 2:
-            return _feedback(self.gains(t), obs, self._to_state, self._u_max, self._cols)
-        return _feedback(self.batch_gains(t, self._steps.steps(t)), obs,
+            return feedback_actions(self.gains(t), obs, self._to_state, self._u_max, self._cols)
+        return feedback_actions(self.batch_gains(t, self._steps.steps(t)), obs,
                          *self.feedback_key[1:])
 
     @property
     def feedback_key(self) -> tuple[Any, ...]:
-        """How a batch's gains become actions: :func:`_feedback`'s scaling arguments.
+        """How a batch's gains become actions: :func:`feedback_actions`'s scaling arguments.
 
-        With the gains' shape ``(m, n)``, its first item, for :func:`feedback_groups`.
+        With the gains' shape ``(m, n)``, its first item, for
+        :func:`controllers.joint_feedback.feedback_groups`.
         """
         return self._law.K.shape[1:], self._to_state, self._u_max, self._cols, self._in_order
 
@@ -237,9 +238,16 @@ class ScheduledFeedback:
         """Gains ``(N, m, n)`` at times ``t (N,)``, whose steps ``k`` (or None) are given."""
         if k is None:
             return self.gains(t)
+        return self._tabulated().take(k, axis=0)
+
+    def _tabulated(self) -> NDArray[np.float64]:
         if self._on_steps is None:
             self._on_steps = self.gains(self._steps.times)
-        return self._on_steps.take(k, axis=0)
+        return self._on_steps
+
+    def step_table(self) -> NDArray[np.float64]:
+        """The gains at every step's time, ``(n_steps + 1, 1, m, n)`` (one for every row)."""
+        return self._tabulated()[:, None]
 
 
 class TVLQR:
@@ -265,7 +273,7 @@ class TVLQR:
         self._to_state, self._u_max = env_io(env)
         self._vector = isinstance(self.env, gym.vector.VectorEnv)
         self._cols = np.arange(len(self._u_max))
-        self._steps = _StepTimes(env)
+        self._steps = StepTimes(env)
         self._rows = np.empty(0, dtype=np.intp)
         self._on_steps: NDArray[np.intp] | None = None  # the step index at every step's time
 
@@ -315,13 +323,14 @@ class TVLQR:
                 raise ValueError(f"a TV-LQR on a vector env of {len(self._gains)} acts on its "
                                  f"whole batch, got observations of shape {np.shape(obs)}")
             K = self.batch_gains(t, self._steps.steps(t))
-        return _feedback(K, obs, *self.feedback_key[1:])
+        return feedback_actions(K, obs, *self.feedback_key[1:])
 
     @property
     def feedback_key(self) -> tuple[Any, ...]:
-        """How a batch's gains become actions: :func:`_feedback`'s scaling arguments.
+        """How a batch's gains become actions: :func:`feedback_actions`'s scaling arguments.
 
-        With the gains' shape ``(m, n)``, its first item, for :func:`feedback_groups`.
+        With the gains' shape ``(m, n)``, its first item, for
+        :func:`controllers.joint_feedback.feedback_groups`.
         """
         return (len(self._u_max), len(self._to_state)), self._to_state, self._u_max, \
             self._cols, True
@@ -332,7 +341,7 @@ class TVLQR:
         if self.solution is None or self._gains is None:
             raise RuntimeError("call reset() after the vector env's reset before act()")
         # every sub-environment's solution has the same time grid: one index per row,
-        # tabulated at the environment's step times (the same values: _StepTimes)
+        # tabulated at the environment's step times (the same values: StepTimes)
         if k is None:
             index = self.solution.step_index(t)
         else:
@@ -340,6 +349,14 @@ class TVLQR:
                 self._on_steps = self.solution.step_index(self._steps.times)
             index = self._on_steps.take(k)
         return np.asarray(self._gains[self._rows, index])
+
+    def step_table(self) -> NDArray[np.float64]:
+        """Every row's gains at every step's time, ``(n_steps + 1, rows, m, n)``."""
+        if self.solution is None or self._gains is None:
+            raise RuntimeError("call reset() after the vector env's reset before act()")
+        if self._on_steps is None:
+            self._on_steps = self.solution.step_index(self._steps.times)
+        return np.asarray(self._gains[:, self._on_steps].swapaxes(0, 1))
 
 
 class ZeroControl:
@@ -364,71 +381,3 @@ class ZeroControl:
         if np.ndim(obs) == 2:
             return np.zeros((len(obs), self.n_actions), dtype=np.float32)
         return np.zeros(self.n_actions, dtype=np.float32)
-
-
-def _same_key(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
-    return all(np.array_equal(x, y) if isinstance(x, np.ndarray) else x == y
-               for x, y in zip(a, b, strict=True))
-
-
-def feedback_groups(controllers: list[Any], env: Any) -> list[list[int]]:
-    """Controllers that can act on their rows of ``env`` in one :func:`act_jointly` call.
-
-    State-feedback controllers (:class:`ScheduledFeedback`, and :class:`TVLQR` on a vector
-    env) whose gains have one shape and whose commands are scaled alike are grouped, in order;
-    any other controller is a group of its own.
-
-    Parameters
-    ----------
-    controllers : list of Controller
-        Built on blocks of ``env``'s rows, with its step times.
-    env : gymnasium.vector.VectorEnv
-        Their env (its step times).
-
-    Returns
-    -------
-    list of list of int
-        Indices into ``controllers``.
-    """
-    groups: list[list[int]] = []
-    keys: list[tuple[Any, ...]] = []
-    times = _StepTimes(env).times
-    for i, c in enumerate(controllers):
-        steps = getattr(c, "_steps", None)
-        linear = (isinstance(c, ScheduledFeedback) or (isinstance(c, TVLQR) and c._vector)) and \
-            steps is not None and np.array_equal(steps.times, times)
-        if linear:
-            key = c.feedback_key
-            for g, k in zip(groups, keys, strict=True):
-                if k and _same_key(k, key):
-                    g.append(i)
-                    break
-            else:
-                groups.append([i])
-                keys.append(key)
-        else:
-            groups.append([i])
-            keys.append(())
-    return groups
-
-
-def act_jointly(controllers: list[Any], obs: NDArray[Any], t: NDArray[np.float64],
-                rows: list[slice]) -> NDArray[np.float32]:
-    """The actions of several state-feedback controllers (one of :func:`feedback_groups`).
-
-    Controller ``i`` acts on ``obs[rows[i]]`` at times ``t[rows[i]]``; the result stacks their
-    actions in that order. Each row is what the controller's own ``act`` gives, bit for bit:
-    the gains are the ones it looks up, and :func:`_feedback` is row by row (elementwise
-    operations and a stacked ``matmul``), so one call on all the rows is each call on its own.
-    """
-    index = np.concatenate([np.arange(r.start, r.stop) for r in rows])
-    tt = t[index]
-    k = controllers[0]._steps.steps(tt)  # the same step grid (feedback_groups)
-    K = np.concatenate([c.batch_gains(tt[a:b], None if k is None else k[a:b])
-                        for c, (a, b) in zip(controllers, _bounds(rows), strict=True)])
-    return _feedback(K, obs[index], *controllers[0].feedback_key[1:])
-
-
-def _bounds(rows: list[slice]) -> list[tuple[int, int]]:
-    ends = np.cumsum([r.stop - r.start for r in rows]).tolist()
-    return list(zip([0, *ends[:-1]], ends, strict=True))

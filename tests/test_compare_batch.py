@@ -76,7 +76,7 @@ def test_a_group_flies_each_controller_as_it_flies_alone():
     venv = SC.make_vec_env(len(names) * S)
     grouped = [build_controllers(SC, RowBlock(venv, c * S, S), (name,))[0][0]
                for c, name in enumerate(names)]
-    from controllers.policies import feedback_groups
+    from controllers.joint_feedback import feedback_groups
 
     assert feedback_groups(grouped, venv) == [[0], [1, 2]]  # TV-LQR and GMS act together
     calls = []

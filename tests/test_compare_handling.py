@@ -189,7 +189,7 @@ def test_controllers_that_flew_together_are_linearised_as_each_alone():
     """group_gains on the TV-LQR, two scheduled designs and the open loop after fly_group: each
     record's gains equal episode_gains of its controller alone, bit for bit."""
     from controllers.compare.batch import fly_group
-    from controllers.policies import feedback_groups
+    from controllers.joint_feedback import feedback_groups
     from hypergym.envs.row_block import RowBlock
 
     sc = Scenario("mc-lat-fast-disturbed", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,

@@ -147,39 +147,3 @@ def test_the_actor_hidden_part_of_a_batch_at_one_step_is_the_single_rows_bit_for
         for i in range(n_env):
             assert batch[i].tobytes() == actor._hidden(z[i:i + 1])[0].tobytes(), (n_env, i)
     env.close()
-
-
-@pytest.mark.parametrize("scenario", ["shuttle-x100-disturbed", "mc-long-fast"])
-def test_state_feedback_controllers_act_jointly_as_each_acts_alone(scenario):
-    """The scheduled designs and the TV-LQR on blocks of one vector env: grouped by how their
-    gains act (the open loop apart), and one joint call gives each row its own controller's
-    action bit for bit, at the step times and off them (the gains evaluated there)."""
-    from controllers.compare import Scenario
-    from controllers.compare.scenarios import build_controllers
-    from controllers.policies import act_jointly, feedback_groups
-    from hypergym.envs.row_block import RowBlock
-
-    sc = {"shuttle-x100-disturbed": Scenario("shuttle-x100-disturbed", "shuttle",
-                                             compression=100.0,
-                                             env_kwargs={"turbulence": "severe",
-                                                         "randomize": True}),
-          "mc-long-fast": Scenario("mc-long-fast", "minor-circle", loop="long", r_bar=0.5,
-                                   eps=1e-2)}[scenario]
-    names = ("gms", "open-loop", "tv-lqr", "frozen-8")
-    S = 3
-    venv = sc.make_vec_env(len(names) * S)
-    ctrls = [build_controllers(sc, RowBlock(venv, i * S, S), (n,))[0][0]
-             for i, n in enumerate(names)]
-    obs, info = venv.reset(seed=[4, 5, 6] * len(names))
-    for c in ctrls:
-        c.reset()
-    groups = feedback_groups(ctrls, venv)
-    assert groups == [[0, 2, 3], [1]]
-    rng = np.random.default_rng(0)
-    blocks = [slice(i * S, (i + 1) * S) for i in range(len(names))]
-    for t in (info["t"], info["t"] + 0.37, info["t"] + rng.uniform(0, 5, len(info["t"]))):
-        for grp in (g for g in groups if len(g) > 1):
-            joint = act_jointly([ctrls[i] for i in grp], obs, t, [blocks[i] for i in grp])
-            alone = np.concatenate([ctrls[i].act(obs[blocks[i]], t[blocks[i]]) for i in grp])
-            np.testing.assert_array_equal(joint, alone)
-        obs = obs + rng.normal(0, 0.5, obs.shape).astype(np.float32)

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from controllers.compare.metrics import EpisodeRecord
-from controllers.policies import act_jointly, feedback_groups
+from controllers.joint_feedback import JointFeedback, feedback_groups
 from controllers.protocol import Controller
 
 __all__ = ["fly_batch", "fly_episode", "fly_group"]
@@ -97,7 +97,7 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
     its actions (the vector env is row by row), and each controller acts on the same rows at
     the same times as it would alone, so each one's records are :func:`fly_batch`'s, bit for
     bit; one env step serves every controller. State-feedback controllers act together, in one
-    call on all their rows (:func:`controllers.policies.act_jointly`, row by row their own
+    call on all their rows (:class:`controllers.joint_feedback.JointFeedback`, row by row their own
     actions). A controller whose episodes have all ended is no longer asked to act (its rows
     get zero actions, which the env ignores).
 
@@ -145,7 +145,8 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
     # actions: act_jointly); the others one by one
     together = feedback_groups(list(controllers), venv) if C > 1 else [[0]]
     flying = list(range(C))  # the controllers with an episode still going
-    calls = _calls(together, flying, blocks)
+    joint: dict[tuple[int, ...], JointFeedback] = {}
+    calls = _calls(controllers, together, flying, blocks, joint)
     a = np.zeros((n_env, m), dtype=np.float32)
     t[0], x[0] = info["t"], info["state"]
     k = 0
@@ -155,12 +156,11 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
         if C == 1:
             a = controllers[0].act(obs, t[k])
         else:
-            for grp, rows in calls:
-                if len(grp) == 1:
-                    a[rows] = controllers[grp[0]].act(obs[rows], t[k, rows])
+            for actor, rows in calls:
+                if isinstance(actor, JointFeedback):
+                    a[rows] = actor.act(obs, t[k])
                 else:
-                    a[rows] = act_jointly([controllers[c] for c in grp], obs, t[k],
-                                          [blocks[c] for c in grp])
+                    a[rows] = actor.act(obs[rows], t[k, rows])
         obs, r, term, trunc, info = venv.step(a)
         act[k] = a
         u[k] = info["controls"]
@@ -181,7 +181,7 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
                 break
             if C > 1:
                 flying = [c for c in flying if active[blocks[c]].any()]
-                calls = _calls(together, flying, blocks)
+                calls = _calls(controllers, together, flying, blocks, joint)
                 a = np.zeros((n_env, m), dtype=np.float32)  # the ended blocks' rows: zero
     length[active] = k
     records = [EpisodeRecord(t[:length[i] + 1, i].copy(), x[:length[i] + 1, i].copy(),
@@ -191,15 +191,23 @@ def fly_group(venv: Any, controllers: Sequence[Controller], seeds: Sequence[int]
     return [records[b] for b in blocks]
 
 
-def _calls(together: list[list[int]], flying: list[int], blocks: list[slice]
-           ) -> list[tuple[list[int], Any]]:
-    """The act calls of a step: each group's flying controllers, with the rows they fill."""
-    out: list[tuple[list[int], Any]] = []
+def _calls(controllers: Sequence[Controller], together: list[list[int]], flying: list[int],
+           blocks: list[slice], joint: dict[tuple[int, ...], JointFeedback]
+           ) -> list[tuple[Any, Any]]:
+    """The act calls of a step: each group's flying controllers, with the rows they fill.
+
+    A group of several acts through one :class:`JointFeedback`, kept in ``joint`` (by its
+    controllers) for the steps that follow.
+    """
+    out: list[tuple[Any, Any]] = []
     for grp in together:
-        live = [c for c in grp if c in flying]
+        live = tuple(c for c in grp if c in flying)
         if len(live) == 1:
-            out.append((live, blocks[live[0]]))
+            out.append((controllers[live[0]], blocks[live[0]]))
         elif live:
-            out.append((live, np.concatenate([np.arange(blocks[c].start, blocks[c].stop)
-                                              for c in live])))
+            if live not in joint:
+                joint[live] = JointFeedback([controllers[c] for c in live],
+                                            [blocks[c] for c in live])
+            actor = joint[live]
+            out.append((actor, actor._take))
     return out

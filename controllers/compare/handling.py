@@ -52,7 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controllers.compare.metrics import HQ_KEYS, EpisodeRecord
-from controllers.policies import act_jointly
+from controllers.joint_feedback import JointFeedback
 from controllers.protocol import Controller
 
 __all__ = ["OBS_STEP", "SAMPLES", "band", "episode_gains", "group_gains", "handling_metrics",
@@ -139,24 +139,13 @@ def episode_gains(controller: Controller, records: list[EpisodeRecord], to_obs: 
     return [np.stack([g[i] for g in per_slot]) for i in rows]
 
 
-class _Together:
-    """Several state-feedback controllers as one, acting on their blocks of rows in order."""
-
-    def __init__(self, controllers: list[Controller], size: int) -> None:
-        self.controllers = controllers
-        self.rows = [slice(i * size, (i + 1) * size) for i in range(len(controllers))]
-
-    def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
-        return act_jointly(self.controllers, obs, t, self.rows)
-
-
 def group_gains(controllers: list[Controller], groups: list[list[int]],
                 records: list[list[EpisodeRecord]], to_obs: FloatArray
                 ) -> list[list[FloatArray]]:
     """:func:`episode_gains` (batched) of controllers that flew together, group by group.
 
-    The controllers of a group of :func:`~controllers.policies.feedback_groups` are
-    linearised together, one :func:`~controllers.policies.act_jointly` call per sample and
+    The controllers of a group of :func:`~controllers.joint_feedback.feedback_groups` are
+    linearised together, one :class:`~controllers.joint_feedback.JointFeedback` call per sample and
     state on all their rows (row by row each one's own ``act``: the same numbers as
     linearising each alone); any other controller alone.
 
@@ -165,7 +154,7 @@ def group_gains(controllers: list[Controller], groups: list[list[int]],
     controllers : list of Controller
         Each built on its block of one vector env, of the same size.
     groups : list of list of int
-        :func:`~controllers.policies.feedback_groups` of ``controllers``.
+        :func:`~controllers.joint_feedback.feedback_groups` of ``controllers``.
     records : list of list of EpisodeRecord
         Each controller's records, one per row of its block.
     to_obs : ndarray, shape (n,)
@@ -183,7 +172,8 @@ def group_gains(controllers: list[Controller], groups: list[list[int]],
             out[c] = episode_gains(controllers[c], records[c], to_obs, batch=True)
             continue
         size = len(records[grp[0]])
-        joint = _Together([controllers[c] for c in grp], size)
+        joint = JointFeedback([controllers[c] for c in grp],
+                              [slice(i * size, (i + 1) * size) for i in range(len(grp))])
         gains = episode_gains(joint, [r for c in grp for r in records[c]], to_obs,  # type: ignore[arg-type]
                               batch=True)
         for i, c in enumerate(grp):

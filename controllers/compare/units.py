@@ -30,7 +30,7 @@ from controllers.compare import batch as flights
 from controllers.compare.handling import episode_gains, group_gains, handling_metrics
 from controllers.compare.metrics import EpisodeRecord, episode_metrics
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
-from controllers.policies import feedback_groups
+from controllers.joint_feedback import feedback_groups
 from controllers.protocol import Controller
 from hypergym.envs.row_block import RowBlock
 
