@@ -65,7 +65,8 @@ def test_joint_feedback_rows_out_of_order_and_bad_arguments():
     order = [2, 0]  # rows 4-5 then 0-1
     blocks = [slice(i * S, (i + 1) * S) for i in order]
     joint = JointFeedback([ctrls[i] for i in order], blocks)
-    alone = np.concatenate([ctrls[i].act(obs[b], info["t"][b]) for i, b in zip(order, blocks)])
+    alone = np.concatenate([ctrls[i].act(obs[b], info["t"][b])
+                            for i, b in zip(order, blocks, strict=True)])
     np.testing.assert_array_equal(joint.act(obs, info["t"]), alone)
     with pytest.raises(ValueError, match="2 controller"):
         JointFeedback(ctrls[:2], blocks[:1])

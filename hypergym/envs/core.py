@@ -151,7 +151,7 @@ class LTVCore:
         self.with_gusts = self.gusts is not None
         self.divisors = plant.gust_divisors
         self.stepper = plant.nonlinear_stepper() if spec.fidelity == "nonlinear" else None
-        self.planar: FloatArray | None = None
+        self.nl_state: FloatArray | None = None  # the stepper's states, one row per env
         self.nominal = nominal_transitions(plant, self.with_gusts)
         # the transitions of each environment's episode: a scalar env reads them; a vector env
         # discretises the chunks of its sub-environments in batches (_own_chunks) instead
@@ -257,10 +257,9 @@ class LTVCore:
         if self.per_env_chunks:
             self.slot_j[idx] = -1
         if self.stepper is not None:
-            if self.planar is None:
-                self.planar = self.stepper.initial(np.zeros(self.n_envs), np.zeros(self.n_envs))
-            self.planar[:, idx] = self.stepper.initial(self.x[idx, 0], self.x[idx, 1],
-                                                       self.k0[idx])
+            if self.nl_state is None:
+                self.nl_state = self.stepper.initial(np.zeros((self.n_envs, self.n)))
+            self.nl_state[idx] = self.stepper.initial(self.x[idx], self.k0[idx])
         if self.gusts is not None and self.gust_noise is not None and z0 is not None:
             self.gusts.reset(idx, z0)
             self.gust_noise.clear(idx)
@@ -402,13 +401,9 @@ class LTVCore:
 
     def _advance_nonlinear(self, k: NDArray[np.intp], u: FloatArray,
                            w: FloatArray | None) -> FloatArray:
-        assert self.stepper is not None and self.planar is not None
-        rates = None
-        if w is not None:
-            rates = self.spec.plant.gust_rates(k, (w[:, 0], w[:, 1], w[:, 2]))  # type: ignore[attr-defined]
-        self.planar = self.stepper.step(self.planar, k, u[:, 0], rates)
-        da, dq = self.stepper.perturbation(self.planar, k + 1)
-        return np.stack([da, dq], axis=1)
+        assert self.stepper is not None and self.nl_state is not None
+        self.nl_state = self.stepper.step(self.nl_state, k, u, w)
+        return np.asarray(self.stepper.perturbation(self.nl_state, k + 1))
 
     def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``x' Q x`` and ``u' R u`` of every environment (SI weights)."""

@@ -292,9 +292,8 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
                 k[idx] = np.where(sj >= 0, sj * CHUNK, core.k0[idx])
             else:
                 k = np.where(done, 0, k)
-                assert core.planar is not None
-                core.planar[:, idx] = core.stepper.initial(np.zeros(idx.size),
-                                                           np.zeros(idx.size))
+                assert core.nl_state is not None
+                core.nl_state[idx] = core.stepper.initial(np.zeros((idx.size, core.n)))
         fast = self._fast
         x = fast.advance(k, u, idx, done if any_done else None)
         k = k + 1

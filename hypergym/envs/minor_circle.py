@@ -75,6 +75,25 @@ Bryson excursions (SI, ``Q = diag(1 / q_scale^2)``), the half-widths of the unif
 state (SI) and the divergence limits (SI)."""
 
 
+def rigid_body_fidelity(value: Any, draws: Any, turbulence: Any) -> str:
+    """The ``fidelity`` make-kwarg of the 6-DoF envs, ``"linear"`` or ``"nonlinear"``.
+
+    Raises
+    ------
+    ValueError
+        For another value, or ``"nonlinear"`` with domain randomisation or turbulence, which
+        the 6-DoF stepper does not model (:mod:`hypergym.models.rigid_body_stepper`).
+    """
+    fidelity = str(choice("fidelity", value, ("linear", "nonlinear")))
+    if fidelity == "nonlinear":
+        if draws:
+            raise ValueError("randomize is not available with fidelity='nonlinear'")
+        if turbulence is not None:
+            raise ValueError(f"turbulence={turbulence!r} is not available with "
+                             "fidelity='nonlinear' (the 6-DoF stepper models no gusts)")
+    return fidelity
+
+
 @dataclass(frozen=True)
 class MinorCircleParams(EnvParams):
     """The make-kwargs of the ``hypergym/MinorCircle*-v0`` envs and their defaults.
@@ -91,6 +110,7 @@ class MinorCircleParams(EnvParams):
     altitude: float | None = None
     profile: MinorCircleProfile | None = None
     thrust: bool = False
+    fidelity: str = "linear"
 
     def spec(self) -> EnvSpec:
         """The validated :class:`~hypergym.envs.spec.EnvSpec`.
@@ -124,6 +144,7 @@ class MinorCircleParams(EnvParams):
             raise ValueError("thrust=True needs the 'long' or 'coupled' loop: thrust does not "
                              "act on the lateral states")
         draws = parse_randomize(self.randomize, MC_SCALE_RANGES)
+        fidelity = rigid_body_fidelity(self.fidelity, draws, self.turbulence)
         n = len(lw["angle"])
         plant = minor_circle_plant(p, loop, thrust, grid)
         veh = p.vehicle
@@ -151,7 +172,7 @@ class MinorCircleParams(EnvParams):
             name=f"MinorCircle-v0 ({loop})", plant=plant, obs_names=names, to_obs=to_obs,
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
             scale_ranges=dict(MC_SCALE_RANGES), draws=draws,
-            gust_update_interval=GUST_UPDATE_INTERVAL, fidelity="linear", signals_end=True,
+            gust_update_interval=GUST_UPDATE_INTERVAL, fidelity=fidelity, signals_end=True,
             **common)
 
 
@@ -287,6 +308,11 @@ class MinorCircleEnv(LTVEnv):
       ``duration`` s or at the end of the program; ``reset(options={"start": s})`` fixes the
       start with or without a window. The progress row of the observation stays the progress
       along the whole program. Default None: the whole program.
+    * ``fidelity`` ("linear" or "nonlinear"): the LTV loop, or the quaternion 6-DoF rigid
+      body integrated by RK4 (:mod:`hypergym.models.rigid_body_stepper`), a model-mismatch
+      test for controllers designed on the LTV model: there every local state outside the
+      loop is free, including the altitude, which the LTV blocks hold at the nominal. Not
+      with ``randomize`` or ``turbulence``. A scalar env step is 200 to 600 times slower.
     * ``render_mode`` (None, "rgb_array", "human").
 
     Unknown keyword arguments raise :class:`TypeError` naming them; a bad value raises

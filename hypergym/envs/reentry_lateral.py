@@ -17,7 +17,7 @@ import numpy as np
 
 from hypergym.envs.ltv_env import LTVEnv
 from hypergym.envs.ltv_vector import LTVVectorEnv
-from hypergym.envs.minor_circle import LOOP_WEIGHTS
+from hypergym.envs.minor_circle import LOOP_WEIGHTS, rigid_body_fidelity
 from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
 from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
 from hypergym.envs.validate import choice
@@ -45,6 +45,7 @@ class ReentryLateralParams(EnvParams):
     dt: float = DEFAULT_DT
     profile: EntryNominal | None = None
     loop: str = "lat"
+    fidelity: str = "linear"
 
     def spec(self) -> EnvSpec:
         """The validated :class:`~hypergym.envs.spec.EnvSpec`.
@@ -61,6 +62,8 @@ class ReentryLateralParams(EnvParams):
         else:
             raise ValueError(f"profile must be an EntryNominal, got {type(self.profile).__name__}")
         loop = choice("loop", self.loop, ("lat", "coupled"))
+        draws = parse_randomize(self.randomize, MC_SCALE_RANGES)
+        fidelity = rigid_body_fidelity(self.fidelity, draws, self.turbulence)
         lw = LOOP_WEIGHTS[loop]
         dt = positive_dt(self.dt)
         grid = EpisodeGrid.span(float(nominal.t[0]), float(nominal.t[-1]), dt)
@@ -85,9 +88,8 @@ class ReentryLateralParams(EnvParams):
             name="ReentryLateral-v0" if loop == "lat" else "Reentry-v0", plant=plant,
             obs_names=names, to_obs=to_obs,
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
-            scale_ranges=dict(MC_SCALE_RANGES), draws=parse_randomize(self.randomize,
-                                                                      MC_SCALE_RANGES),
-            gust_update_interval=1.0, fidelity="linear", signals_end=True, **common)
+            scale_ranges=dict(MC_SCALE_RANGES), draws=draws, gust_update_interval=1.0,
+            fidelity=fidelity, signals_end=True, **common)
 
 
 class ReentryLateralEnv(LTVEnv):
@@ -148,8 +150,9 @@ class ReentryLateralEnv(LTVEnv):
 
     ``dt`` (s, default 0.1), ``profile`` (an :class:`~hypergym.models.entry_6dof.EntryNominal`,
     default the generic entry's), and, as for every hypergym env, ``turbulence``,
-    ``randomize``, ``sensor_noise``, ``initial_bounds``, ``limits``, ``Q``, ``R``, ``window``
-    and ``render_mode`` (see :class:`~hypergym.envs.minor_circle.MinorCircleEnv`). Unknown
+    ``randomize``, ``sensor_noise``, ``initial_bounds``, ``limits``, ``Q``, ``R``, ``window``,
+    ``fidelity`` and ``render_mode`` (see :class:`~hypergym.envs.minor_circle.MinorCircleEnv`;
+    ``fidelity="nonlinear"`` flies the 6-DoF about the entry nominal). Unknown
     keyword arguments raise :class:`TypeError`, bad values :class:`ValueError`, naming them.
 
     >>> import gymnasium as gym

@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from hypergym.models.discretize import EpisodeGrid
 from hypergym.models.minor_circle_parts import LTVParts, combine_parts, minor_circle_parts
 from hypergym.models.plant import Signal
+from hypergym.models.rigid_body_stepper import RigidBodyStepper, substeps_for
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = ["LOOPS", "MC_SCALE_KEYS", "Loop", "MinorCirclePlant", "minor_circle_plant"]
@@ -180,9 +181,21 @@ class MinorCirclePlant:
         V = p.circular_speed * p.s_of_t(np.minimum(t, p.t[-1]))  # held after the end
         return V, np.full_like(V, float(p.altitude))
 
-    def nonlinear_stepper(self) -> None:
-        """No nonlinear-fidelity mode yet."""
-        return None
+    def nonlinear_stepper(self) -> RigidBodyStepper:
+        """The 6-DoF rigid body with RK4 on the grid (:mod:`~.rigid_body_stepper`).
+
+        Its sub-steps follow the largest eigenvalue modulus of the nominal 8-state model at
+        200 step midpoints spread over the grid (or every one on a shorter grid).
+        """
+        g = self.grid
+        k = np.unique(np.rint(np.linspace(0, g.n_steps - 1, min(g.n_steps, 200))).astype(
+            np.intp))
+        parts = self.parts.parts_at(g.midpoints(k), np.arange(8), [0, 1, 2, 3], list(range(6)))
+        A, _, _ = combine_parts(parts, [0, 1, 2, 3])
+        rho = float(np.abs(np.linalg.eigvals(A)).max())
+        # an entry plant's profile is its 6-DoF EntryNominal
+        return RigidBodyStepper(self.profile, g, self.loop.rows, self.input_columns,
+                                substeps_for(g.dt, rho))
 
 
 @lru_cache(maxsize=8)

@@ -59,7 +59,7 @@ from numpy.typing import NDArray
 
 from hypergym.models.discretize import EpisodeGrid
 from hypergym.models.pitch import reentry_pitch
-from hypergym.models.planar_stepper import planar_stepper
+from hypergym.models.planar_stepper import PlanarStepper, planar_stepper
 from hypergym.models.plant import Signal
 from hypergym.trajectories import EntryProfile
 
@@ -211,10 +211,43 @@ class PitchPlant:
         return (np.asarray(self.profile.interpolate("velocity", t=tt)),
                 np.asarray(self.profile.interpolate("altitude", t=tt)))
 
-    def nonlinear_stepper(self) -> Any:
+    def nonlinear_stepper(self) -> PitchNonlinear:
         """The RK4 stepper of the planar equations on the grid (:mod:`~.planar_stepper`)."""
         g = self.grid
-        return planar_stepper(self.profile, (g.t0, g.dt, g.n_steps))
+        return PitchNonlinear(self, planar_stepper(self.profile, (g.t0, g.dt, g.n_steps)))
+
+
+class PitchNonlinear:
+    """The planar stepper as a plant's nonlinear stepper (:class:`~.plant.NonlinearStepper`).
+
+    Its states are the planar ``[V, gamma, r, alpha, q]``, one row per env; the gusts enter
+    as the rates :meth:`PitchPlant.gust_rates`.
+
+    Parameters
+    ----------
+    plant : PitchPlant
+        The plant (for the gust rates).
+    stepper : PlanarStepper
+        Its planar stepper.
+    """
+
+    def __init__(self, plant: PitchPlant, stepper: PlanarStepper) -> None:
+        self.plant = plant
+        self.stepper = stepper
+
+    def initial(self, x0: FloatArray, k: Any = 0) -> FloatArray:
+        """Planar states ``(N, 5)`` perturbed by ``x0 = [d_alpha, d_q] (N, 2)`` at ``k``."""
+        return self.stepper.initial(x0[:, 0], x0[:, 1], k).T
+
+    def step(self, S: FloatArray, k: Any, u: FloatArray, w: FloatArray | None) -> FloatArray:
+        """One control step of states ``S (N, 5)`` from ``k`` under elevons ``u (N, 1)``."""
+        rates = None if w is None else self.plant.gust_rates(k, (w[:, 0], w[:, 1], w[:, 2]))
+        return self.stepper.step(S.T, k, u[:, 0], rates).T
+
+    def perturbation(self, S: FloatArray, k: Any) -> FloatArray:
+        """``[d_alpha, d_q] (N, 2)`` of states ``S (N, 5)`` at boundaries ``k``."""
+        da, dq = self.stepper.perturbation(S.T, k)
+        return np.stack([da, dq], axis=1)
 
 
 @lru_cache(maxsize=16)

@@ -30,7 +30,8 @@ To implement a new plant:
    each step boundary; ones where the channel is used as it is), ``span`` (m) and
    ``flight_condition(t) -> (V, h)`` (m/s, m) for the forming filters, held at the nominal's
    last value for times past its end.
-6. Optionally give ``nonlinear_stepper()`` for a nonlinear-fidelity mode.
+6. Optionally give ``nonlinear_stepper()`` for a nonlinear-fidelity mode: a
+   :class:`NonlinearStepper` on the grid.
 
 :class:`~hypergym.models.pitch_plant.PitchPlant` and
 :class:`~hypergym.models.minor_circle_plant.MinorCirclePlant` implement it.
@@ -45,7 +46,7 @@ from numpy.typing import NDArray
 
 from hypergym.models.discretize import EpisodeGrid
 
-__all__ = ["LTVPlant", "Signal"]
+__all__ = ["LTVPlant", "NonlinearStepper", "Signal"]
 
 FloatArray = NDArray[np.float64]
 
@@ -55,6 +56,30 @@ class Signal(NamedTuple):
 
     name: str
     unit: str
+
+
+class NonlinearStepper(Protocol):
+    """A plant's nonlinear model on its grid, for ``fidelity="nonlinear"``.
+
+    Its states are its own (for example the planar or the 6-DoF state), one row per env; the
+    env keeps them and reports their :meth:`perturbation` as its state.
+    """
+
+    def initial(self, x0: FloatArray, k: Any = 0) -> FloatArray:
+        """States ``(N, .)`` with the perturbations ``x0 (N, n)`` at step boundaries ``k``."""
+        ...
+
+    def step(self, S: FloatArray, k: Any, u: FloatArray, w: FloatArray | None) -> FloatArray:
+        """States ``S`` after one control step from boundaries ``k``.
+
+        ``u (N, m)`` are the input perturbations (SI), ``w (N, n_gusts)`` the gust inputs or
+        None, both held over the step.
+        """
+        ...
+
+    def perturbation(self, S: FloatArray, k: Any) -> FloatArray:
+        """The perturbations ``(N, n)`` of states ``S`` at step boundaries ``k``."""
+        ...
 
 
 @runtime_checkable
@@ -95,6 +120,6 @@ class LTVPlant(Protocol):
         """Airspeed (m/s) and altitude (m) of the nominal at times ``t`` (s)."""
         ...
 
-    def nonlinear_stepper(self) -> Any:
+    def nonlinear_stepper(self) -> NonlinearStepper | None:
         """The nonlinear-fidelity stepper on the grid, or None if the plant has none."""
         ...

@@ -1,0 +1,124 @@
+"""The 6-DoF nonlinear-fidelity mode (hypergym.models.rigid_body_stepper) in the envs."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import hypergym  # noqa: F401
+from hypergym.models.entry_6dof import entry_ltv
+from hypergym.models.minor_circle import minor_circle_ltv
+from hypergym.models.rigid_body_stepper import MAX_PHASE, substeps_for
+
+DEG = math.pi / 180
+N_STEPS = 60
+
+
+def _fly(env_id, x0, start, fidelity, steps=N_STEPS):
+    env = gym.make(env_id, fidelity=fidelity, disable_env_checker=True)
+    _, info = env.reset(seed=0, options={"initial_state": x0, "start": start})
+    t0, xs = float(info["t"]), [info["state"]]
+    for _ in range(steps):
+        *_, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+        xs.append(info["state"])
+    return env.unwrapped, t0, np.array(xs)
+
+
+def _full_linear(ltv_A, t_grid, rows, x0, t0, dt, steps):
+    """solve_ivp of the 12-state linear model from the loop perturbation ``x0``."""
+    from scipy.interpolate import CubicSpline
+
+    A = CubicSpline(t_grid, ltv_A, axis=0)
+    y0 = np.zeros(12)
+    y0[list(rows)] = x0
+    t_eval = t0 + dt * np.arange(steps + 1)
+    sol = solve_ivp(lambda t, y: A(t) @ y, (t0, t_eval[-1]), y0, method="DOP853",
+                    t_eval=t_eval, rtol=1e-11, atol=1e-14)
+    return sol.y.T[:, list(rows)]
+
+
+CASES = {
+    # the coupled loops on the r_bar = 0.5 circle, from 10 s; and the entry's, from 300 s
+    "minor-circle": ("hypergym/MinorCircle-v0", 10.0,
+                     np.array([0.5, 0.2 * DEG, 0.0, 0.0, 0.2 * DEG, 0.5 * DEG, 0.0, 0.0])),
+    "entry": ("hypergym/Reentry-v0", 300.0,
+              np.array([0.5, 0.2 * DEG, 0.0, 0.0, 0.2 * DEG, 0.5 * DEG, 0.0, 0.0])),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_nonlinear_mode_is_the_full_linear_model_to_first_order(case):
+    """Two upset sizes, open loop: the 6-DoF env's states against solve_ivp of the 12-state
+    linear model (the nominal's own Jacobian, splined over its grid). The difference relative
+    to the response shrinks in proportion to the size (slope 1), which is what a nonlinear
+    model linearised correctly does, and what an error of the stepper's sign, scale, axes or
+    nominal would not."""
+    env_id, start, d = CASES[case]
+    errors = []
+    for size in (1.0, 0.1):
+        env, t0, x = _fly(env_id, size * d, start, "nonlinear")
+        plant = env.config.plant
+        if case == "entry":
+            ltv = entry_ltv(plant.profile)
+            grid_t, A = ltv.t, ltv.A
+        else:
+            ltv = minor_circle_ltv(plant.profile)
+            grid_t, A = plant.profile.t, ltv.A
+        ref = _full_linear(A, grid_t, plant.loop.rows, size * d, t0, env.config.dt, N_STEPS)
+        scale = 1.0 / np.abs(ref).max(axis=0)  # each state relative to its own response
+        errors.append(np.abs((x - ref) * scale).max())
+    slope = math.log10(errors[0] / errors[1])
+    # at a tenth of the upset, a few per cent of each state's own response at most (the
+    # entry's yaw rate responds least: 4 %, 40 % at the whole upset)
+    assert errors[1] < 0.05
+    assert 0.85 < slope < 1.15, errors
+
+
+@pytest.mark.parametrize("env_id", ["hypergym/MinorCircleLateral-v0", "hypergym/Reentry-v0"])
+def test_the_unperturbed_env_stays_on_the_nominal(env_id):
+    """The nominal is an exact solution of the flown equations: from a zero state, the zero
+    command keeps the perturbation at the RK4 and spline-evaluation round-off."""
+    _, _, x = _fly(env_id, np.zeros(8 if env_id.endswith("Reentry-v0") else 4), 20.0,
+                   "nonlinear")
+    assert np.abs(x).max() < 1e-9
+
+
+def test_vector_env_is_the_scalar_env_bit_for_bit():
+    """Three sub-environments, two seeds and a command each, against the scalar env."""
+    env_id = "hypergym/MinorCircleLateral-v0"
+    kw = {"fidelity": "nonlinear", "max_episode_steps": 40}
+    venv = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point", **kw)
+    obs_v, _ = venv.reset(seed=[3, 4, 5])
+    rng = np.random.default_rng(1)
+    acts = rng.uniform(-0.3, 0.3, (25, 3, 2)).astype(np.float32)
+    traj_v = [obs_v]
+    for a in acts:
+        obs_v, *_ = venv.step(a)
+        traj_v.append(obs_v)
+    for i, seed in enumerate((3, 4, 5)):
+        env = gym.make(env_id, disable_env_checker=True, **kw)
+        obs, _ = env.reset(seed=seed)
+        traj = [obs]
+        for a in acts:
+            obs, *_ = env.step(a[i])
+            traj.append(obs)
+        np.testing.assert_array_equal(np.array(traj), np.array(traj_v)[:, i])
+
+
+def test_bad_fidelity_arguments_are_refused_by_name():
+    with pytest.raises(ValueError, match="fidelity"):
+        gym.make("hypergym/MinorCircleLateral-v0", fidelity="6dof")
+    with pytest.raises(ValueError, match="randomize is not available with fidelity"):
+        gym.make("hypergym/ReentryLateral-v0", fidelity="nonlinear", randomize=True)
+    with pytest.raises(ValueError, match="turbulence='light' is not available"):
+        gym.make("hypergym/MinorCircleLongitudinal-v0", fidelity="nonlinear",
+                 turbulence="light")
+    with pytest.raises(ValueError, match="dt=-1"):
+        substeps_for(-1.0, 2.0)
+    # rho h at most MAX_PHASE, with the fewest sub-steps
+    n = substeps_for(0.05, 4.7)
+    assert 0.05 * 4.7 / n <= MAX_PHASE < 0.05 * 4.7 / (n - 1)
