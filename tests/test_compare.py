@@ -9,7 +9,13 @@ import pytest
 import controllers.compare.batch as flights
 from controllers.compare import Scenario, run_comparison, write_report
 from controllers.compare.metrics import EpisodeRecord, episode_metrics, pitch_spec_check
-from controllers.compare.scenarios import ENTRY_LATERAL, MC_DISTURBED, scenarios
+from controllers.compare.scenarios import (
+    ENTRY_LATERAL,
+    MC_DISTURBED,
+    MISMATCH_TWINS,
+    mismatch_scenarios,
+    scenarios,
+)
 
 # 100x compression: 111 steps per episode, quick; eps = 1e-2 minor circles: 112 steps
 FAST = [Scenario("shuttle-x100", "shuttle", compression=100.0),
@@ -170,6 +176,36 @@ def test_report(results):
     row = next(line for line in criteria.splitlines()
                if line.startswith("| mc-lat-fast-disturbed | tv-lqr |"))
     assert re.search(r"\| [\d.]+ % \([\d.]+ %\) \| [\d.]+ % \([\d.]+ %\) \|$", row), row
+
+
+def test_model_mismatch_scenarios_fly_the_nonlinear_models_and_are_reported(tmp_path):
+    """One mismatch scenario per family in --all, each its twin on the nonlinear model; flown
+    (a fast circle and entry), the costs move off the twin's but not far for the closed loops
+    (upsets of about 1 deg, where the models agree to first order), and the report pairs
+    them row by row."""
+    main, _ = scenarios(full=True)
+    by_name = {s.name: s for s in main}
+    for twin in MISMATCH_TWINS:
+        sc = by_name[twin + ("-nonlinear" if by_name[twin].loop is None else "-6dof")]
+        assert sc.twin == twin and sc.fidelity == "nonlinear" and not sc.disturbed
+        assert by_name[twin].fidelity == "linear"
+    assert not any(s.twin for s in scenarios(full=False)[0])
+    # the planar equations need the real (uncompressed) entry
+    fast = [Scenario("shuttle", "shuttle"), FAST[3]]
+    pairs = fast + mismatch_scenarios(fast, twins=("shuttle", "mc-lat-fast"))
+    assert [s.name for s in pairs[2:]] == ["shuttle-nonlinear", "mc-lat-fast-6dof"]
+    r = run_comparison(pairs, tmp_path, episodes=2, controllers=("tv-lqr", "gms", "open-loop"),
+                       progress=False)
+    for name in ("shuttle", "mc-lat-fast"):
+        lin = r["scenarios"][name]["controllers"]
+        nl = r["scenarios"][pairs[2 if name.startswith("shuttle") else 3].name]["controllers"]
+        for c in ("tv-lqr", "gms"):
+            change = nl[c]["cost"]["mean"] / lin[c]["cost"]["mean"]
+            assert change != 1.0 and abs(change - 1.0) < 0.05, (name, c, change)
+    text = write_report(r, tmp_path, [s.name for s in pairs], []).read_text()
+    table = text.split("## Model mismatch")[1].split("\n## ")[0]
+    assert table.count("| mc-lat-fast-6dof (mc-lat-fast) |") == 3
+    assert table.count("| shuttle-nonlinear (shuttle) |") == 3
 
 
 def test_spec_deviation_is_zero_for_the_specified_envelope():

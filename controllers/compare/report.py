@@ -134,6 +134,30 @@ def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
     return lines
 
 
+def _mismatch_table(results: dict[str, Any], names: list[str]) -> list[str]:
+    """Each model-mismatch scenario against its LTV twin, controller by controller."""
+    lines = ["| scenario (twin) | controller | cost / LQR: LTV -> nonlinear | mean cost: "
+             "nonlinear / LTV | spec violations: LTV -> nonlinear | divergences: LTV -> "
+             "nonlinear |", "|---|---|---|---|---|---|"]
+    for sc in names:
+        d = results["scenarios"][sc]
+        twin = results["scenarios"].get(d.get("twin") or "")
+        if twin is None:
+            continue
+        for ctrl, a in d["controllers"].items():
+            b = twin["controllers"].get(ctrl)
+            if b is None:
+                continue
+            n = a["episodes"]
+            change = a["cost"]["mean"] / b["cost"]["mean"] if b["cost"]["mean"] else math.nan
+            lines.append(
+                f"| {sc} ({d['twin']}) | {ctrl} | {_ratio_cell(b)} -> {_ratio_cell(a)} | "
+                f"{change:.4g} | {_count(b['spec_violations'], n)} -> "
+                f"{_count(a['spec_violations'], n)} | {b['divergences']}/{n} -> "
+                f"{a['divergences']}/{n} |")
+    return lines
+
+
 def _matrix(results: dict[str, Any], names: list[str], cell: Any) -> list[str]:
     ctrls = _controllers(results, names)
     lines = ["| controller | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
@@ -317,6 +341,15 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
               "Which scheduled design each criterion ranks first (ties listed together; a "
               "design that does not halve the upset in an episode ranks behind those that "
               "do):", "", *_favours(results, main), ""]
+    mismatch = [s for s in main if results["scenarios"][s].get("twin")
+                and results["scenarios"][s]["twin"] in results["scenarios"]]
+    if mismatch:
+        lines += ["## Model mismatch: designed on the LTV model, flown on the nonlinear one", "",
+                  "`-nonlinear`: the re-entry pitch loop on the planar equations; `-6dof`: the "
+                  "loop on the quaternion 6-DoF rigid body, every other local state free (the "
+                  "LTV loops hold them at the nominal, the altitude among them). Every "
+                  "controller, the TV-LQR too, is designed on the LTV model; the same seeds "
+                  "as the twin.", "", *_mismatch_table(results, mismatch), ""]
     for title, var, names in sweep_groups(results, sweep):
         lines += [f"## Variation-speed sweep: {title}", "",
                   "Each cell: mean cost / LQR, mean specification deviation "

@@ -10,7 +10,7 @@ scenario's nominal, and :func:`spec_function` gives its specification check.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -33,11 +33,14 @@ __all__ = [
     "MC_EPS_SWEEP",
     "MC_SPEC",
     "MC_SPEC_FLOOR",
+    "MISMATCH_TWINS",
+    "NONLINEAR",
     "POLICY_DIR",
     "Scenario",
     "build_controllers",
     "is_disturbed",
     "mc_schedule",
+    "mismatch_scenarios",
     "profile_by_name",
     "scenarios",
     "spec_function",
@@ -124,6 +127,9 @@ class Scenario:
         vehicle's entry, lateral loop (``hypergym/ReentryLateral-v0``).
     r_bar, eps : float
         The minor circle and the speed of its speed program.
+    twin : str or None
+        For a model-mismatch scenario (``env_kwargs`` with ``fidelity="nonlinear"``): the
+        scenario of the same task on the LTV model, on which its designs are made too.
     """
 
     name: str
@@ -133,6 +139,12 @@ class Scenario:
     loop: str | None = None
     r_bar: float = 0.5
     eps: float = 1e-3
+    twin: str | None = None
+
+    @property
+    def fidelity(self) -> str:
+        """``"linear"`` (the LTV model) or ``"nonlinear"`` (the planar or 6-DoF model)."""
+        return str(self.env_kwargs.get("fidelity", "linear"))
 
     @property
     def env_id(self) -> str:
@@ -224,7 +236,8 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
         ``main``: re-entry (Shuttle, Betts' heat-limited optimum) clean and disturbed, and the
         minor circles ``r_bar`` in {1.0, 0.5, 0.1}, longitudinal and lateral, at
         ``eps = 1e-3`` clean and disturbed (the demo disturbs ``r_bar = 0.5`` only), and the
-        generic vehicle's entry, lateral loop, clean (and disturbed with ``full``).
+        generic vehicle's entry, lateral loop, clean (and disturbed with ``full``); with
+        ``full``, one model-mismatch scenario per family (:func:`mismatch_scenarios`).
         ``sweep``: the Shuttle entry compressed in time, and the minor circles over ``eps``
         (the demo sweeps ``r_bar = 0.5`` only).
     """
@@ -240,6 +253,8 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
     if full:
         main.append(Scenario("entry-lat-disturbed", ENTRY_LATERAL, loop="lat",
                              env_kwargs=MC_DISTURBED))
+    if full:
+        main += mismatch_scenarios(main)
     factors = (1.0, 3.0, 10.0, 30.0, 100.0) if full else (1.0, 10.0, 100.0)
     sweep = [Scenario(f"shuttle-x{f:g}", "shuttle", compression=f) for f in factors]
     eps_values = MC_EPS_SWEEP if full else (1e-4, 1e-3, 1e-2)
@@ -248,6 +263,34 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
             # the eps = 1e-3 point is the main scenario of the same name (flown once)
             sweep += [_mc(loop, r, e) for e in eps_values]
     return main, sweep
+
+
+MISMATCH_TWINS = ("shuttle", "mc-long-r0.5", "mc-lat-r0.5", "entry-lat")
+"""The scenarios that :func:`mismatch_scenarios` flies on the nonlinear model, one per family."""
+NONLINEAR = {"fidelity": "nonlinear"}
+"""Make-kwargs of the model-mismatch scenarios."""
+
+
+def mismatch_scenarios(main: list[Scenario], twins: tuple[str, ...] = MISMATCH_TWINS
+                       ) -> list[Scenario]:
+    """The model-mismatch scenarios: the designs made on the LTV model, flown on the nonlinear.
+
+    For each of ``twins`` (default :data:`MISMATCH_TWINS`) in ``main``, the same scenario with
+    ``fidelity="nonlinear"``: the re-entry pitch loop on the planar equations
+    (``<name>-nonlinear``) and the minor-circle and entry loops on the quaternion 6-DoF rigid
+    body (``<name>-6dof``). Every controller is still designed on the LTV model (the TV-LQR
+    on the env's discrete LTV model), so the change from the twin is what the model mismatch
+    costs. Clean: the nonlinear models take no gusts or parameter draws.
+    """
+    out = []
+    by_name = {s.name: s for s in main}
+    for name in twins:
+        if name in by_name:
+            sc = by_name[name]
+            suffix = "-nonlinear" if sc.loop is None else "-6dof"
+            out.append(replace(sc, name=name + suffix, env_kwargs={**sc.env_kwargs, **NONLINEAR},
+                               twin=name))
+    return out
 
 
 def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
