@@ -62,6 +62,12 @@ def test_scenario_lists_cover_every_circle_loop_and_eps():
         s.name for s in demo_main}
     # the sweep point at the default eps is the main scenario itself (flown once)
     assert "mc-lat-r0.5" in {s.name for s in demo_sweep} & {s.name for s in demo_main}
+    # the generic entry's lateral loop is swept in time compression, x1 its main scenario
+    entry = [s for s in sweep if s.profile == ENTRY_LATERAL]
+    assert [s.compression for s in entry] == [1.0, 3.0, 10.0, 30.0, 100.0]
+    assert entry[0].name == "entry-lat" and entry[2].name == "entry-lat-x10"
+    fast = entry[2].make_env().unwrapped
+    assert fast.config.plant.profile.time_compression == 10.0 and fast.n_steps == 1437
 
 
 def test_results_schema(results):
@@ -157,8 +163,11 @@ def test_a_controller_added_later_flies_alone_with_the_same_results(results, tmp
 def test_report(results):
     out, r = results
     path = write_report(r, out, ["shuttle-x100-disturbed", "mc-lat-fast-disturbed"],
-                        ["shuttle-x100", "mc-long-fast", "mc-lat-fast"])
+                        ["shuttle-x100", "mc-long-fast", "mc-lat-fast", "entry-lat-fast"])
     text = path.read_text()
+    # the generic entry's lateral loop: a compression sweep of its own, not a minor circle
+    assert "## Variation-speed sweep: generic entry, lateral loop, time-compressed" in text
+    assert text.count("## Variation-speed sweep: minor circle r_bar = 0.5, lateral") == 1
     assert "| shuttle-x100-disturbed | gms |" in text
     assert "| mc-lat-fast-disturbed | gms |" in text
     assert "Variation-speed sweep: minor circle r_bar = 0.5, lateral" in text

@@ -95,6 +95,12 @@ def test_outside_flags_every_state_beyond_its_limit_and_nan(n, order):
     x[3, -1] = np.nan
     x[4] = np.arange(1.0, n + 1.0)  # on the limits: inside
     want = ~(np.abs(x) <= core.spec.limits).all(axis=1)
-    got = LTVCore.outside(core, x)  # type: ignore[arg-type]  (needs only n and limits)
+    got = LTVCore._outside(core, x)  # type: ignore[arg-type]  (needs only n and limits)
     np.testing.assert_array_equal(got, want)
     assert got[3] and not got[4]
+    # a row whose free 6-DoF states left their limits is outside as well
+    core.nl_outside = np.zeros(64, dtype=bool)
+    core._outside = lambda y: LTVCore._outside(core, y)  # type: ignore[arg-type]
+    np.testing.assert_array_equal(LTVCore.outside(core, x), want)  # type: ignore[arg-type]
+    core.nl_outside[4] = True
+    assert LTVCore.outside(core, x)[4]  # type: ignore[arg-type]

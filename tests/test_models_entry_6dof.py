@@ -86,3 +86,26 @@ def test_blocks_and_bad_input(entry, ltv):
         entry_nominal(entry, n_points=3)
     with pytest.raises(ValueError, match="pass the nominal's LTV model as ltv="):
         linearisation_check(ltv.nominal)
+
+
+def test_a_time_compressed_nominal_is_the_same_model_passed_faster(nominal, ltv):
+    """Compressed tenfold about the profile's start: the same samples at mapped times, the
+    same A and B at each (the model is pointwise in the states), the profile compressed
+    alike; 1 returns the nominal; the nonlinear env refuses it by its factor."""
+    import gymnasium as gym
+
+    import hypergym  # noqa: F401
+
+    fast = nominal.time_compressed(10.0)
+    t0 = nominal.profile.t[0]
+    np.testing.assert_allclose(fast.t - t0, (nominal.t - t0) / 10.0, rtol=1e-15)
+    assert fast.time_compression == 10.0 and nominal.time_compression == 1.0
+    assert nominal.time_compressed(1.0) is nominal
+    fast_ltv = entry_ltv(fast)
+    np.testing.assert_array_equal(fast_ltv.A, ltv.A)
+    np.testing.assert_array_equal(fast_ltv.B, ltv.B)
+    mach = np.asarray(nominal.profile.interpolate("mach", t=nominal.t[50]))
+    np.testing.assert_allclose(fast.profile.interpolate("mach", t=fast.t[50]), mach,
+                               rtol=1e-12)
+    with pytest.raises(ValueError, match="time-compressed by 10"):
+        gym.make("hypergym/ReentryLateral-v0", profile=fast, fidelity="nonlinear")

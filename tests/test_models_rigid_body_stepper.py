@@ -122,3 +122,34 @@ def test_bad_fidelity_arguments_are_refused_by_name():
     # rho h at most MAX_PHASE, with the fewest sub-steps
     n = substeps_for(0.05, 4.7)
     assert 0.05 * 4.7 / n <= MAX_PHASE < 0.05 * 4.7 / (n - 1)
+
+
+def test_a_free_state_beyond_its_limit_ends_the_episode():
+    """The lateral loop on the 6-DoF leaves the longitudinal motion free: an angle of attack
+    30 deg off the nominal (beyond the coupled loop's 20 deg) terminates the episode, in the
+    scalar env and in row 1 of a vector env alone, though every lateral state is inside its
+    limits; at 10 deg off, nothing ends. At 30 deg off the state is also past the vehicle's
+    aerodynamic table (45 deg): the row is marked and ended, and the batch does not raise."""
+    from hypergym.flight.rigid_body import from_local
+
+    env_id = "hypergym/ReentryLateral-v0"
+    env = gym.make(env_id, fidelity="nonlinear", disable_env_checker=True)
+    venv = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point",
+                        fidelity="nonlinear")
+    for off_deg, ends in ((10.0, False), (30.0, True)):
+        env.reset(seed=0, options={"initial_state": np.zeros(4)})
+        core = env.unwrapped.core
+        st = core.stepper
+        y = st.local_nominal[[0]].copy()
+        y[0, 1] += off_deg * DEG
+        core.nl_state[0] = from_local(y, st.nominal.planet)[0]
+        assert not st.outside(core.nl_state, np.zeros(1, np.intp), env.unwrapped.config
+                              .free_limits)[0] or ends
+        _, _, terminated, _, info = env.step(np.zeros(2, dtype=np.float32))
+        assert terminated is ends
+        assert np.all(np.abs(info["state"]) <= env.unwrapped.config.limits)
+        venv.reset(seed=[0, 1, 2], options={"initial_state": np.zeros((3, 4))})
+        vcore = venv.unwrapped.core
+        vcore.nl_state[1] = from_local(y, st.nominal.planet)[0]
+        _, _, term, _, _ = venv.step(np.zeros((3, 2), dtype=np.float32))
+        assert term.tolist() == [False, ends, False]

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.compare.metrics import HALF
+from controllers.compare.scenarios import ENTRY_LATERAL
 from controllers.figures import pyplot, save_figure
 from controllers.files import atomic_write_bytes
 
@@ -184,19 +185,27 @@ def sweep_groups(results: dict[str, Any], sweep: list[str]
                  ) -> list[tuple[str, str, list[str]]]:
     """The sweeps in ``sweep``: ``(title, variable, scenario names)`` per family.
 
-    Re-entry scenarios sweep the time compression; minor circles sweep ``eps`` per loop and
-    circle.
+    Re-entry scenarios (the pitch loop, and the generic entry's lateral loop) sweep the time
+    compression; minor circles sweep ``eps`` per loop and circle.
     """
     groups: dict[tuple[Any, Any, Any], list[str]] = {}
     for sc in sweep:
         d = results["scenarios"][sc]
-        key = ("reentry", d["profile"], None) if d.get("loop") is None else (
-            "mc", d["loop"], d["r_bar"])
+        if d.get("loop") is None:
+            key: tuple[Any, Any, Any] = ("reentry", d["profile"], None)
+        elif d["profile"] == ENTRY_LATERAL:
+            key = ("entry-lat", d["profile"], None)
+        else:
+            key = ("mc", d["loop"], d["r_bar"])
         groups.setdefault(key, []).append(sc)
     out = []
     for key, names in groups.items():
         if key[0] == "reentry":
             out.append((f"{key[1]} entry, time-compressed (clean)", "compression", names))
+        elif key[0] == "entry-lat":
+            names = sorted(names, key=lambda s: results["scenarios"][s]["compression"])
+            out.append(("generic entry, lateral loop, time-compressed (clean)", "compression",
+                        names))
         else:
             loop = {"long": "longitudinal", "lat": "lateral"}[key[1]]
             names = sorted(names, key=lambda s: results["scenarios"][s]["eps"])

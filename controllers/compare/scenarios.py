@@ -38,6 +38,8 @@ __all__ = [
     "POLICY_DIR",
     "Scenario",
     "build_controllers",
+    "entry_lateral_nominal",
+    "entry_lateral_schedule",
     "is_disturbed",
     "mc_schedule",
     "mismatch_scenarios",
@@ -167,9 +169,7 @@ class Scenario:
         A (compressed) EntryProfile, a MinorCircleProfile, or the generic entry's EntryNominal.
         """
         if self.profile == ENTRY_LATERAL:
-            from hypergym.models.entry_plant import generic_entry_nominal
-
-            return generic_entry_nominal()
+            return entry_lateral_nominal(self.compression)
         if self.loop is not None:
             from hypergym.trajectories import cached_profile
 
@@ -238,8 +238,8 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
         ``eps = 1e-3`` clean and disturbed (the demo disturbs ``r_bar = 0.5`` only), and the
         generic vehicle's entry, lateral loop, clean (and disturbed with ``full``); with
         ``full``, one model-mismatch scenario per family (:func:`mismatch_scenarios`).
-        ``sweep``: the Shuttle entry compressed in time, and the minor circles over ``eps``
-        (the demo sweeps ``r_bar = 0.5`` only).
+        ``sweep``: the Shuttle entry and the generic entry's lateral loop compressed in time,
+        and the minor circles over ``eps`` (the demo sweeps ``r_bar = 0.5`` only).
     """
     main = [Scenario("shuttle", "shuttle"),
             Scenario("shuttle-disturbed", "shuttle", env_kwargs=DISTURBED),
@@ -262,6 +262,9 @@ def scenarios(*, full: bool) -> tuple[list[Scenario], list[Scenario]]:
         for r in (MC_CIRCLES if full else (0.5,)):
             # the eps = 1e-3 point is the main scenario of the same name (flown once)
             sweep += [_mc(loop, r, e) for e in eps_values]
+    # the generic entry's lateral loop compressed in time; x1 is the main entry-lat
+    sweep += [Scenario("entry-lat" if f == 1.0 else f"entry-lat-x{f:g}", ENTRY_LATERAL,
+                       compression=f, loop="lat") for f in factors]
     return main, sweep
 
 
@@ -400,22 +403,29 @@ def mc_schedule(loop: str, r_bar: float, eps: float, kind: str) -> Any:
 
 
 @cache
-def entry_lateral_schedule(kind: str) -> Any:
+def entry_lateral_nominal(compression: float = 1.0) -> Any:
+    """The generic entry's 6-DoF nominal, time-compressed by ``compression`` (cached)."""
+    from hypergym.models.entry_plant import generic_entry_nominal
+
+    return generic_entry_nominal().time_compressed(float(compression))
+
+
+@cache
+def entry_lateral_schedule(kind: str, compression: float = 1.0) -> Any:
     """The generic entry's lateral gain schedule of kind ``kind`` (cached).
 
     As :func:`mc_schedule`, on :func:`hypergym.models.entry_6dof.entry_ltv` of the env's
-    nominal.
+    nominal (:func:`entry_lateral_nominal`).
     """
     from hypergym.models.entry_6dof import entry_ltv
-    from hypergym.models.entry_plant import generic_entry_nominal
 
-    return _vector_schedule(entry_ltv(generic_entry_nominal()), "lat", kind)
+    return _vector_schedule(entry_ltv(entry_lateral_nominal(compression)), "lat", kind)
 
 
 def schedule_of(scenario: Scenario, kind: str) -> Any:
     """The gain schedule of kind ``kind`` for a minor-circle or entry-lateral scenario."""
     if scenario.profile == ENTRY_LATERAL:
-        return entry_lateral_schedule(kind)
+        return entry_lateral_schedule(kind, float(scenario.compression))
     return mc_schedule(str(scenario.loop), scenario.r_bar, scenario.eps, kind)
 
 

@@ -152,6 +152,8 @@ class LTVCore:
         self.divisors = plant.gust_divisors
         self.stepper = plant.nonlinear_stepper() if spec.fidelity == "nonlinear" else None
         self.nl_state: FloatArray | None = None  # the stepper's states, one row per env
+        # the rows whose free states (outside the loop) left their limits at the last step
+        self.nl_outside = np.zeros(N, dtype=bool)
         self.nominal = nominal_transitions(plant, self.with_gusts)
         # the transitions of each environment's episode: a scalar env reads them; a vector env
         # discretises the chunks of its sub-environments in batches (_own_chunks) instead
@@ -257,6 +259,7 @@ class LTVCore:
         if self.per_env_chunks:
             self.slot_j[idx] = -1
         if self.stepper is not None:
+            self.nl_outside[idx] = False
             if self.nl_state is None:
                 self.nl_state = self.stepper.initial(np.zeros((self.n_envs, self.n)))
             self.nl_state[idx] = self.stepper.initial(self.x[idx], self.k0[idx])
@@ -403,6 +406,9 @@ class LTVCore:
                            w: FloatArray | None) -> FloatArray:
         assert self.stepper is not None and self.nl_state is not None
         self.nl_state = self.stepper.step(self.nl_state, k, u, w)
+        if self.spec.free_limits is not None:
+            self.nl_outside = self.stepper.outside(self.nl_state, k + 1,  # type: ignore[attr-defined]
+                                                   self.spec.free_limits)
         return np.asarray(self.stepper.perturbation(self.nl_state, k + 1))
 
     def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -420,7 +426,16 @@ class LTVCore:
         return cost_state, quadratic_rows(u, self.spec.R)
 
     def outside(self, x: FloatArray) -> NDArray[np.bool_]:
-        """Whether each state is beyond its divergence limits (a NaN state is)."""
+        """Whether each state is beyond its divergence limits (a NaN state is).
+
+        In a 6-DoF nonlinear mode, also whether a free state left its limits (``free_limits``
+        of the spec) at the last step.
+        """
+        if self.nl_outside.any():
+            return np.asarray(self._outside(x) | self.nl_outside)
+        return self._outside(x)
+
+    def _outside(self, x: FloatArray) -> NDArray[np.bool_]:
         inside = np.abs(x) <= self.spec.limits
         if self.n in _ROW_WORDS and inside.flags.c_contiguous:
             # a row of n bools read as one word: all true or not

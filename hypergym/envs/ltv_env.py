@@ -192,7 +192,7 @@ class LTVEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         u = self._inputs(action)
         ua = np.array(u)[None]
         x, cost_state, cost_control = self._step_batched(k, u, ua)
-        terminated = False
+        terminated = bool(self.core.nl_outside[0])  # a free state of the 6-DoF mode
         for xi, li in zip(x, self._lim, strict=True):
             if not abs(xi) <= li:  # a NaN terminates as well
                 terminated = True

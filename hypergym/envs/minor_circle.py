@@ -94,6 +94,11 @@ def rigid_body_fidelity(value: Any, draws: Any, turbulence: Any) -> str:
     return fidelity
 
 
+def free_limits(fidelity: str) -> Any:
+    """The 6-DoF mode's limits of the eight local states (the coupled loop's), or None."""
+    return np.array(LOOP_WEIGHTS["coupled"]["limits"]) if fidelity == "nonlinear" else None
+
+
 @dataclass(frozen=True)
 class MinorCircleParams(EnvParams):
     """The make-kwargs of the ``hypergym/MinorCircle*-v0`` envs and their defaults.
@@ -173,7 +178,7 @@ class MinorCircleParams(EnvParams):
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
             scale_ranges=dict(MC_SCALE_RANGES), draws=draws,
             gust_update_interval=GUST_UPDATE_INTERVAL, fidelity=fidelity, signals_end=True,
-            **common)
+            free_limits=free_limits(fidelity), **common)
 
 
 class MinorCircleEnv(LTVEnv):
@@ -311,8 +316,10 @@ class MinorCircleEnv(LTVEnv):
     * ``fidelity`` ("linear" or "nonlinear"): the LTV loop, or the quaternion 6-DoF rigid
       body integrated by RK4 (:mod:`hypergym.models.rigid_body_stepper`), a model-mismatch
       test for controllers designed on the LTV model: there every local state outside the
-      loop is free, including the altitude, which the LTV blocks hold at the nominal. Not
-      with ``randomize`` or ``turbulence``. A scalar env step is 200 to 600 times slower.
+      loop is free, including the altitude, which the LTV blocks hold at the nominal, and an
+      episode also terminates when one of the other loop's states leaves its divergence
+      limit (those of the coupled loop). Not with ``randomize`` or ``turbulence``. A scalar
+      env step is 200 to 600 times slower.
     * ``render_mode`` (None, "rgb_array", "human").
 
     Unknown keyword arguments raise :class:`TypeError` naming them; a bad value raises

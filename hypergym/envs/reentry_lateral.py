@@ -17,7 +17,7 @@ import numpy as np
 
 from hypergym.envs.ltv_env import LTVEnv
 from hypergym.envs.ltv_vector import LTVVectorEnv
-from hypergym.envs.minor_circle import LOOP_WEIGHTS, rigid_body_fidelity
+from hypergym.envs.minor_circle import LOOP_WEIGHTS, free_limits, rigid_body_fidelity
 from hypergym.envs.randomization import MC_SCALE_RANGES, parse_randomize
 from hypergym.envs.spec import EnvParams, EnvSpec, ceil_bound, positive_dt
 from hypergym.envs.validate import choice
@@ -64,6 +64,9 @@ class ReentryLateralParams(EnvParams):
         loop = choice("loop", self.loop, ("lat", "coupled"))
         draws = parse_randomize(self.randomize, MC_SCALE_RANGES)
         fidelity = rigid_body_fidelity(self.fidelity, draws, self.turbulence)
+        if fidelity == "nonlinear" and nominal.time_compression != 1.0:
+            raise ValueError(f"fidelity='nonlinear' needs a real flight; this nominal is "
+                             f"time-compressed by {nominal.time_compression:g}")
         lw = LOOP_WEIGHTS[loop]
         dt = positive_dt(self.dt)
         grid = EpisodeGrid.span(float(nominal.t[0]), float(nominal.t[-1]), dt)
@@ -89,7 +92,7 @@ class ReentryLateralParams(EnvParams):
             obs_names=names, to_obs=to_obs,
             obs_low=low.astype(np.float32), obs_high=high.astype(np.float32), u_max=u_max,
             scale_ranges=dict(MC_SCALE_RANGES), draws=draws, gust_update_interval=1.0,
-            fidelity=fidelity, signals_end=True, **common)
+            fidelity=fidelity, signals_end=True, free_limits=free_limits(fidelity), **common)
 
 
 class ReentryLateralEnv(LTVEnv):

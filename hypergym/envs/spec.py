@@ -226,6 +226,11 @@ class EnvSpec:
         whose length depends on their make-kwargs), or leaves it to the registration's
         ``max_episode_steps`` (the re-entry env). A started-late or windowed episode always
         truncates itself at its end.
+    free_limits : ndarray or None
+        In a 6-DoF nonlinear-fidelity mode, the divergence limits (SI) of the eight local
+        states ``[du, d_alpha, dq, d_theta, d_beta, dp, dr, d_phi]``, of which those outside
+        the loop (free there) also end an episode (:meth:`RigidBodyStepper.outside
+        <hypergym.models.rigid_body_stepper.RigidBodyStepper.outside>`); None otherwise.
     """
 
     name: str
@@ -247,6 +252,7 @@ class EnvSpec:
     fidelity: str
     window: Window | None
     signals_end: bool
+    free_limits: FloatArray | None = None
 
     @property
     def n_states(self) -> int:

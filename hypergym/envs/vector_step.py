@@ -220,7 +220,7 @@ class BatchStep:
     def outside(self, x: FloatArray) -> tuple[NDArray[np.bool_], bool]:
         """:meth:`LTVCore.outside` and whether any is: zeros after one count if none is."""
         inside = np.abs(x) <= self.limits
-        if np.count_nonzero(inside) == inside.size:
+        if np.count_nonzero(inside) == inside.size and not self.core.nl_outside.any():
             return np.zeros(x.shape[0], dtype=bool), False
         return self.core.outside(x), True
 

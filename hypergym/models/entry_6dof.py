@@ -97,6 +97,28 @@ class EntryNominal:
     moment_residual: FloatArray
 
     @property
+    def time_compression(self) -> float:
+        """The time compression of the profile it lifts (1: a real flight)."""
+        return float(self.profile.time_compression)
+
+    def time_compressed(self, factor: float) -> EntryNominal:
+        """The same states and controls passed ``factor`` times faster.
+
+        Times map as the profile's do (:meth:`EntryProfile.time_compressed
+        <hypergym.trajectories.EntryProfile.time_compressed>`, about its start), so its
+        LTV model is the real one's with ``A(t) -> A(t_0 + factor (t - t_0))``: the flight
+        conditions vary ``factor`` times faster. Not a solution of the 6-DoF equations (the
+        nonlinear-fidelity envs refuse it); 1 returns this nominal.
+        """
+        profile = self.profile.time_compressed(factor)
+        if profile is self.profile:
+            return self
+        t0 = float(self.profile.t[0])
+        return EntryNominal(profile=profile, vehicle=self.vehicle,
+                            t=t0 + (self.t - t0) / float(factor), states=self.states,
+                            control=self.control, moment_residual=self.moment_residual)
+
+    @property
     def planet(self) -> Planet:
         """The profile's planet."""
         return self.profile.planet

@@ -38,14 +38,16 @@ sub-step is :math:`(\rho h)^6/144 < 2\times10^{-10}` and the phase error
 :math:`(\rho h)^5/120 < 3\times10^{-9}` rad. The quaternion constraint gain of
 :class:`~hypergym.flight.rigid_body.RigidBodyParams` (1/s) times ``h`` stays below 1.
 
-Gusts and domain randomisation are not available in this mode (the envs refuse them by
-name).
+An episode also ends (terminated) when a local state outside the loop leaves the coupled
+loop's divergence limits (:meth:`RigidBodyStepper.outside`): the free motion, which nothing
+controls, has carried the flight away from the nominal. Gusts and domain randomisation are not
+available in this mode (the envs refuse them by name).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -98,6 +100,8 @@ class RigidBodyStepper:
     rows: tuple[int, ...]
     columns: tuple[int, ...]
     substeps: int
+    _invalid: dict[str, NDArray[np.bool_]] = field(default_factory=dict, repr=False,
+                                                   compare=False)
 
     @cached_property
     def params(self) -> RigidBodyParams:
@@ -151,6 +155,26 @@ class RigidBodyStepper:
         dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
         return np.asarray(dy[:, list(self.rows)])
 
+    def outside(self, X: FloatArray, k: NDArray[np.intp], limits: FloatArray
+                ) -> NDArray[np.bool_]:
+        """Whether a local state outside the loop is beyond its limit, per row of ``X``.
+
+        ``limits (8,)`` (SI) are those of ``[du, d_alpha, dq, d_theta, d_beta, dp, dr,
+        d_phi]``; the loop's own states are the env's to check. A lateral loop flown on the
+        6-DoF leaves the longitudinal motion free (and the other way round): nothing holds
+        it, and along a whole entry its slow modes carry it far from the nominal, where the
+        LTV model of the loop no longer describes the flight. A NaN state is outside, and so
+        is a row that the last :meth:`step` could not evaluate (there it stopped).
+        """
+        dy = to_local(X, self.nominal.planet)[:, :8] - self.local_nominal[k, :8]
+        dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
+        free = [i for i in range(8) if i not in self.rows]
+        out = ~np.all(np.abs(dy[:, free]) <= np.asarray(limits)[free], axis=1)
+        invalid = self._invalid.get("last")
+        if invalid is not None and invalid.shape == out.shape:
+            out |= invalid
+        return np.asarray(out)
+
     def step(self, X: FloatArray, k: NDArray[np.intp], u: FloatArray,
              w: FloatArray | None = None) -> FloatArray:
         """Advance states ``X (N, 13)`` from boundaries ``k`` by one control step.
@@ -166,17 +190,38 @@ class RigidBodyStepper:
         h = self.grid.dt / self.substeps
         half = 0.5 * h
 
+        invalid = np.zeros(X.shape[0], dtype=bool)
+
         def f(j: FloatArray, y: FloatArray) -> FloatArray:
             # time in half sub-steps (exact integers, the stage table's index); the rates
             # per half sub-step
             i = j.astype(np.intp)
-            d = rigid_body_rates(0.0, y, u0[i] + U, self.params)
+            d = self._rates(y, u0[i] + U, invalid)
             d += added[i]
             d *= half
+            d[invalid] = 0.0
             return d
 
         j = (2 * self.substeps) * np.asarray(k, dtype=np.float64)
         for _ in range(self.substeps):
             X = rk4_step(f, j, X, 2.0)
             j = j + 2.0
+        self._invalid["last"] = invalid
         return X
+
+    def _rates(self, y: FloatArray, u: FloatArray, invalid: NDArray[np.bool_]) -> FloatArray:
+        """:func:`rigid_body_rates` of the rows ``y (N, 13)`` under controls ``u (N, 4)``.
+
+        A row outside the vehicle model's domain (its aerodynamic tables, say, past a
+        divergence) is marked ``invalid``, with rate zero.
+        """
+        try:
+            return rigid_body_rates(0.0, y, u, self.params)
+        except ValueError:
+            out = np.zeros_like(y)
+            for r in range(y.shape[0]):  # the bad rows alone, each as a batch of one
+                try:
+                    out[r] = rigid_body_rates(0.0, y[r:r + 1], u[r:r + 1], self.params)[0]
+                except ValueError:
+                    invalid[r] = True
+            return out
