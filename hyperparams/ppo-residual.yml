@@ -40,3 +40,8 @@ minor_circle_lat_holdout:
   <<: *residual
   n_envs: 4
   n_timesteps: 500000
+
+reentry_lateral:
+  <<: *residual
+  n_envs: 6
+  n_timesteps: 500000

@@ -65,3 +65,10 @@ minor_circle_lat_holdout:
   <<: *ppo
   n_envs: 4
   n_timesteps: 1000000
+
+# the generic vehicle's entry, lateral loop: the untuned block at half the budget of the
+# longitudinal circle (not searched; sized to train three seeds in one session)
+reentry_lateral:
+  <<: *ppo
+  n_envs: 6
+  n_timesteps: 500000

@@ -39,3 +39,8 @@ minor_circle_lat_holdout:
   <<: *sac
   n_envs: 4
   n_timesteps: 180000
+
+reentry_lateral:
+  <<: *sac
+  n_envs: 6
+  n_timesteps: 180000

@@ -38,3 +38,8 @@ minor_circle_lat_holdout:
   <<: *td3
   n_envs: 4
   n_timesteps: 180000
+
+reentry_lateral:
+  <<: *td3
+  n_envs: 6
+  n_timesteps: 180000

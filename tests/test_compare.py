@@ -324,8 +324,9 @@ def test_a_republished_policy_is_flown_again_not_read_from_the_cache(tmp_path, m
 
 def test_the_entry_lateral_scenario_flies_its_own_env_and_skips_missing_policies(results):
     """The generic entry's lateral loop flies hypergym/ReentryLateral-v0 with the designs
-    made on its own LTV model; the learned controllers have no policies for the
-    reentry_lateral family yet and are skipped, by name, not borrowed from the circle."""
+    made on its own LTV model; its learned controllers are the reentry_lateral family's own
+    policies (PPO is committed), and one without a committed policy (SAC) is skipped, by
+    name, not borrowed from the circle."""
     _, r = results
     sc = next(s for s in FAST if s.name == "entry-lat-fast")
     assert sc.env_id == "hypergym/ReentryLateral-v0"
@@ -333,5 +334,12 @@ def test_the_entry_lateral_scenario_flies_its_own_env_and_skips_missing_policies
     assert set(flown) == set(CTRLS)
     from controllers.compare.scenarios import build_controllers
 
-    _, skipped = build_controllers(sc, sc.make_env(), ("ppo", "gms"))
-    assert len(skipped) == 1 and "ppo_reentry_lateral" in skipped[0]
+    built, skipped = build_controllers(sc, sc.make_env(), ("ppo", "sac", "gms"))
+    assert [c.name for c in built] == ["ppo", "gms"]
+    import hashlib
+
+    from controllers.compare.scenarios import POLICY_DIR
+
+    own = (POLICY_DIR / "ppo_reentry_lateral" / "policy.zip").read_bytes()
+    assert built[0].fingerprint == hashlib.sha256(own).hexdigest()[:16]
+    assert len(skipped) == 1 and "sac_reentry_lateral" in skipped[0]

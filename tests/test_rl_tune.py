@@ -62,9 +62,21 @@ def test_a_corrupt_summary_is_named_in_the_report(tmp_path):
 ADOPTED = {"minor_circle_lat"}
 """Families whose PPO block is their search's best trial; the others keep the untuned block,
 the search's trial 0, because the picks lost to it at the full budget (hyperparams/ppo.yml)."""
+SEARCHED = ("reentry_pitch", "minor_circle_long", "minor_circle_lat")
+"""Families with a committed search (``reentry_lateral``, added later, has none)."""
 
 
-@pytest.mark.parametrize("fam", FAMILIES)
+def test_a_family_without_a_search_flies_the_untuned_block():
+    """reentry_lateral: the re-entry pitch family's untuned PPO block, its own budget."""
+    assert set(FAMILIES) - set(SEARCHED) == {"reentry_lateral"}
+    untuned, lat = hyperparameters("ppo", "reentry_pitch"), hyperparameters("ppo",
+                                                                             "reentry_lateral")
+    assert lat.keys() == untuned.keys()
+    assert {k: v for k, v in lat.items() if k not in ("n_envs", "n_timesteps")} == {
+        k: v for k, v in untuned.items() if k not in ("n_envs", "n_timesteps")}
+
+
+@pytest.mark.parametrize("fam", SEARCHED)
 def test_the_ppo_file_holds_its_committed_search_trial(fam):
     from controllers.rl.train import HYPERPARAMS
 

@@ -70,7 +70,7 @@ class BuildContext:
         """The scenario's RL family, as in ``policies/<algo>_<family>/``.
 
         ``"reentry_pitch"``, ``"minor_circle_long"``, ``"minor_circle_lat"``, or
-        ``"reentry_lateral"`` (the generic entry; no learned policies yet).
+        ``"reentry_lateral"`` (the generic entry's lateral loop).
         """
         loop = self.scenario.loop
         if self.scenario.profile == "generic-entry":

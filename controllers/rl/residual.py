@@ -23,7 +23,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from controllers.compare.scenarios import Scenario, build_controllers
+from controllers.compare.scenarios import ENTRY_LATERAL, Scenario, build_controllers
 from controllers.protocol import Controller
 from controllers.rl.tasks import Family
 
@@ -45,13 +45,18 @@ def base_controller(scenario: Scenario, env: Any) -> Controller:
 def train_scenario(fam: Family, kw: dict[str, Any]) -> Scenario:
     """The scenario whose nominal a training environment of ``fam`` made with ``kw`` flies.
 
-    Re-entry training flies the environment's default profile, the Shuttle entry; minor-circle
-    training flies the circle ``r_bar`` of its make-kwargs at ``eps`` (default 1e-3).
+    Re-entry training flies the environment's default profile, the Shuttle entry, and entry
+    lateral training the generic entry; minor-circle training flies the circle ``r_bar`` of
+    its make-kwargs at ``eps`` (default 1e-3).
     """
     if fam.env_id == "hypergym/ReentryPitch-v0":
         if "profile" in kw:
             raise ValueError("a residual family must fly the default (Shuttle) profile")
         return Scenario("train-shuttle", "shuttle")
+    if fam.env_id == "hypergym/ReentryLateral-v0":
+        if "profile" in kw:
+            raise ValueError("a residual family must fly the default (generic entry) nominal")
+        return Scenario("train-entry-lat", ENTRY_LATERAL, loop="lat")
     loop = "long" if fam.env_id.startswith("hypergym/MinorCircleLongitudinal") else "lat"
     return Scenario(f"train-mc-{loop}", "minor-circle", loop=loop,
                     r_bar=float(kw.get("r_bar", 0.5)), eps=float(kw.get("eps", 1e-3)))

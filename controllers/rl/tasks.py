@@ -136,7 +136,8 @@ class Family:
     Attributes
     ----------
     name : str
-        ``reentry_pitch``, ``minor_circle_long`` or ``minor_circle_lat``.
+        ``reentry_pitch``, ``minor_circle_long``, ``minor_circle_lat`` or
+        ``reentry_lateral``.
     env_id : str
         Registered environment.
     train_kwargs : tuple of dict
@@ -240,6 +241,16 @@ def _minor_circle(loop: str, holdout: float | None = None) -> Family:
                   eval_disturbed=tuple(f"{tag}-r{r:g}-disturbed" for r in judged))
 
 
+def _entry_lateral() -> Family:
+    from controllers.compare.scenarios import MC_DISTURBED
+
+    env_id = "hypergym/ReentryLateral-v0"
+    window = _window(_horizon(env_id), 0.1)
+    return Family("reentry_lateral", env_id,
+                  ({"window": window}, {**MC_DISTURBED, "window": window}),
+                  eval_clean=("entry-lat",), eval_disturbed=("entry-lat-disturbed",))
+
+
 def _horizon(env_id: str, **kwargs: Any) -> float:
     """Length of the episode grid of ``env_id`` made with ``kwargs`` (s)."""
     import gymnasium as gym
@@ -252,8 +263,10 @@ def _horizon(env_id: str, **kwargs: Any) -> float:
     return float(spec.n_steps * spec.dt)
 
 
-FAMILIES: tuple[str, ...] = ("reentry_pitch", "minor_circle_long", "minor_circle_lat")
-"""The families of the benchmark."""
+FAMILIES: tuple[str, ...] = ("reentry_pitch", "minor_circle_long", "minor_circle_lat",
+                             "reentry_lateral")
+"""The families of the benchmark (``reentry_lateral``: the generic vehicle's entry, lateral
+loop, 30 s windows anywhere along it, clean and disturbed)."""
 HOLDOUT_FAMILIES: tuple[str, ...] = ("minor_circle_long_holdout", "minor_circle_lat_holdout")
 """The held-out-circle splits: trained on r_bar = 1.0 and 0.1 only (the training normaliser
 too), evaluated on r_bar = 0.5 alone, a circle never flown in training."""
@@ -267,6 +280,8 @@ def family(name: str) -> Family:
         return _minor_circle("long")
     if name == "minor_circle_lat":
         return _minor_circle("lat")
+    if name == "reentry_lateral":
+        return _entry_lateral()
     if name in HOLDOUT_FAMILIES:
         return _minor_circle(name.split("_")[2], holdout=0.5)
     raise ValueError(f"unknown family {name!r}; known: {list(FAMILIES + HOLDOUT_FAMILIES)}")
