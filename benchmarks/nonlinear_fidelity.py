@@ -11,7 +11,8 @@ and beta, 0.5 deg/s of roll rate), each state relative to its own largest respon
   proportion to the size (slope 1);
 * ``ltv_env_vs_full``: the linear env (the 8-state block, ZOH) against the same: what the
   8-state model leaves out (the altitude, heading and position states), the same at every
-  size.
+  size; ``altitude_held_vs_full``: the 12-state model with the altitude's column removed
+  (the altitude held at the nominal) against the full one, which shows whose part it is.
 
 Then the time of a scalar env step, nonlinear over linear, in this process (200 steps each).
 Writes ``benchmarks/results/nonlinear_fidelity.json``.
@@ -47,7 +48,8 @@ def _fly(env_id: str, x0: np.ndarray, start: float, fidelity: str) -> tuple[Any,
     return env.unwrapped, t0, np.array(xs)
 
 
-def _full_linear(case: str, env: Any, x0: np.ndarray, t0: float) -> np.ndarray:
+def _full_linear(case: str, env: Any, x0: np.ndarray, t0: float,
+                 drop: tuple[int, ...] = ()) -> np.ndarray:
     from scipy.integrate import solve_ivp
     from scipy.interpolate import CubicSpline
 
@@ -63,7 +65,9 @@ def _full_linear(case: str, env: Any, x0: np.ndarray, t0: float) -> np.ndarray:
     y0 = np.zeros(12)
     y0[list(plant.loop.rows)] = x0
     t_eval = t0 + env.config.dt * np.arange(STEPS + 1)
-    sol = solve_ivp(lambda t, y: A(t) @ y, (t0, t_eval[-1]), y0, method="DOP853",
+    keep = np.ones(12)
+    keep[list(drop)] = 0.0  # the dropped states' columns: as if held at the nominal
+    sol = solve_ivp(lambda t, y: A(t) @ (keep * y), (t0, t_eval[-1]), y0, method="DOP853",
                     t_eval=t_eval, rtol=1e-11, atol=1e-14)
     return np.asarray(sol.y.T[:, list(plant.loop.rows)])
 
@@ -73,8 +77,10 @@ def _step_time(env_id: str, fidelity: str, n: int = 200) -> float:
 
     env = gym.make(env_id, fidelity=fidelity, disable_env_checker=True)
     env.reset(seed=0)
-    a = np.zeros(env.action_space.shape, dtype=np.float32)
-    env.step(a)
+    a = np.zeros(env.action_space.shape or (), dtype=np.float32)
+    for _ in range(n):  # the first pass discretises the linear env's chunks
+        env.step(a)
+    env.reset(seed=0)
     t = time.perf_counter()
     for _ in range(n):
         env.step(a)
@@ -93,16 +99,20 @@ def main() -> None:
             env, t0, nl = _fly(env_id, x0, start, "nonlinear")
             _, _, lin = _fly(env_id, x0, start, "linear")
             ref = _full_linear(case, env, x0, t0)
+            no_h = _full_linear(case, env, x0, t0, drop=(9,))
             scale = np.abs(ref).max(axis=0)
             rows[f"{size:g}"] = {
                 "nonlinear_vs_full": dict(zip(NAMES, (np.abs(nl - ref).max(axis=0) / scale)
                                               .tolist(), strict=True)),
                 "ltv_env_vs_full": dict(zip(NAMES, (np.abs(lin - ref).max(axis=0) / scale)
-                                            .tolist(), strict=True))}
+                                            .tolist(), strict=True)),
+                "altitude_held_vs_full": dict(zip(NAMES, (np.abs(no_h - ref).max(axis=0)
+                                                          / scale).tolist(), strict=True))}
             row = rows[f"{size:g}"]
             worst = max(row["nonlinear_vs_full"].values())
             print(f"{case} size {size:g}: 6-DoF vs 12-state linear {worst:.3g} (worst state); "
-                  f"8-state env vs 12-state linear, du {row['ltv_env_vs_full']['du']:.3g}")
+                  f"8-state env vs 12-state linear, du {row['ltv_env_vs_full']['du']:.3g} "
+                  f"(altitude held: {row['altitude_held_vs_full']['du']:.3g})")
         lat_id = {"minor-circle": "hypergym/MinorCircleLateral-v0",
                   "entry": "hypergym/ReentryLateral-v0"}[case]
         lin_s, nl_s = _step_time(lat_id, "linear"), _step_time(lat_id, "nonlinear")
