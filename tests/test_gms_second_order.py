@@ -378,8 +378,7 @@ def test_forced_response_off_resonance():
     assert np.max(np.abs(sol.frozen - ref)) > 100 * np.max(err)
 
 
-@pytest.mark.parametrize("slow", ["full", "modulus"])
-def test_bound_holds_for_nonlinear_damping(slow):
+def nonlinear_damping_case():
     # No closed form: omega1 = 0.1 + 0.3 sin(0.1 x) (omega1'' != 0 exercises Omega'' from
     # sampled data), omega0 = 4 + sqrt(1 + x); reference solve_ivp at rtol 1e-11.
     x = np.linspace(0.0, 30.0, 3001)
@@ -392,6 +391,12 @@ def test_bound_holds_for_nonlinear_damping(slow):
 
     ref = solve_ivp(lambda s, u: [u[1], -w1(s) * u[1] - w0(s) * u[0]], (x[0], x[-1]),
                     [1.0, 0.0], method="DOP853", rtol=1e-11, atol=1e-13, t_eval=x).y[0]
+    return x, w1, w0, ref
+
+
+@pytest.mark.parametrize("slow", ["full", "modulus"])
+def test_bound_holds_for_nonlinear_damping(slow):
+    x, w1, w0, ref = nonlinear_damping_case()
     sol = solve_second_order(x, w1, w0, 1.0, 0.0, slow=slow)
     assert sol.valid.all()
     assert np.all(np.abs(sol.total - ref) <= sol.error_bound + 1e-10)

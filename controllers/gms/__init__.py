@@ -2,7 +2,9 @@ r"""Generalized multiple scales (GMS) analysis of slowly varying linear systems.
 
 Second-order equations :math:`y'' + \omega_1(x) y' + \omega_0(x) y = f(x)` (theory.md
 section 2): clocks, fast and slow x fast solutions, Olver-type error bounds, turning points and
-forced response, all by vectorised quadrature on a grid (no ODE integration).
+forced response, all by vectorised quadrature on a grid (no ODE integration). The lean path
+(:func:`propagate`, :func:`propagate_batch` for stacks of profiles) returns only the total;
+``slow="second"`` / ``order=2`` add the second-order correction.
 
 >>> import numpy as np
 >>> from controllers.gms import solve_second_order, sine_like
@@ -13,6 +15,7 @@ forced response, all by vectorised quadrature on a grid (no ODE integration).
 (True, ())
 """
 
+from controllers.gms.batched import propagate_batch
 from controllers.gms.bounds import error_control, error_control_density, slowness, validity
 from controllers.gms.clock import (
     clock,
@@ -22,6 +25,7 @@ from controllers.gms.clock import (
 )
 from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
 from controllers.gms.higher_order import GMSLinearSolution, solve_linear
+from controllers.gms.lean import Differentiable, propagate
 from controllers.gms.modes import TurningPoint, find_turning_points, label_modes
 from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
 from controllers.gms.sensitivity import (
@@ -43,6 +47,7 @@ from controllers.gms.vector import eigensystem
 
 __all__ = [
     "AmplitudeCriterion",
+    "Differentiable",
     "GMSLinearSolution",
     "GMSSensitivity",
     "GMSSolution",
@@ -68,6 +73,8 @@ __all__ = [
     "locate_sign_changes",
     "modal_growth",
     "particular_solution",
+    "propagate",
+    "propagate_batch",
     "resonance_measure",
     "series_frequency_response",
     "sine_like",

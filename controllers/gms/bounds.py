@@ -54,9 +54,32 @@ __all__ = [
     "bound_growth",
     "error_control",
     "error_control_density",
+    "liouville_green_defect",
     "slowness",
     "validity",
 ]
+
+
+def liouville_green_defect(p: FloatArray, dp: FloatArray, d2p: FloatArray) -> FloatArray:
+    r"""Signed :math:`a a''`, :math:`a = |P|^{-1/4}`: what the LG functions of ``P`` leave out.
+
+    The LG functions :math:`a e^{\pm\varphi}` solve :math:`w'' + (P - a''/a) w = 0`, and
+    :math:`a''/a = a a'' |P|^{1/2}`; Olver's error control integrates :math:`|a a''|`.
+
+    Parameters
+    ----------
+    p, dp, d2p : ndarray
+        Reference invariant ``P`` (1/[x]^2) and its first and second derivatives; ``P`` must not
+        vanish.
+
+    Returns
+    -------
+    ndarray
+        :math:`a a'' = \tfrac{5}{16}|P|^{-5/2}P'^2 - \tfrac14 \operatorname{sgn}(P)|P|^{-3/2}P''`
+        (1/[x]).
+    """
+    ap = np.abs(p)
+    return np.asarray((5.0 / 16.0) * ap**-2.5 * dp**2 - 0.25 * np.sign(p) * ap**-1.5 * d2p)
 
 
 def error_control_density(
@@ -77,10 +100,9 @@ def error_control_density(
     ndarray
         Nonnegative density (1/[x]).
     """
-    ap = np.abs(p)
-    aa2 = (5.0 / 16.0) * ap**-2.5 * dp**2 - 0.25 * np.sign(p) * ap**-1.5 * d2p
+    aa2 = liouville_green_defect(p, dp, d2p)
     if g is not None:
-        aa2 = aa2 - g / np.sqrt(ap)
+        aa2 = aa2 - g / np.sqrt(np.abs(p))
     return np.asarray(np.abs(aa2))
 
 

@@ -150,15 +150,15 @@ def second_derivative(y: FloatArray, x: FloatArray) -> FloatArray:
 
     Parameters
     ----------
-    y : ndarray
-        Samples on ``x``.
-    x : ndarray
+    y : ndarray, shape (..., N)
+        Samples on ``x`` (a stack of profiles along the last axis).
+    x : ndarray, shape (N,)
         Strictly increasing grid, at least 3 points.
 
     Returns
     -------
     ndarray
-        :math:`d^2y/dx^2`: in the interior
+        :math:`d^2y/dx^2` along the last axis: in the interior
         :math:`2[(y_{j+1}-y_j)/h_j - (y_j-y_{j-1})/h_{j-1}]/(h_j+h_{j-1})`, error
         :math:`h^2 y^{(4)}/12` on a uniform grid (plus :math:`(h_j-h_{j-1}) y'''/3` on an
         uneven one); at the ends linear extrapolation of the two nearest interior values, error
@@ -166,14 +166,15 @@ def second_derivative(y: FloatArray, x: FloatArray) -> FloatArray:
         ends.)
     """
     h = np.diff(x)
-    slope = np.diff(y) / h
+    slope = np.diff(y, axis=-1) / h
     out = np.empty_like(y)
-    out[1:-1] = 2.0 * np.diff(slope) / (h[1:] + h[:-1])
-    if y.size == 3:
-        out[0] = out[-1] = out[1]
+    out[..., 1:-1] = 2.0 * np.diff(slope, axis=-1) / (h[1:] + h[:-1])
+    if y.shape[-1] == 3:
+        out[..., 0] = out[..., -1] = out[..., 1]
         return out
-    out[0] = out[1] + (out[1] - out[2]) * (x[1] - x[0]) / (x[2] - x[1])
-    out[-1] = out[-2] + (out[-2] - out[-3]) * (x[-1] - x[-2]) / (x[-2] - x[-3])
+    out[..., 0] = out[..., 1] + (out[..., 1] - out[..., 2]) * (x[1] - x[0]) / (x[2] - x[1])
+    out[..., -1] = out[..., -2] + (out[..., -2] - out[..., -3]) * (x[-1] - x[-2]) / (
+        x[-2] - x[-3])
     return out
 
 

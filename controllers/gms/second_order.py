@@ -63,7 +63,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -84,6 +83,8 @@ from controllers.gms.forced import (
     particular_solution,
     resonance_measure,
 )
+from controllers.gms.reference import SLOW_MODES as _SLOW_MODES
+from controllers.gms.reference import SlowMode, reference_invariant
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 
 __all__ = ["Coefficient", "GMSSolution", "cosine_like", "sine_like", "solve_second_order"]
@@ -91,8 +92,6 @@ __all__ = ["Coefficient", "GMSSolution", "cosine_like", "sine_like", "solve_seco
 Coefficient = ArrayLike | Callable[[FloatArray], ArrayLike]
 """A coefficient: samples on the grid, or a vectorised callable of ``x``."""
 
-SlowMode = Literal["full", "modulus"]
-_SLOW_MODES = ("full", "modulus")
 _EPS = float(np.finfo(float).eps)
 
 
@@ -127,7 +126,7 @@ class GMSSolution:
     resonant : bool
         Whether the forcing was detected as resonant with the clock.
     slow : str
-        ``"full"`` or ``"modulus"``.
+        ``"full"``, ``"modulus"`` or ``"second"``.
     error_control : ndarray
         Olver's error-control function ``F`` from ``x[0]`` (dimensionless); NaN past the first
         turning point.
@@ -164,12 +163,11 @@ def _real_finite(arr: np.ndarray, name: str, where: Callable[[int], str] | None 
 
     ``where(i)`` adds context for the entry's leading index ``i`` (e.g. ``" at x=0.5"``).
     """
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+    if arr.dtype.kind not in "iufm":  # numbers (np.number) other than complex
         raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
     out = arr.astype(float)
-    bad = np.argwhere(~np.isfinite(out))
-    if bad.size:
-        idx = tuple(int(v) for v in bad[0])
+    if not np.isfinite(out).all():
+        idx = tuple(int(v) for v in np.argwhere(~np.isfinite(out))[0])
         extra = where(idx[0]) if where is not None else ""
         raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {float(out[idx])!r}{extra} "
                          "is not finite")
@@ -304,8 +302,9 @@ def solve_second_order(
     forcing : array_like or callable, optional
         Right-hand side ``f`` ([y]/[x]^2). The forced response is added to ``fast``, ``total``
         and ``frozen``, each by variation of parameters on its own fundamental pair.
-    slow : {"full", "modulus"}
-        Slow factor: the full first-order form (default) or the papers' :math:`D^{-1/4}`.
+    slow : {"full", "modulus", "second"}
+        Slow factor: the full first-order form (default), the papers' :math:`D^{-1/4}`, or the
+        second-order correction (:mod:`controllers.gms.reference`; bound and validity included).
     f_max, rho_max, cell_max : float, optional
         Validity thresholds (:func:`controllers.gms.bounds.validity`): error control
         :math:`F \le 1` (the bound is then below :math:`e - 1` times the envelope), slowness
@@ -347,10 +346,10 @@ def solve_second_order(
     dw1 = derivative(w1, xg)
     om = q - 0.5 * dw1
     k = clock(w1, w0)
-    p = om if slow == "full" else q
-    g = None if slow == "full" else q - om
-
-    n = min(first_sign_change(q), first_sign_change(om))
+    ref = reference_invariant(slow, w1, q, om, lambda f: derivative(f, xg),
+                              lambda f: second_derivative(f, xg))
+    p, g = ref.p, ref.g
+    n = min(first_sign_change(q), first_sign_change(om), first_sign_change(p))
     turning, notes = _turning_point_warnings(xg, q, om, n)
     nan = np.full(n_all, np.nan)
     fast, total, bound, control = nan.copy(), nan.copy(), nan.copy(), nan.copy()
@@ -380,11 +379,7 @@ def solve_second_order(
                                             sig_q * rate_q)
 
         # Slow x fast: LG pair of the reference invariant P (Omega or q).
-        ps = p[:n]
-        dp, d2p = derivative(q, xg), second_derivative(q, xg)
-        if slow == "full":  # Omega' = q' - omega1''/2 without differencing a difference
-            d2w1 = second_derivative(w1, xg)
-            dp, d2p = dp - 0.5 * d2w1, d2p - 0.5 * derivative(d2w1, xg)
+        ps, dp, d2p = p[:n], ref.dp, ref.d2p
         amp = np.abs(ps) ** -0.25
         rate = np.sqrt(np.abs(ps))
         theta = cumulative_integral(rate, xs)

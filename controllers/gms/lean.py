@@ -1,0 +1,275 @@
+r"""The lean GMS path: only the slow x fast total, in a few passes over the grid.
+
+:func:`propagate` returns what :func:`controllers.gms.solve_second_order` returns as ``total``
+for the homogeneous equation :math:`y'' + \omega_1 y' + \omega_0 y = 0` (``slow="full"`` for
+``order=1``, ``slow="second"`` for ``order=2``), and nothing else: no fast or frozen solution,
+no error bound, validity mask, turning-point locations or warnings. It is the same
+mathematics, evaluated more cheaply:
+
+* the phase and envelope integrals by the same fixed piecewise-quadratic cumulative rule, with
+  its weights built once per grid (:class:`controllers.gms.grid_rules.GridRule`) and applied
+  as products and one ``cumsum`` instead of scipy's general unequal-interval path;
+* the coefficient derivatives by the same differences, built once, and only where they are
+  used (first order needs :math:`\Omega` on the grid but :math:`\Omega'` at ``x[0]`` only);
+  where a coefficient comes with exact derivatives (an object with a ``derivative(nu)``
+  method, e.g. :class:`scipy.interpolate.CubicSpline`) those are used instead;
+* the real combination :math:`a\,e^{-\frac12\int\omega_1} R\cos(\theta - \phi)` (one cosine)
+  instead of two complex exponentials; the envelope integral is skipped when
+  :math:`\omega_1 \equiv 0`.
+
+Equality with the full path. With sampled coefficients (arrays or plain callables) every
+operation is one of the full path's, up to the grouping of a product and the cosine form, so the
+results agree to rounding: a few units of :math:`\epsilon` per operation, times the phase
+:math:`|\theta|` in radians for the trigonometric part. With exact derivatives the results
+differ from the full path by the full path's own :math:`O(h^2)` difference error in the slow
+factor, and are the more accurate of the two.
+
+Past the first sign change of :math:`q` or :math:`\Omega` (and of :math:`P_2` for
+``order=2``, :mod:`controllers.gms.reference`) the total is NaN, as in the full path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from controllers.gms.clock import FloatArray, cumulative_integral, second_derivative
+from controllers.gms.grid_rules import GridRule
+from controllers.gms.reference import (
+    LiouvilleDerivatives,
+    liouville_derivatives,
+    second_order_shift,
+)
+from controllers.gms.second_order import Coefficient, _grid, _sample, _scalar
+
+__all__ = ["Differentiable", "Order", "propagate"]
+
+Order = Literal[1, 2]
+_ORDERS = (1, 2)
+Array = NDArray[np.float64]
+
+
+@runtime_checkable
+class Differentiable(Protocol):
+    """A coefficient with exact derivatives (scipy's splines and ``PPoly`` qualify)."""
+
+    def __call__(self, x: FloatArray) -> ArrayLike:
+        """Values at ``x``."""
+        ...
+
+    def derivative(self, nu: int = 1) -> Callable[[FloatArray], ArrayLike]:
+        """The ``nu``-th derivative as a callable of ``x``."""
+        ...
+
+
+def check_order(order: object) -> int:
+    """``order`` as an int after checking it is 1 or 2 (numpy integers accepted)."""
+    if isinstance(order, bool) or not isinstance(order, int | np.integer) or order not in _ORDERS:
+        raise ValueError(f"order must be 1 or 2, got {order!r}")
+    return int(order)
+
+
+def _derivatives(name: str, value: Coefficient, x: FloatArray, count: int) -> list[Array] | None:
+    """Exact derivatives 1..count of a :class:`Differentiable` coefficient on ``x``, else None."""
+    derivative = getattr(value, "derivative", None)
+    if not (callable(value) and callable(derivative)):
+        return None
+    return [_sample(f"{name} derivative {k}", derivative(k), x) for k in range(1, count + 1)]
+
+
+def _exact_liouville(rule: GridRule, w1: Array, w0: Array, d_w1: list[Array] | None,
+                     d_w0: list[Array] | None) -> LiouvilleDerivatives:
+    r""":math:`\Omega', \Omega''` from the coefficients' derivatives (differences where missing)."""
+    x = rule.x
+    if d_w1 is None:
+        s1 = second_derivative(w1, x)
+        d_w1 = [rule.derivative(w1), s1, rule.derivative(s1)]
+    if d_w0 is None:
+        d_w0 = [rule.derivative(w0), second_derivative(w0, x)]
+    a1, a2, a3 = d_w1
+    b1, b2 = d_w0
+    return LiouvilleDerivatives(b1 - 0.5 * w1 * a1 - 0.5 * a2,
+                                b2 - 0.5 * (a1**2 + w1 * a2) - 0.5 * a3)
+
+
+def _first_change(p: Array) -> NDArray[np.intp]:
+    """Per row, :func:`controllers.gms.turning_points.first_sign_change` of ``p`` (M, N)."""
+    s0 = np.sign(p[:, :1])
+    bad = p * s0 <= 0.0
+    idx = bad.argmax(axis=1)
+    hit = bad[np.arange(p.shape[0]), idx]
+    return np.asarray(np.where(hit, idx, p.shape[1]), dtype=np.intp)
+
+
+def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | None,
+             y0: Array, dy0: Array) -> Array:
+    """LG total of the invariant ``p`` (M, n) for rows with no sign change, fitted at ``x[0]``.
+
+    ``w1`` is None when omega1 vanishes identically (no envelope integral).
+    """
+    def integral(f: Array) -> Array:
+        if rule is not None:
+            return rule.cumulative(f)
+        return np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
+
+    rate = np.sqrt(np.abs(p))
+    amp = 1.0 / np.sqrt(rate)
+    theta = integral(rate)
+    p0, amp0, rate0 = p[:, 0], amp[:, 0], rate[:, 0]
+    lam0 = -dp0 / (4.0 * p0)
+    if w1 is not None:
+        lam0 = lam0 - 0.5 * w1[:, 0]
+        amp *= np.exp(-0.5 * integral(w1))
+    osc = p0 > 0.0
+    if osc.all():  # the usual case: no masks
+        return _oscillatory(amp, theta, amp0, rate0, lam0, y0, dy0)
+    out = np.empty(p.shape)
+    if osc.any():
+        out[osc] = _oscillatory(amp[osc], theta[osc], amp0[osc], rate0[osc], lam0[osc],
+                                y0[osc], dy0[osc])
+    e = ~osc
+    c_plus = (dy0[e] - (lam0[e] - rate0[e]) * y0[e]) / (amp0[e] * 2.0 * rate0[e])
+    c_minus = y0[e] / amp0[e] - c_plus
+    out[e] = amp[e] * (c_plus[:, None] * np.exp(theta[e]) + c_minus[:, None] * np.exp(-theta[e]))
+    return out
+
+
+def _oscillatory(amp: Array, theta: Array, amp0: Array, rate0: Array, lam0: Array, y0: Array,
+                 dy0: Array) -> Array:
+    """``amp (a cos(theta) + b sin(theta))`` fitted to ``y0, dy0``, as one cosine per point."""
+    a = y0 / amp0
+    b = (dy0 - lam0 * y0) / (rate0 * amp0)
+    theta -= np.arctan2(b, a)[:, None]
+    np.cos(theta, out=theta)
+    theta *= amp
+    theta *= np.hypot(a, b)[:, None]
+    return theta
+
+
+def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order: int,
+              d_w1: list[Array] | None = None, d_w0: list[Array] | None = None) -> Array:
+    """The lean total for a stack of profiles on one grid (the kernel of the public functions).
+
+    Parameters
+    ----------
+    rule : GridRule
+        The grid's rules (``N`` points).
+    w1, w0 : ndarray, shape (M, N)
+        Validated coefficients.
+    y0, dy0 : ndarray, shape (M,)
+        Initial conditions.
+    order : {1, 2}
+        First order (``slow="full"``) or with the second-order correction (``slow="second"``).
+    d_w1, d_w0 : list of ndarray, optional
+        Exact derivatives of ``w1`` (first to third) and ``w0`` (first and second), same shape.
+
+    Returns
+    -------
+    ndarray, shape (M, N)
+        The totals, NaN from each row's first sign change of ``q``, ``Omega`` (or ``P_2``) on.
+    """
+    x = rule.x
+    flat = not w1.any()
+    q = w0 if flat else w0 - 0.25 * w1**2  # (w0 - 0.25 * 0 is w0 exactly)
+    exact = d_w1 is not None or d_w0 is not None
+    if d_w1 is not None:
+        dw1 = d_w1[0]
+    else:
+        dw1 = np.zeros_like(w1) if flat else rule.derivative(w1)
+    om = q if flat and d_w1 is None else q - 0.5 * dw1
+    d_om: LiouvilleDerivatives | None = None
+    if exact:
+        d_om = _exact_liouville(rule, w1, w0, d_w1, d_w0)
+    if order == 1:
+        p = om
+        if d_om is not None:
+            dp0 = d_om.d1[:, 0]
+        else:  # Omega'(x0) = q'(x0) - omega1''(x0)/2, from the first four points only
+            dp0 = rule.start_slope(q)
+            if not flat:
+                dp0 = dp0 - 0.5 * second_derivative(w1[:, :4], x[:4])[:, 0]
+        n = _first_change(q) if flat else np.minimum(_first_change(q), _first_change(om))
+    else:
+        if d_om is None:
+            d_om = liouville_derivatives(w1, q, rule.derivative,
+                                         lambda f: second_derivative(f, x))
+        g = second_order_shift(om, d_om)
+        with np.errstate(invalid="ignore"):
+            p = om + g
+        dp0 = d_om.d1[:, 0] + rule.start_slope(g)
+        n = np.minimum(_first_change(q), _first_change(om))
+        n = np.minimum(n, _first_change(np.where(np.isfinite(p), p, 0.0)))
+    w1_used = None if flat else w1
+    out = np.full(p.shape, np.nan)
+    whole = n == x.size
+    if whole.all():
+        return _combine(rule, x, p, dp0, w1_used, y0, dy0)
+    if whole.any():
+        out[whole] = _combine(rule, x, p[whole], dp0[whole],
+                              None if w1_used is None else w1_used[whole], y0[whole], dy0[whole])
+    for i in np.flatnonzero(~whole & (n > 0)):  # a turning point: integrate up to it only
+        k = int(n[i])
+        sub = GridRule.on(x[:k]) if k >= 3 else None
+        out[i, :k] = _combine(sub, x[:k], p[i:i + 1, :k], dp0[i:i + 1],
+                              None if w1_used is None else w1_used[i:i + 1, :k],
+                              y0[i:i + 1], dy0[i:i + 1])[0]
+    return out
+
+
+def propagate(
+    x: ArrayLike,
+    omega1: Coefficient,
+    omega0: Coefficient,
+    y0: float,
+    dy0: float,
+    *,
+    order: Order = 1,
+) -> FloatArray:
+    r"""GMS total of :math:`y'' + \omega_1 y' + \omega_0 y = 0` on a grid, nothing else.
+
+    Parameters
+    ----------
+    x : array_like
+        Strictly increasing 1-D grid, at least 3 points (units [x]).
+    omega1, omega0 : array_like, callable or Differentiable
+        Damping (1/[x]) and stiffness (1/[x]^2): samples on ``x``, a vectorised callable, or
+        an object with a ``derivative(nu)`` method (e.g. :class:`scipy.interpolate.CubicSpline`),
+        whose exact derivatives then replace the grid differences in the slow factor.
+    y0, dy0 : float
+        ``y(x[0])`` ([y]) and ``y'(x[0])`` ([y]/[x]).
+    order : {1, 2}, optional
+        1: the first-order solution (``solve_second_order(..., slow="full").total``); 2: with the
+        second-order correction (``slow="second"``; :mod:`controllers.gms.reference`).
+
+    Returns
+    -------
+    ndarray
+        ``y`` on ``x`` ([y]); NaN from the first turning point on. Equal to the full path's
+        ``total`` to rounding for sampled coefficients (module docstring).
+
+    Raises
+    ------
+    ValueError
+        For a grid that is not 1-D, shorter than 3 or not increasing; coefficients of the wrong
+        shape, complex, NaN or inf; non-finite initial conditions; an ``order`` other than 1, 2.
+    """
+    order_ = check_order(order)
+    xg = _grid(x)
+    w1 = _sample("omega1", omega1, xg)
+    w0 = _sample("omega0", omega0, xg)
+    d_w1 = _derivatives("omega1", omega1, xg, 3 if order_ == 2 else 2)
+    d_w0 = _derivatives("omega0", omega0, xg, 2 if order_ == 2 else 1)
+    if d_w1 is not None and len(d_w1) < 3:  # first order uses Omega' only: no third derivative
+        d_w1.append(np.zeros_like(xg))
+    if d_w0 is not None and len(d_w0) < 2:
+        d_w0.append(np.zeros_like(xg))
+    y = np.array([_scalar("y0", y0)])
+    dy = np.array([_scalar("dy0", dy0)])
+    rule = GridRule.on(xg)
+    stack = [None if d is None else [v[None, :] for v in d] for d in (d_w1, d_w0)]
+    return np.asarray(lean_rows(rule, w1[None, :], w0[None, :], y, dy, order_, stack[0],
+                                stack[1])[0])
+
