@@ -6,6 +6,10 @@ Solvers
     * ``GMS``: :func:`controllers.gms.solve_second_order` (``.total``, ``slow="full"``) on a grid
       that contains the evaluation points (its output lives on its grid only). Timed: building
       the grid and the coefficient arrays, and the call.
+    * ``GMS-lean``, ``GMS-2``: :func:`controllers.gms.propagate` (the lean path, only the total)
+      with ``order=1`` (the same solution as ``GMS``, to rounding) and ``order=2`` (the
+      second-order correction), on the same grid and samples as ``GMS``; each gets its own
+      equal-accuracy comparison. Timed: building the grid and coefficients, and the call.
     * ``DOP853``, ``LSODA``: :func:`scipy.integrate.solve_ivp` on the first-order system,
       ``t_eval`` at the evaluation points, ``atol = 1e-3 rtol * A * [1, w(x0)]`` with
       ``A = hypot(y0, y0'/w(x0))`` the initial amplitude and ``w = sqrt(omega0)``.
@@ -38,6 +42,17 @@ Cases
       ``rtol = 1e-13`` on the same splines (its distance to the ``rtol = 1e-12`` solution is
       recorded as the reference's uncertainty).
 
+    * ``airy``: ``y'' + x y = 0`` on ``[4, 100]`` (105 cycles; the turning point at 0 is
+      outside, slowness ``x^-1.5 <= 1/8``), sine-like start, exact ``A Ai(-x) + B Bi(-x)``.
+    * ``minor-circle-sp``: the short-period mode of the r_bar = 0.5, eps = 1e-3 minor circle
+      (:func:`minor_circle_case`, about 18 cycles), as a sampled case on 4001 samples.
+
+Batched path
+    On every Bessel case, :func:`controllers.gms.propagate_batch` on ``M = 1, 10, 100, 1000``
+    profiles (``c`` scaled by ``1 +- 10 %``), building the ``(M, N)`` stack inside the timing;
+    per-profile time = time / M, compared with the best single peer at the accuracy of the
+    variant of the same order. Every profile's error is checked against its exact solution.
+
 Error metric
     ``max |y - y_ref| / max |y_ref|`` over the ``M`` evaluation points, the same points for every
     solver.
@@ -60,6 +75,7 @@ import argparse
 import contextlib
 import cProfile
 import dataclasses
+import functools
 import importlib
 import json
 import math
@@ -85,7 +101,7 @@ from scipy.integrate import solve_ivp, trapezoid
 from scipy.interpolate import CubicSpline
 from tqdm import tqdm
 
-from controllers.gms import solve_second_order
+from controllers.gms import propagate, propagate_batch, solve_second_order
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -101,6 +117,9 @@ RICCATI_EPS = tuple(10.0**-k for k in range(2, 13))
 PYOSCODE_RTOLS = tuple(10.0**-k for k in range(2, 11))
 PYOSCODE_GRIDS = (1, 10, 100)
 PEER_FAMILIES = ("DOP853", "LSODA", "riccati", "riccati*", "pyoscode")
+VARIANTS = {"GMS-lean": 1, "GMS-2": 2}  # family -> order of propagate()
+BATCH_SIZES = (1, 10, 100, 1000)
+AIRY_SPAN = (4.0, 100.0)
 _RICCATI_EVOLVE: Any = importlib.import_module("riccati.evolve")
 
 
@@ -305,6 +324,68 @@ def shuttle_case(points: int = POINTS) -> Case:
                         info=info)
 
 
+class AiryCoefficients:
+    """``omega1 = 0``, ``omega0 = x``: ``y'' + x y = 0``, solved by ``Ai(-x)``, ``Bi(-x)``."""
+
+    def omega(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        x = np.asarray(x, dtype=float)
+        return np.zeros_like(x), x
+
+    def rhs(self, t: float, y: FloatArray) -> FloatArray:
+        return np.array([y[1], -t * y[0]])
+
+
+def airy_case(points: int = POINTS, span: tuple[float, float] = AIRY_SPAN) -> Case:
+    """Airy on ``[4, 100]`` (turning point at 0; slowness ``x^-1.5`` <= 1/8), sine-like start."""
+    x0, x1 = span
+    xeval = np.linspace(x0, x1, points)
+    y0, dy0 = 0.0, math.sqrt(x0)
+    ai, aip, bi, bip = special.airy(-x0)
+    a, b = np.linalg.solve(np.array([[ai, bi], [-aip, -bip]]), [y0, dy0])
+
+    def exact(x: FloatArray) -> FloatArray:
+        v = special.airy(-x)
+        return np.asarray(a * v[0] + b * v[2])
+
+    def gms_grid(k: int) -> tuple[FloatArray, FloatArray, FloatArray, IntArray]:
+        x = np.linspace(x0, x1, k * (points - 1) + 1)
+        return x, np.zeros_like(x), x, np.arange(0, x.size, k)
+
+    zeta1 = 2.0 / 3.0 * x1**1.5
+    info = {
+        "kind": "airy", "interval": [x0, x1], "initial_conditions": "sine-like",
+        "reference": "A Ai(-x) + B Bi(-x), scipy.special",
+        "reference_uncertainty": 10.0 * float(np.finfo(float).eps) * zeta1,
+        "gms_grid": "the evaluation points (uniform); grid xk: k-fold uniform refinement",
+    }
+    cycles = 2.0 / 3.0 * (x1**1.5 - x0**1.5) / (2.0 * math.pi)
+    return Case(name="airy", cycles=cycles, x0=x0, x1=x1, xeval=xeval, y0=y0, dy0=dy0,
+                yref=exact(xeval), coefficients=AiryCoefficients, gms_grid=gms_grid, info=info)
+
+
+def minor_circle_case(points: int = POINTS, samples: int = 4001) -> Case:
+    """The short-period mode along the r_bar = 0.5, eps = 1e-3 minor circle (about 18 cycles).
+
+    Its clocks are the frozen short-period pair ``lambda(t)`` of the longitudinal block, so the
+    mode equation is ``y'' - 2 Re(lambda) y' + |lambda|^2 y = 0`` in seconds. The pair's
+    coefficients on the profile's 61 points are splined (cubic) onto ``samples`` points, which
+    are then the case's samples.
+    """
+    from controllers.gms import sine_like
+    from hypergym.models.minor_circle import minor_circle_ltv
+    from hypergym.trajectories import cached_profile
+
+    ltv = minor_circle_ltv(cached_profile(0.5, 1e-3, None))
+    lam = ltv.eigenvalues("long")
+    pair = lam[np.arange(lam.shape[0]), np.argmax(lam.imag, axis=1)]  # fastest oscillation
+    t = np.linspace(ltv.t[0], ltv.t[-1], samples)
+    w1, w0 = SplineCoefficients(ltv.t, -2.0 * pair.real, np.abs(pair) ** 2).omega(t)
+    y0, dy0 = sine_like(t, w1, w0)
+    info = {"initial_conditions": "sine-like", "variable": "t (s)",
+            "mode": "short period, r_bar = 0.5, eps = 1e-3 (cached_profile)"}
+    return sampled_case("minor-circle-sp", t, w1, w0, y0, dy0, points, info=info)
+
+
 # ---------------------------------------------------------------------------------------------
 # Solvers
 
@@ -444,6 +525,19 @@ def pyoscode_spec(rtol: float, grid: int = 10) -> Spec:
                 lambda case: run_pyoscode(case, rtol, grid))
 
 
+def run_lean(case: Case, order: int) -> FloatArray:
+    """:func:`controllers.gms.propagate` (the lean path) at ``case.xeval`` on the base grid."""
+    x, w1, w0, idx = case.gms_grid(1)
+    return np.asarray(propagate(x, w1, w0, case.y0, case.dy0, order=order)[idx])
+
+
+def variant_specs() -> list[Spec]:
+    """The lean first-order path and the second-order path (each compared on its own)."""
+    return [Spec(family, f"order {order}", {"order": order}, functools.partial(run_lean,
+                                                                            order=order))
+            for family, order in VARIANTS.items()]
+
+
 def headline_specs() -> list[Spec]:
     """The table's solvers: GMS and each peer at two settings."""
     return [
@@ -578,14 +672,22 @@ def cheapest_within(measurements: Sequence[Measurement], target: float) -> Measu
 def warm_up() -> None:
     """Run every solver once on a tiny case (imports, first-call setup); not timed."""
     case = bessel_case(2.0, points=101)
-    for spec in [gms_spec(1), ivp_spec("DOP853", 1e-6), ivp_spec("LSODA", 1e-6),
-                 riccati_spec(1e-6), riccati_spec(1e-6, stable=True), pyoscode_spec(1e-4)]:
+    for spec in [gms_spec(1), *variant_specs(), ivp_spec("DOP853", 1e-6),
+                 ivp_spec("LSODA", 1e-6), riccati_spec(1e-6), riccati_spec(1e-6, stable=True),
+                 pyoscode_spec(1e-4)]:
         spec.run(case)
+    run_batch(case, np.full(3, case.info["c"]), 1)
 
 
 def run_case(case: Case, repeats: int, sweep_repeats: int, quick: bool,
-             bar: tqdm | None = None, drain: Callable[[], str] | None = None) -> dict[str, Any]:
-    """All measurements for one case, as a JSON-ready dict."""
+             bar: tqdm | None = None, drain: Callable[[], str] | None = None,
+             variants: Sequence[Spec] = ()) -> dict[str, Any]:
+    """All measurements for one case, as a JSON-ready dict.
+
+    ``variants`` are further GMS paths (:func:`variant_specs`); each gets its own
+    equal-accuracy comparison against the same sweeps, which then run on to the smallest of
+    their errors (the solve_ivp sweeps stop at the first ``rtol`` reaching it).
+    """
     cache: dict[str, Measurement] = {}
 
     def get(spec: Spec, reps: int) -> Measurement:
@@ -600,59 +702,81 @@ def run_case(case: Case, repeats: int, sweep_repeats: int, quick: bool,
     headline = [get(s, repeats) for s in headline_specs()]
     gms = headline[0]
     grid_study = [gms, *[get(s, repeats) for s in grid_study_specs(case, quick)]]
+    extra = [get(s, repeats) for s in variants]
     target = gms.error
+    stop_at = min([target, *[m.error for m in extra]])
     sweeps: dict[str, list[Measurement]] = {}
     for family in PEER_FAMILIES:
         specs = sweep_specs(family, quick)
         done: list[Measurement] = []
         for j, spec in enumerate(specs):
             done.append(get(spec, sweep_repeats))
-            if family in EARLY_STOP and done[-1].error <= target:
+            if family in EARLY_STOP and done[-1].error <= stop_at:
                 if bar is not None:
                     bar.update(len(specs) - j - 1)
                 break
         sweeps[family] = done
-    per_family = {f: cheapest_within(sweeps[f], target) for f in PEER_FAMILIES}
-    found = [m for m in per_family.values() if m is not None]
-    best = min(found, key=lambda m: m.time_s) if found else None
-
-    def row(m: Measurement) -> dict[str, Any]:
-        d = m.as_dict()
-        d["ratio_to_gms"] = _num(m.time_s / gms.time_s)
-        return d
-
+    row = m_row(gms)
     return {
         "name": case.name, "cycles": case.cycles, "points": int(case.xeval.size), **case.info,
         "gms": row(gms),
         "table": [row(m) for m in headline],
         "gms_grid_study": [row(m) for m in grid_study],
         "sweeps": {f: [row(m) for m in ms] for f, ms in sweeps.items()},
-        "equal_accuracy": {
-            "target_error": _num(target),
-            "gms_time_s": _num(gms.time_s),
-            "per_family": {f: (row(m) if m else None) for f, m in per_family.items()},
-            "best": row(best) if best else None,
-            "best_ratio_to_gms": _num(best.time_s / gms.time_s) if best else None,
-            "best_ratio_to_gms_min_times": (_num(best.time_min_s / gms.time_min_s) if best
-                                            else None),
-            "goal_10x_met": bool(best is None or best.time_s >= 10.0 * gms.time_s),
-        },
+        "equal_accuracy": equal_accuracy(gms, sweeps, row),
+        "variants": {m.family: {"measurement": m.as_dict(),
+                                "equal_accuracy": equal_accuracy(m, sweeps, m_row(m))}
+                     for m in extra},
+    }
+
+
+def m_row(ref: Measurement) -> Callable[[Measurement], dict[str, Any]]:
+    """JSON row of a measurement with its time ratio to ``ref``."""
+    def row(m: Measurement) -> dict[str, Any]:
+        d = m.as_dict()
+        d["ratio_to_gms"] = _num(m.time_s / ref.time_s)
+        return d
+    return row
+
+
+def equal_accuracy(gms: Measurement, sweeps: dict[str, list[Measurement]],
+                   row: Callable[[Measurement], dict[str, Any]]) -> dict[str, Any]:
+    """The cheapest setting of each peer with error <= ``gms.error``, and the best of them."""
+    target = gms.error
+    per_family = {f: cheapest_within(sweeps[f], target) for f in PEER_FAMILIES}
+    found = [m for m in per_family.values() if m is not None]
+    best = min(found, key=lambda m: m.time_s) if found else None
+    return {
+        "target_error": _num(target),
+        "gms_time_s": _num(gms.time_s),
+        "per_family": {f: (row(m) if m else None) for f, m in per_family.items()},
+        "best": row(best) if best else None,
+        "best_ratio_to_gms": _num(best.time_s / gms.time_s) if best else None,
+        "best_ratio_to_gms_min_times": (_num(best.time_min_s / gms.time_min_s) if best
+                                        else None),
+        "goal_10x_met": bool(best is None or best.time_s >= 10.0 * gms.time_s),
     }
 
 
 def planned_runs(cases: Sequence[Case], quick: bool) -> int:
-    """Progress-bar total: headline + grid study + every sweep setting, per case."""
-    per = len(headline_specs()) + sum(len(sweep_specs(f, quick)) for f in PEER_FAMILIES)
+    """Progress-bar total: headline + variants + grid study + every sweep setting, per case."""
+    per = len(headline_specs()) + len(VARIANTS) + sum(len(sweep_specs(f, quick))
+                                                      for f in PEER_FAMILIES)
     return sum(per + len(grid_study_specs(c, quick)) for c in cases)
 
 
-def profile_gms(case: Case, calls: int = 20, top: int = 5) -> list[dict[str, Any]]:
-    """cProfile of ``calls`` GMS calls on ``case``: the ``top`` functions by own time."""
-    run_gms(case)
+def profile_gms(case: Case, calls: int = 20, top: int = 5,
+                run: Callable[[Case], object] = run_gms) -> list[dict[str, Any]]:
+    """cProfile of ``calls`` GMS calls on ``case``: the ``top`` functions by own time.
+
+    numpy's ufuncs (``cos``, ``sqrt``, products) are not profiled on their own: their time is
+    the own time of the function that calls them.
+    """
+    run(case)
     prof = cProfile.Profile()
     prof.enable()
     for _ in range(calls):
-        run_gms(case)
+        run(case)
     prof.disable()
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
     rows = []
@@ -662,6 +786,47 @@ def profile_gms(case: Case, calls: int = 20, top: int = 5) -> list[dict[str, Any
                      "cumtime_ms_per_call": 1e3 * cumtime / calls})
     rows.sort(key=lambda r: r["tottime_ms_per_call"], reverse=True)
     return rows[:top]
+
+
+def batch_profiles(case: Case, m: int, seed: int = 0) -> tuple[FloatArray, FloatArray]:
+    """``m`` Bessel profiles around ``case`` (``c`` scaled by 1 +- 10 %): ``(c, x)``."""
+    scale = 1.0 + 0.1 * np.random.default_rng(seed).uniform(-1.0, 1.0, m)
+    return case.info["c"] * scale, case.gms_grid(1)[0]
+
+
+def run_batch(case: Case, c: FloatArray, order: int) -> FloatArray:
+    """:func:`controllers.gms.propagate_batch` on the Bessel stack ``c`` (built inside)."""
+    x = np.linspace(case.x0, case.x1, case.xeval.size)
+    w0 = c[:, None] * np.exp(case.info["lambda"] * x)
+    return np.asarray(propagate_batch(x, np.zeros(x.size), w0, 0.0, np.sqrt(c), order=order))
+
+
+def batch_study(case: Case, variant_rows: dict[str, Any], repeats: int,
+                sizes: Sequence[int] = BATCH_SIZES) -> list[dict[str, Any]]:
+    """Per-profile cost of the batched path at each ``M``, against the best single peer.
+
+    The peer time is that case's best peer at the accuracy of the single-profile variant of
+    the same order (``variant_rows``); the batch's own error is checked on every profile
+    against its exact Bessel solution.
+    """
+    rows = []
+    for family, order in VARIANTS.items():
+        best = variant_rows[family]["equal_accuracy"]["best"]
+        for m in sizes:
+            c, x = batch_profiles(case, m)
+            timing = time_call(functools.partial(run_batch, case, c, order), repeats)
+            errors = [relative_error(y, bessel_exact(x, ci, case.info["lambda"], 0.0,
+                                                     math.sqrt(ci)))
+                      for y, ci in zip(timing.result, c, strict=True)]
+            per = timing.median / m
+            rows.append({
+                "family": family, "order": order, "M": m, "time_s": timing.median,
+                "per_profile_s": per, "runs": len(timing.runs), "error_max": max(errors),
+                "best_peer": best["label"] if best else None,
+                "best_peer_time_s": best["time_s"] if best else None,
+                "ratio_best_peer_to_per_profile": (best["time_s"] / per) if best else None,
+            })
+    return rows
 
 
 def machine_info() -> dict[str, Any]:
@@ -707,6 +872,19 @@ def summarise(cases: Sequence[dict[str, Any]]) -> dict[str, Any]:
                                                                 1)[0])
         out["best_peer_at_gms_accuracy_vs_cycles"] = {
             c["name"]: (c["equal_accuracy"]["best"] or {}).get("label") for c in bessel}
+    out["variants"] = {c["name"]: {f: {"error": v["measurement"]["error"],
+                                       "time_s": v["measurement"]["time_s"],
+                                       "best_ratio": v["equal_accuracy"]["best_ratio_to_gms"],
+                                       "goal_10x_met": v["equal_accuracy"]["goal_10x_met"]}
+                                   for f, v in c.get("variants", {}).items()} for c in cases}
+    out["second_order_gain"] = {
+        c["name"]: _num(c["variants"]["GMS-lean"]["measurement"]["error"]
+                        / c["variants"]["GMS-2"]["measurement"]["error"])
+        for c in cases if set(VARIANTS) <= set(c.get("variants", {}))}
+    out["batch_goal_100x_at_M1000"] = {
+        f"{c['name']} {r['family']}": bool((r["ratio_best_peer_to_per_profile"] or math.inf)
+                                           >= 100.0)
+        for c in cases for r in c.get("batch", []) if r["M"] == 1000}
     return out
 
 
@@ -763,7 +941,41 @@ def format_report(results: dict[str, Any]) -> str:
                      f"{_fmt_r(eq['best_ratio_to_gms_min_times']).strip()})  "
                      f"10x goal {verdict}")
         lines.append("")
-    return "\n".join(lines)
+    return "\n".join(lines + variant_report(results))
+
+
+def variant_report(results: dict[str, Any]) -> list[str]:
+    """Tables of the lean and second-order paths and of the batched path."""
+    lines = ["Lean (order 1) and second-order (order 2) paths: each against the cheapest peer "
+             "setting with error <= its own", ""]
+    head = (f"{'case':<16} {'path':<9} {'error':>9} {'time[ms]':>9}  {'best peer':<30} "
+            f"{'time[ms]':>9} {'ratio':>7}  10x")
+    lines += [head, "-" * len(head)]
+    for c in results["cases"]:
+        for fam, v in c.get("variants", {}).items():
+            m, eq = v["measurement"], v["equal_accuracy"]
+            best = eq["best"]
+            lines.append(f"{c['name']:<16} {fam:<9} {_fmt_e(m['error'])} {_fmt_t(m['time_s'])}  "
+                         f"{(best['label'] if best else '(none reached it)'):<30} "
+                         f"{_fmt_t(best['time_s'] if best else None)} "
+                         f"{_fmt_r(eq['best_ratio_to_gms'])}  "
+                         f"{'met' if eq['goal_10x_met'] else 'NOT met'}")
+    gains = results["summary"].get("second_order_gain", {})
+    if gains:
+        lines += ["", "Second-order gain (error order 1 / error order 2): " + ", ".join(
+            f"{k} {v:.3g}" for k, v in gains.items() if v is not None)]
+    rows = [(c["name"], r) for c in results["cases"] for r in c.get("batch", [])]
+    if rows:
+        lines += ["", "Batched path (propagate_batch): per-profile time at M profiles; ratio = "
+                  "best single peer at that order's accuracy / per-profile time", ""]
+        head = (f"{'case':<16} {'path':<9} {'M':>5} {'per prof[ms]':>12} {'err max':>9}  "
+                f"{'ratio':>7}")
+        lines += [head, "-" * len(head)]
+        for name, r in rows:
+            lines.append(f"{name:<16} {r['family']:<9} {r['M']:>5} "
+                         f"{1e3 * r['per_profile_s']:12.4f} {_fmt_e(r['error_max'])}  "
+                         f"{_fmt_r(r['ratio_best_peer_to_per_profile'])}")
+    return lines
 
 
 _COLORS = {"GMS": "k", "DOP853": "tab:blue", "LSODA": "tab:orange", "riccati": "tab:green",
@@ -799,6 +1011,11 @@ def plot_results(results: dict[str, Any], path: Path) -> None:
                 ax.scatter(shown(r["error"]), r["time_s"], s=60 if r["family"] == "GMS" else 36,
                            marker="*" if r["family"] == "GMS" else markers[j % len(markers)],
                            color=_COLORS[r["family"]], label=r["label"], zorder=3)
+        for fam, v in c.get("variants", {}).items():
+            m = v["measurement"]
+            if m["error"] and m["time_s"]:
+                ax.scatter(shown(m["error"]), m["time_s"], s=70, zorder=4, color="k",
+                           marker="P" if fam == "GMS-lean" else "X", label=f"{fam} (propagate)")
         for r in c["gms_grid_study"][1:]:
             if r["error"] and r["time_s"]:
                 ax.scatter(r["error"], r["time_s"], s=25, marker="*", color="0.5", zorder=3,
@@ -849,8 +1066,8 @@ def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
     warm_up()
     cases = [bessel_case(n, points) for n in (QUICK_CYCLES if quick else BESSEL_CYCLES)]
     if not quick:
-        tqdm.write("building the Shuttle case (model + DOP853 reference at rtol 1e-13) ...")
-        cases.append(shuttle_case(points))
+        tqdm.write("building the Shuttle, Airy and minor-circle cases (references) ...")
+        cases += [shuttle_case(points), airy_case(points), minor_circle_case(points)]
     machine = machine_info()
     load, ncpu = machine["loadavg_start"], machine["cpu_count"] or 1
     machine["busy_at_start"] = bool(load and load[0] > 0.5 * ncpu)
@@ -862,11 +1079,22 @@ def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
             tqdm(total=planned_runs(cases, quick), unit="run", desc="(case, solver)",
                  file=terminal) as bar:
         for case in cases:
-            results_cases.append(run_case(case, repeats, sweep_repeats, quick, bar, drain))
+            results_cases.append(run_case(case, repeats, sweep_repeats, quick, bar, drain,
+                                          variants=variant_specs()))
+            if case.info.get("kind") == "bessel":
+                results_cases[-1]["batch"] = batch_study(case, results_cases[-1]["variants"],
+                                                         repeats)
             if hasattr(os, "getloadavg"):  # contention shows up in the timings: record it
                 results_cases[-1]["loadavg_after"] = list(os.getloadavg())
     profile = {} if quick else {c.name: profile_gms(c) for c in cases
                                 if c.name in ("bessel-10000", "shuttle")}
+    if not quick:  # where the lean, second-order and batched paths spend their time
+        big = next(c for c in cases if c.name == "bessel-10000")
+        stack = batch_profiles(big, 1000)[0]
+        profile["bessel-10000 GMS-lean"] = profile_gms(big, 200, run=lambda c: run_lean(c, 1))
+        profile["bessel-10000 GMS-2"] = profile_gms(big, 200, run=lambda c: run_lean(c, 2))
+        profile["bessel-10000 batch M=1000"] = profile_gms(
+            big, 3, run=lambda c: run_batch(c, stack, 1))
     machine["loadavg_end"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
     return {
         "benchmark": "gms_accuracy_speed",

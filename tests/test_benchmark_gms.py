@@ -176,3 +176,55 @@ def test_quick_run_end_to_end(bench, tmp_path, capsys):
     assert [c["name"] for c in data["cases"]] == ["bessel-10", "bessel-100"]
     assert (tmp_path / "gms_accuracy_speed_quick.png").exists()
     assert "Equal accuracy" in capsys.readouterr().out
+
+
+def test_airy_case_reference_is_the_solution(bench):
+    case = bench.airy_case(points=101)
+    # zeta = (2/3) x^1.5 advances by 2 pi cycles between x = 4 and 100
+    assert case.cycles == pytest.approx((2.0 / 3.0) * (1000.0 - 8.0) / (2.0 * math.pi))
+    sol = solve_ivp(case.coefficients().rhs, (case.x0, case.x1), [case.y0, case.dy0],
+                    method="DOP853", rtol=1e-12, atol=1e-14, t_eval=case.xeval)
+    assert bench.relative_error(sol.y[0], case.yref) < 1e-8
+
+
+def test_minor_circle_mode_case(bench):
+    case = bench.minor_circle_case(points=101, samples=401)
+    _, w1, w0, _ = case.gms_grid(1)
+    assert np.all(w0 - w1**2 / 4.0 > 0.0)  # the short period oscillates all along
+    assert 10.0 < case.cycles < 30.0
+    m = bench.measure(case, bench.variant_specs()[0], repeats=1)
+    assert m.failure is None and m.error < 3e-2
+
+
+def test_variants_and_batch_on_a_tiny_case(bench, tiny):
+    res = bench.run_case(tiny, repeats=1, sweep_repeats=1, quick=True,
+                         variants=bench.variant_specs())
+    lean, second = (res["variants"][f] for f in ("GMS-lean", "GMS-2"))
+    # the lean path is the full path's total to rounding; the second order is far better
+    # (first order ~1/(8 t0) = 1e-2 at t0 = 11, second (1/16)/t0^3 = 5e-5)
+    assert lean["measurement"]["error"] == pytest.approx(res["gms"]["error"], rel=1e-9)
+    assert second["measurement"]["error"] < lean["measurement"]["error"] / 100.0
+    for v in (lean, second):
+        eq = v["equal_accuracy"]
+        assert eq["target_error"] == v["measurement"]["error"]
+        if eq["best"] is not None:
+            assert eq["best"]["error"] <= eq["target_error"]
+    # the solve_ivp sweeps now run on to the second-order error
+    for fam in ("DOP853", "LSODA"):
+        errs = [m["error"] for m in res["sweeps"][fam]]
+        assert all(e > second["measurement"]["error"] for e in errs[:-1])
+    rows = bench.batch_study(tiny, res["variants"], repeats=1, sizes=(1, 3))
+    assert [(r["family"], r["M"]) for r in rows] == [("GMS-lean", 1), ("GMS-lean", 3),
+                                                    ("GMS-2", 1), ("GMS-2", 3)]
+    for r in rows:
+        assert r["per_profile_s"] > 0.0
+        single = (lean if r["order"] == 1 else second)["measurement"]["error"]
+        # c within 10 % of the case's, t0 ~ sqrt(c): first-order errors (~1/t0) within 5 %,
+        # second-order ones (~1/t0^3) within 15 %
+        assert r["error_max"] == pytest.approx(single, rel=0.2)
+    res["batch"] = rows
+    results = {"machine": bench.machine_info(), "settings": {"points": 101},
+               "cases": [res], "summary": bench.summarise([res]), "gms_profile_top5": {}}
+    text = bench.format_report(results)
+    assert "Batched path" in text and "GMS-2" in text and "Second-order gain" in text
+    assert results["summary"]["second_order_gain"]["bessel-3"] > 100.0

@@ -18,10 +18,12 @@ from numpy.typing import ArrayLike
 
 from controllers.gms.clock import FloatArray
 from controllers.gms.grid_rules import GridRule
-from controllers.gms.lean import Order, check_order, lean_rows
+from controllers.gms.lean import check_order, lean_rows
 from controllers.gms.second_order import _grid, _real_finite
 
 __all__ = ["propagate_batch"]
+
+_CHUNK = 1 << 16  # grid values per pass (about 0.5 MB per temporary array)
 
 Stack = ArrayLike | Callable[[FloatArray], ArrayLike]
 """Coefficients of ``M`` profiles: an ``(M, N)`` array (or ``(N,)``, shared by all), or a
@@ -35,6 +37,8 @@ def _stack(name: str, value: Stack, x: FloatArray) -> FloatArray:
     if arr.ndim != 2 or arr.shape[1] != x.size or arr.shape[0] == 0:
         raise ValueError(f"{name} must have shape (M, {x.size}) (M >= 1 profiles on the grid) "
                          f"or ({x.size},), got {arr.shape}")
+    if arr.dtype == np.float64 and np.isfinite(arr).all():
+        return arr  # valid as given: no copy (the kernel does not write to its inputs)
     return _real_finite(arr, name)
 
 
@@ -53,7 +57,7 @@ def propagate_batch(
     y0: ArrayLike,
     dy0: ArrayLike,
     *,
-    order: Order = 1,
+    order: int = 1,
 ) -> FloatArray:
     r"""GMS totals of ``M`` equations :math:`y'' + \omega_1 y' + \omega_0 y = 0` on one grid.
 
@@ -96,4 +100,10 @@ def propagate_batch(
         raise ValueError(f"the batch sizes do not match ({given}); each must be {m} or 1")
     w1, w0 = np.broadcast_to(w1, (m, xg.size)), np.broadcast_to(w0, (m, xg.size))
     a, b = np.broadcast_to(a, (m,)), np.broadcast_to(b, (m,))
-    return lean_rows(GridRule.on(xg), w1, w0, a, b, order_)
+    rule = GridRule.on(xg)
+    out = np.empty((m, xg.size))
+    step = max(1, _CHUNK // xg.size)  # rows per pass: the temporaries stay in the cache
+    for i in range(0, m, step):
+        rows = slice(i, i + step)
+        out[rows] = lean_rows(rule, w1[rows], w0[rows], a[rows], b[rows], order_)
+    return out

@@ -24,6 +24,7 @@ Error :math:`O(h^4)` per unit length for smooth integrands.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,7 +33,7 @@ from controllers.gms.clock import FloatArray
 
 __all__ = ["GridRule"]
 
-_Weights = tuple[FloatArray, FloatArray | float, FloatArray | float, FloatArray | float]
+_Weights = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
 _UNIFORM = 64.0 * float(np.finfo(float).eps)  # cell-width spread of a uniform grid, per |x|
 
 
@@ -49,6 +50,31 @@ def _parabola_weights(x21: FloatArray, x32: FloatArray) -> _Weights:
     return x21 / 6, 3 - x21_x31, 3 + x21x21_x31x32 + x21_x31, -x21x21_x31x32
 
 
+def _start_weights(dx: FloatArray) -> tuple[float, float, float]:
+    """Weights of ``f_0, f_1, f_2`` in numpy's one-sided second-order slope at ``x_0``."""
+    h1, h2 = float(dx[0]), float(dx[1])
+    return (-(2.0 * h1 + h2) / (h1 * (h1 + h2)), (h1 + h2) / (h1 * h2),
+            -h1 / (h2 * (h1 + h2)))
+
+
+@lru_cache(maxsize=16)
+def _uniform_pattern(n: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Stencil weights of each cell in sixths of the cell (uniform grid of ``n`` points).
+
+    Cell ``i`` is forward (parabola through ``i, i+1, i+2``: 2.5, 4, -0.5 on ``f_i, f_{i+1},
+    f_{i+2}``) for even ``i < n - 2`` and backward (through ``i-1, i, i+1``: -0.5, 4, 2.5 on
+    ``f_{i-1}, f_i, f_{i+1}``) otherwise, as in scipy.
+    """
+    fwd = np.zeros(n - 1, dtype=bool)
+    fwd[0:n - 2:2] = True
+    k0, k1 = np.where(fwd, 2.5, 4.0), np.where(fwd, 4.0, 2.5)
+    k2 = np.where(fwd[:-1], -0.5, 0.0)  # on f_{i+2}, cells 0 .. n-3
+    km = np.where(fwd[1:], 0.0, -0.5)  # on f_{i-1}, cells 1 .. n-2
+    for arr in (k0, k1, k2, km):
+        arr.flags.writeable = False
+    return k0, k1, k2, km
+
+
 @dataclass(frozen=True)
 class GridRule:
     """Quadrature and difference weights of one strictly increasing grid of ``N >= 3`` points.
@@ -63,11 +89,10 @@ class GridRule:
     """
 
     x: FloatArray
-    _fwd: _Weights
-    _bwd: _Weights
-    _last: tuple[float, float, float, float] | None
+    _cell: tuple[FloatArray, FloatArray, FloatArray, FloatArray]
     _grad: tuple[FloatArray, FloatArray | float, FloatArray]
     _h: FloatArray
+    _start: tuple[float, float, float]
 
     @classmethod
     def on(cls, x: FloatArray) -> GridRule:
@@ -85,7 +110,6 @@ class GridRule:
         """
         n = x.size
         dx = x[1:] - x[:-1]
-        m = (n - 1) // 2  # cells 0, 2, ... that have a next cell (forward parabola)
         dx1, dx2 = dx[:-1], dx[1:]
         s12 = dx1 + dx2
         # Uniform to the rounding of the coordinates: the weights are 5/12, 8/12, -1/12 of each
@@ -93,19 +117,21 @@ class GridRule:
         # which enters a cell integral multiplied by h f'/f (the weights' sum is exact).
         if float(dx.max() - dx.min()) <= _UNIFORM * max(abs(float(x[0])), abs(float(x[-1]))):
             third = dx / 6
-            fwd: _Weights = (third[0:2 * m:2], 2.5, 4.0, -0.5)
-            bwd: _Weights = (third[1:n - 1:2], 2.5, 4.0, -0.5)
-            last = (float(third[-1]), 2.5, 4.0, -0.5) if (n - 2) % 2 == 0 else None
+            k0, k1, k2, km = _uniform_pattern(n)
             inv = 1.0 / s12
-            return cls(x=x, _fwd=fwd, _bwd=bwd, _last=last, _grad=(-inv, 0.0, inv), _h=dx)
-        fwd = _parabola_weights(dx[0:2 * m:2], dx[1:2 * m:2])
-        bwd = _parabola_weights(dx[1:n - 1:2], dx[0:n - 2:2])
-        last = None
-        if (n - 2) % 2 == 0:  # the last cell is even: scipy takes it from the backward formula
-            last = tuple(float(np.asarray(v).ravel()[0])
-                         for v in _parabola_weights(dx[-1:], dx[-2:-1]))  # type: ignore[assignment]
+            return cls(x=x, _cell=(third * k0, third * k1, third[:-1] * k2, third[1:] * km),
+                       _grad=(-inv, 0.0, inv), _h=dx, _start=_start_weights(dx))
+        fs, f1, f2, f3 = _parabola_weights(dx1, dx2)  # forward, cells 0 .. n-3
+        bs, b1, b2, b3 = _parabola_weights(dx2, dx1)  # backward, cells 1 .. n-2
+        fwd = np.zeros(n - 1, dtype=bool)
+        fwd[0:n - 2:2] = True
+        pad = np.zeros(1)
+        w0 = np.where(fwd, np.concatenate((fs * f1, pad)), np.concatenate((pad, bs * b2)))
+        w1 = np.where(fwd, np.concatenate((fs * f2, pad)), np.concatenate((pad, bs * b1)))
+        w2 = np.where(fwd[:-1], fs * f3, 0.0)
+        wm = np.where(fwd[1:], 0.0, bs * b3)
         grad = (-dx2 / (dx1 * s12), (dx2 - dx1) / (dx1 * dx2), dx1 / (dx2 * s12))
-        return cls(x=x, _fwd=fwd, _bwd=bwd, _last=last, _grad=grad, _h=dx)
+        return cls(x=x, _cell=(w0, w1, w2, wm), _grad=grad, _h=dx, _start=_start_weights(dx))
 
     @property
     def size(self) -> int:
@@ -125,22 +151,17 @@ class GridRule:
         ndarray, shape (..., N)
             Zero at ``x[0]`` (units [f][x]); error :math:`O(h^4)` per unit length.
         """
-        n = self.size
-        cells = np.empty((*f.shape[:-1], n - 1))
-        s, c1, c2, c3 = self._fwd
-        m = s.size
-        cells[..., 0:2 * m:2] = s * (c1 * f[..., 0:2 * m:2] + c2 * f[..., 1:2 * m:2]
-                                     + c3 * f[..., 2:2 * m + 1:2])
-        s, c1, c2, c3 = self._bwd
-        k = s.size
-        cells[..., 1:2 * k:2] = s * (c1 * f[..., 2:2 * k + 1:2] + c2 * f[..., 1:2 * k:2]
-                                     + c3 * f[..., 0:2 * k - 1:2])
-        if self._last is not None:
-            s0, d1, d2, d3 = self._last
-            cells[..., -1] = s0 * (d1 * f[..., -1] + d2 * f[..., -2] + d3 * f[..., -3])
+        w0, w1, w2, wm = self._cell
+        cells = w0 * f[..., :-1]
+        cells += w1 * f[..., 1:]
+        cells[..., :-1] += w2 * f[..., 2:]
+        cells[..., 1:] += wm * f[..., :-2]
         out = np.empty(f.shape)
         out[..., 0] = 0.0
-        np.cumsum(cells, axis=-1, out=out[..., 1:])
+        if f.ndim == 2 and f.shape[0] == 1:  # numpy's 1-D cumsum is the faster loop
+            np.cumsum(cells[0], out=out[0, 1:])
+        else:
+            np.cumsum(cells, axis=-1, out=out[..., 1:])
         return out
 
     def derivative(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -181,7 +202,5 @@ class GridRule:
         ndarray, shape (...)
             The slope at ``x[0]``.
         """
-        h1, h2 = self._h[0], self._h[1]
-        return np.asarray(-(2.0 * h1 + h2) / (h1 * (h1 + h2)) * f[..., 0]
-                          + (h1 + h2) / (h1 * h2) * f[..., 1]
-                          - h1 / (h2 * (h1 + h2)) * f[..., 2])
+        a, b, c = self._start
+        return np.asarray(a * f[..., 0] + b * f[..., 1] + c * f[..., 2])

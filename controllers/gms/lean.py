@@ -31,7 +31,7 @@ Past the first sign change of :math:`q` or :math:`\Omega` (and of :math:`P_2` fo
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,9 +45,8 @@ from controllers.gms.reference import (
 )
 from controllers.gms.second_order import Coefficient, _grid, _sample, _scalar
 
-__all__ = ["Differentiable", "Order", "propagate"]
+__all__ = ["Differentiable", "propagate"]
 
-Order = Literal[1, 2]
 _ORDERS = (1, 2)
 Array = NDArray[np.float64]
 
@@ -97,8 +96,10 @@ def _exact_liouville(rule: GridRule, w1: Array, w0: Array, d_w1: list[Array] | N
 
 def _first_change(p: Array) -> NDArray[np.intp]:
     """Per row, :func:`controllers.gms.turning_points.first_sign_change` of ``p`` (M, N)."""
-    s0 = np.sign(p[:, :1])
-    bad = p * s0 <= 0.0
+    if (p[:, 0] > 0.0).all():  # the usual case, one pass
+        bad = p <= 0.0
+    else:
+        bad = p * np.sign(p[:, :1]) <= 0.0
     idx = bad.argmax(axis=1)
     hit = bad[np.arange(p.shape[0]), idx]
     return np.asarray(np.where(hit, idx, p.shape[1]), dtype=np.intp)
@@ -115,7 +116,9 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
             return rule.cumulative(f)
         return np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
 
-    rate = np.sqrt(np.abs(p))
+    osc = p[:, 0] > 0.0
+    every = bool(osc.all())
+    rate = np.sqrt(p if every else np.abs(p))  # p keeps its sign here
     amp = 1.0 / np.sqrt(rate)
     theta = integral(rate)
     p0, amp0, rate0 = p[:, 0], amp[:, 0], rate[:, 0]
@@ -123,8 +126,7 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
     if w1 is not None:
         lam0 = lam0 - 0.5 * w1[:, 0]
         amp *= np.exp(-0.5 * integral(w1))
-    osc = p0 > 0.0
-    if osc.all():  # the usual case: no masks
+    if every:  # the usual case: no masks
         return _oscillatory(amp, theta, amp0, rate0, lam0, y0, dy0)
     out = np.empty(p.shape)
     if osc.any():
@@ -226,7 +228,7 @@ def propagate(
     y0: float,
     dy0: float,
     *,
-    order: Order = 1,
+    order: int = 1,
 ) -> FloatArray:
     r"""GMS total of :math:`y'' + \omega_1 y' + \omega_0 y = 0` on a grid, nothing else.
 
