@@ -877,10 +877,13 @@ def summarise(cases: Sequence[dict[str, Any]]) -> dict[str, Any]:
                                        "best_ratio": v["equal_accuracy"]["best_ratio_to_gms"],
                                        "goal_10x_met": v["equal_accuracy"]["goal_10x_met"]}
                                    for f, v in c.get("variants", {}).items()} for c in cases}
-    out["second_order_gain"] = {
-        c["name"]: _num(c["variants"]["GMS-lean"]["measurement"]["error"]
-                        / c["variants"]["GMS-2"]["measurement"]["error"])
-        for c in cases if set(VARIANTS) <= set(c.get("variants", {}))}
+    out["second_order_gain"] = {}
+    for c in cases:
+        errs = [c.get("variants", {}).get(f, {}).get("measurement", {}).get("error")
+                for f in VARIANTS]
+        if len(errs) == 2:  # None: a failed (non-finite) run
+            out["second_order_gain"][c["name"]] = (_num(errs[0] / errs[1]) if None not in errs
+                                                   else None)
     out["batch_goal_100x_at_M1000"] = {
         f"{c['name']} {r['family']}": bool((r["ratio_best_peer_to_per_profile"] or math.inf)
                                            >= 100.0)

@@ -149,3 +149,4 @@ def test_second_order_stops_where_the_correction_breaks_down():
     assert x[first_nan - 1] < -(5.0 / 16.0) ** (1.0 / 3.0) <= x[first_nan]
     assert np.array_equal(np.isnan(lean), np.isnan(sol.total))
     assert any("NaN from" in w for w in sol.warnings)
+    assert any(f"P2 changes sign at x={x[first_nan]:.6g}" in w for w in sol.warnings)

@@ -33,7 +33,8 @@ which equals the theory's slow x fast to first order: the phases differ by
 (:math:`\omega_1 = \Omega_1(\epsilon x)/\epsilon`, :math:`\omega_0 = \Omega_0/\epsilon^2`)
 and at most of the size of the first-order error itself when :math:`\omega_1 = O(1)`
 (``tests/test_gms_second_order.py`` measures 3e-5 against an LG error of 9e-4). It is the
-function Olver's theorem bounds exactly (:mod:`controllers.gms.bounds`).
+function Olver's theorem bounds exactly (:mod:`controllers.gms.bounds`). ``slow="second"`` is
+the LG function of the next-order invariant :math:`P_2` (:mod:`controllers.gms.reference`).
 ``slow="modulus"`` is the papers' form :math:`D^{-1/4} \times` fast, i.e. the LG function of
 :math:`q`, whose phase misses the :math:`\omega_1'` term. The literal ``A`` is
 :func:`controllers.gms.clock.gms_slow_factor`.
@@ -44,8 +45,8 @@ invariant ``P`` is negative); its derivative is analytic, :math:`Y' = (k_P + A'/
 initial conditions are met exactly at ``x[0]``.
 
 Turning points. Everything is computed from ``x[0]`` up to the first sign change (or zero) of
-``q`` or ``Omega``; from the first grid point past it ``fast``, ``total``, ``error_bound`` and
-``error_control`` are NaN (no connection formulas). Before it, ``valid`` ends where the
+``q``, ``Omega`` or ``P``; from the first grid point past it ``fast``, ``total``, ``error_bound``
+and ``error_control`` are NaN (no connection formulas). Before it, ``valid`` ends where the
 slowness :math:`|P'|/|P|^{3/2}` (the dimensionless form of the papers' :math:`P'/P \ll 1`
 with :math:`P^{-1/4} = O(1)`) exceeds ``rho_max``, where the error control ``F`` exceeds
 ``f_max``, or where the grid stops resolving ``P``; there values are still returned but are
@@ -349,8 +350,11 @@ def solve_second_order(
     ref = reference_invariant(slow, w1, q, om, lambda f: derivative(f, xg),
                               lambda f: second_derivative(f, xg))
     p, g = ref.p, ref.g
-    n = min(first_sign_change(q), first_sign_change(om), first_sign_change(p))
-    turning, notes = _turning_point_warnings(xg, q, om, n)
+    n_p, n = first_sign_change(p), min(first_sign_change(q), first_sign_change(om))
+    turning, notes = _turning_point_warnings(xg, q, om, min(n, n_p))
+    if n_p < n:  # only "second": P2 = Omega + a''/a, |a''/a| > |Omega| (not slowly varying)
+        notes.insert(0, f"P2 changes sign at x={xg[n_p]:.6g}: no second-order correction there")
+    n = min(n, n_p)
     nan = np.full(n_all, np.nan)
     fast, total, bound, control = nan.copy(), nan.copy(), nan.copy(), nan.copy()
     particular = np.zeros(n_all)
