@@ -24,7 +24,7 @@ Error :math:`O(h^4)` per unit length for smooth integrands.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -90,7 +90,7 @@ class GridRule:
 
     x: FloatArray
     _cell: tuple[FloatArray, FloatArray, FloatArray, FloatArray]
-    _grad: tuple[FloatArray, FloatArray | float, FloatArray]
+    _uniform: bool
     _h: FloatArray
     _start: tuple[float, float, float]
 
@@ -111,16 +111,14 @@ class GridRule:
         n = x.size
         dx = x[1:] - x[:-1]
         dx1, dx2 = dx[:-1], dx[1:]
-        s12 = dx1 + dx2
         # Uniform to the rounding of the coordinates: the weights are 5/12, 8/12, -1/12 of each
         # cell. scipy's weights differ from these by the relative rounding of the cell widths,
         # which enters a cell integral multiplied by h f'/f (the weights' sum is exact).
         if float(dx.max() - dx.min()) <= _UNIFORM * max(abs(float(x[0])), abs(float(x[-1]))):
             third = dx / 6
             k0, k1, k2, km = _uniform_pattern(n)
-            inv = 1.0 / s12
             return cls(x=x, _cell=(third * k0, third * k1, third[:-1] * k2, third[1:] * km),
-                       _grad=(-inv, 0.0, inv), _h=dx, _start=_start_weights(dx))
+                       _uniform=True, _h=dx, _start=_start_weights(dx))
         fs, f1, f2, f3 = _parabola_weights(dx1, dx2)  # forward, cells 0 .. n-3
         bs, b1, b2, b3 = _parabola_weights(dx2, dx1)  # backward, cells 1 .. n-2
         fwd = np.zeros(n - 1, dtype=bool)
@@ -130,8 +128,18 @@ class GridRule:
         w1 = np.where(fwd, np.concatenate((fs * f2, pad)), np.concatenate((pad, bs * b1)))
         w2 = np.where(fwd[:-1], fs * f3, 0.0)
         wm = np.where(fwd[1:], 0.0, bs * b3)
-        grad = (-dx2 / (dx1 * s12), (dx2 - dx1) / (dx1 * dx2), dx1 / (dx2 * s12))
-        return cls(x=x, _cell=(w0, w1, w2, wm), _grad=grad, _h=dx, _start=_start_weights(dx))
+        return cls(x=x, _cell=(w0, w1, w2, wm), _uniform=False, _h=dx,
+                   _start=_start_weights(dx))
+
+    @cached_property
+    def _gradient(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Interior weights of ``numpy.gradient`` (built on first use)."""
+        dx1, dx2 = self._h[:-1], self._h[1:]
+        s12 = dx1 + dx2
+        if self._uniform:
+            inv = 1.0 / s12
+            return -inv, np.zeros_like(inv), inv
+        return -dx2 / (dx1 * s12), (dx2 - dx1) / (dx1 * dx2), dx1 / (dx2 * s12)
 
     @property
     def size(self) -> int:
@@ -177,9 +185,9 @@ class GridRule:
         ndarray, shape (..., N)
             :math:`df/dx`, error :math:`O(h^2)`.
         """
-        a, b, c = self._grad
+        a, b, c = self._gradient
         out = np.empty(f.shape)
-        if isinstance(b, float):  # uniform grid: b = 0
+        if self._uniform:  # b = 0
             out[..., 1:-1] = (f[..., 2:] - f[..., :-2]) * c
         else:
             out[..., 1:-1] = a * f[..., :-2] + b * f[..., 1:-1] + c * f[..., 2:]

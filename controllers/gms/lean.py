@@ -119,19 +119,26 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
     osc = p[:, 0] > 0.0
     every = bool(osc.all())
     rate = np.sqrt(p if every else np.abs(p))  # p keeps its sign here
-    amp = 1.0 / np.sqrt(rate)
+    root = np.sqrt(rate)  # |p|^(1/4) = 1/amplitude
     theta = integral(rate)
-    p0, amp0, rate0 = p[:, 0], amp[:, 0], rate[:, 0]
+    p0, amp0, rate0 = p[:, 0], 1.0 / root[:, 0], rate[:, 0]
     lam0 = -dp0 / (4.0 * p0)
+    env = None
     if w1 is not None:
         lam0 = lam0 - 0.5 * w1[:, 0]
-        amp *= np.exp(-0.5 * integral(w1))
+        env = np.exp(-0.5 * integral(w1))
     if every:  # the usual case: no masks
-        return _oscillatory(amp, theta, amp0, rate0, lam0, y0, dy0)
+        out = _oscillatory(root, theta, amp0, rate0, lam0, y0, dy0)
+        if env is not None:
+            out *= env
+        return out
+    amp = 1.0 / root if env is None else env / root
     out = np.empty(p.shape)
     if osc.any():
-        out[osc] = _oscillatory(amp[osc], theta[osc], amp0[osc], rate0[osc], lam0[osc],
+        out[osc] = _oscillatory(root[osc], theta[osc], amp0[osc], rate0[osc], lam0[osc],
                                 y0[osc], dy0[osc])
+        if env is not None:
+            out[osc] *= env[osc]
     e = ~osc
     c_plus = (dy0[e] - (lam0[e] - rate0[e]) * y0[e]) / (amp0[e] * 2.0 * rate0[e])
     c_minus = y0[e] / amp0[e] - c_plus
@@ -139,15 +146,15 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
     return out
 
 
-def _oscillatory(amp: Array, theta: Array, amp0: Array, rate0: Array, lam0: Array, y0: Array,
+def _oscillatory(root: Array, theta: Array, amp0: Array, rate0: Array, lam0: Array, y0: Array,
                  dy0: Array) -> Array:
-    """``amp (a cos(theta) + b sin(theta))`` fitted to ``y0, dy0``, as one cosine per point."""
+    """``(a cos(theta) + b sin(theta)) / root`` fitted to ``y0, dy0``, one cosine per point."""
     a = y0 / amp0
     b = (dy0 - lam0 * y0) / (rate0 * amp0)
     theta -= np.arctan2(b, a)[:, None]
     np.cos(theta, out=theta)
-    theta *= amp
     theta *= np.hypot(a, b)[:, None]
+    theta /= root
     return theta
 
 

@@ -183,9 +183,9 @@ def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
     if arr.size < min_points:
         raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
     arr = _real_finite(arr, name)
-    step = np.flatnonzero(np.diff(arr) <= 0.0)
-    if step.size:
-        j = int(step[0])
+    step = np.diff(arr) <= 0.0
+    if step.any():
+        j = int(step.argmax())
         raise ValueError(
             f"{name} must be strictly increasing: {name}[{j}] = {float(arr[j])!r} >= "
             f"{name}[{j + 1}] = {float(arr[j + 1])!r}"
