@@ -33,7 +33,8 @@ which equals the theory's slow x fast to first order: the phases differ by
 (:math:`\omega_1 = \Omega_1(\epsilon x)/\epsilon`, :math:`\omega_0 = \Omega_0/\epsilon^2`)
 and at most of the size of the first-order error itself when :math:`\omega_1 = O(1)`
 (``tests/test_gms_second_order.py`` measures 3e-5 against an LG error of 9e-4). It is the
-function Olver's theorem bounds exactly (:mod:`controllers.gms.bounds`).
+function Olver's theorem bounds exactly (:mod:`controllers.gms.bounds`). ``slow="second"`` is
+the LG function of the next-order invariant :math:`P_2` (:mod:`controllers.gms.reference`).
 ``slow="modulus"`` is the papers' form :math:`D^{-1/4} \times` fast, i.e. the LG function of
 :math:`q`, whose phase misses the :math:`\omega_1'` term. The literal ``A`` is
 :func:`controllers.gms.clock.gms_slow_factor`.
@@ -44,8 +45,8 @@ invariant ``P`` is negative); its derivative is analytic, :math:`Y' = (k_P + A'/
 initial conditions are met exactly at ``x[0]``.
 
 Turning points. Everything is computed from ``x[0]`` up to the first sign change (or zero) of
-``q`` or ``Omega``; from the first grid point past it ``fast``, ``total``, ``error_bound`` and
-``error_control`` are NaN (no connection formulas). Before it, ``valid`` ends where the
+``q``, ``Omega`` or ``P``; from the first grid point past it ``fast``, ``total``, ``error_bound``
+and ``error_control`` are NaN (no connection formulas). Before it, ``valid`` ends where the
 slowness :math:`|P'|/|P|^{3/2}` (the dimensionless form of the papers' :math:`P'/P \ll 1`
 with :math:`P^{-1/4} = O(1)`) exceeds ``rho_max``, where the error control ``F`` exceeds
 ``f_max``, or where the grid stops resolving ``P``; there values are still returned but are
@@ -63,7 +64,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -84,6 +84,8 @@ from controllers.gms.forced import (
     particular_solution,
     resonance_measure,
 )
+from controllers.gms.reference import SLOW_MODES as _SLOW_MODES
+from controllers.gms.reference import SlowMode, reference_invariant
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 
 __all__ = ["Coefficient", "GMSSolution", "cosine_like", "sine_like", "solve_second_order"]
@@ -91,8 +93,6 @@ __all__ = ["Coefficient", "GMSSolution", "cosine_like", "sine_like", "solve_seco
 Coefficient = ArrayLike | Callable[[FloatArray], ArrayLike]
 """A coefficient: samples on the grid, or a vectorised callable of ``x``."""
 
-SlowMode = Literal["full", "modulus"]
-_SLOW_MODES = ("full", "modulus")
 _EPS = float(np.finfo(float).eps)
 
 
@@ -127,7 +127,7 @@ class GMSSolution:
     resonant : bool
         Whether the forcing was detected as resonant with the clock.
     slow : str
-        ``"full"`` or ``"modulus"``.
+        ``"full"``, ``"modulus"`` or ``"second"``.
     error_control : ndarray
         Olver's error-control function ``F`` from ``x[0]`` (dimensionless); NaN past the first
         turning point.
@@ -164,12 +164,11 @@ def _real_finite(arr: np.ndarray, name: str, where: Callable[[int], str] | None 
 
     ``where(i)`` adds context for the entry's leading index ``i`` (e.g. ``" at x=0.5"``).
     """
-    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+    if arr.dtype.kind not in "iufm":  # numbers (np.number) other than complex
         raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
     out = arr.astype(float)
-    bad = np.argwhere(~np.isfinite(out))
-    if bad.size:
-        idx = tuple(int(v) for v in bad[0])
+    if not np.isfinite(out).all():
+        idx = tuple(int(v) for v in np.argwhere(~np.isfinite(out))[0])
         extra = where(idx[0]) if where is not None else ""
         raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {float(out[idx])!r}{extra} "
                          "is not finite")
@@ -184,9 +183,9 @@ def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
     if arr.size < min_points:
         raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
     arr = _real_finite(arr, name)
-    step = np.flatnonzero(np.diff(arr) <= 0.0)
-    if step.size:
-        j = int(step[0])
+    step = np.diff(arr) <= 0.0
+    if step.any():
+        j = int(step.argmax())
         raise ValueError(
             f"{name} must be strictly increasing: {name}[{j}] = {float(arr[j])!r} >= "
             f"{name}[{j + 1}] = {float(arr[j + 1])!r}"
@@ -304,8 +303,9 @@ def solve_second_order(
     forcing : array_like or callable, optional
         Right-hand side ``f`` ([y]/[x]^2). The forced response is added to ``fast``, ``total``
         and ``frozen``, each by variation of parameters on its own fundamental pair.
-    slow : {"full", "modulus"}
-        Slow factor: the full first-order form (default) or the papers' :math:`D^{-1/4}`.
+    slow : {"full", "modulus", "second"}
+        Slow factor: the full first-order form (default), the papers' :math:`D^{-1/4}`, or the
+        second-order correction (:mod:`controllers.gms.reference`; bound and validity included).
     f_max, rho_max, cell_max : float, optional
         Validity thresholds (:func:`controllers.gms.bounds.validity`): error control
         :math:`F \le 1` (the bound is then below :math:`e - 1` times the envelope), slowness
@@ -347,11 +347,14 @@ def solve_second_order(
     dw1 = derivative(w1, xg)
     om = q - 0.5 * dw1
     k = clock(w1, w0)
-    p = om if slow == "full" else q
-    g = None if slow == "full" else q - om
-
-    n = min(first_sign_change(q), first_sign_change(om))
-    turning, notes = _turning_point_warnings(xg, q, om, n)
+    ref = reference_invariant(slow, w1, q, om, lambda f: derivative(f, xg),
+                              lambda f: second_derivative(f, xg))
+    p, g = ref.p, ref.g
+    n_p, n = first_sign_change(p), min(first_sign_change(q), first_sign_change(om))
+    turning, notes = _turning_point_warnings(xg, q, om, min(n, n_p))
+    if n_p < n:  # only "second": P2 = Omega + a''/a, |a''/a| > |Omega| (not slowly varying)
+        notes.insert(0, f"P2 changes sign at x={xg[n_p]:.6g}: no second-order correction there")
+    n = min(n, n_p)
     nan = np.full(n_all, np.nan)
     fast, total, bound, control = nan.copy(), nan.copy(), nan.copy(), nan.copy()
     particular = np.zeros(n_all)
@@ -380,11 +383,7 @@ def solve_second_order(
                                             sig_q * rate_q)
 
         # Slow x fast: LG pair of the reference invariant P (Omega or q).
-        ps = p[:n]
-        dp, d2p = derivative(q, xg), second_derivative(q, xg)
-        if slow == "full":  # Omega' = q' - omega1''/2 without differencing a difference
-            d2w1 = second_derivative(w1, xg)
-            dp, d2p = dp - 0.5 * d2w1, d2p - 0.5 * derivative(d2w1, xg)
+        ps, dp, d2p = p[:n], ref.dp, ref.d2p
         amp = np.abs(ps) ** -0.25
         rate = np.sqrt(np.abs(ps))
         theta = cumulative_integral(rate, xs)
