@@ -27,7 +27,8 @@ lint: $(STAMP)
 	$(VENV)/bin/mypy
 
 bench: $(STAMP)
-	MPLBACKEND=Agg $(PY) benchmarks/gms_accuracy_speed.py
+	# one BLAS thread: the peers' multi-threaded BLAS fights for the 2 cores and distorts ratios
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MPLBACKEND=Agg $(PY) benchmarks/gms_accuracy_speed.py
 	MPLBACKEND=Agg $(PY) benchmarks/env_speed.py
 	MPLBACKEND=Agg $(PY) benchmarks/minor_circle_env.py
 
