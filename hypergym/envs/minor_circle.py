@@ -319,7 +319,7 @@ class MinorCircleEnv(LTVEnv):
       loop is free, including the altitude, which the LTV blocks hold at the nominal, and an
       episode also terminates when one of the other loop's states leaves its divergence
       limit (those of the coupled loop). Not with ``randomize`` or ``turbulence``. A scalar
-      env step is several hundred times slower (``benchmarks/nonlinear_fidelity.py``).
+      env step is about a thousand times slower (``benchmarks/nonlinear_fidelity.py``).
     * ``render_mode`` (None, "rgb_array", "human").
 
     Unknown keyword arguments raise :class:`TypeError` naming them; a bad value raises
