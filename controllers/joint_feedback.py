@@ -94,7 +94,8 @@ class JointFeedback:
         State-feedback controllers of one group (reset before the first :meth:`act`; a reset
         after it needs a new instance, as the table holds the episode's gains).
     rows : sequence of slice
-        Each controller's rows of the batch.
+        Each controller's rows of the batch (:attr:`take` is all of them, in order: a slice
+        when they are one run of rows).
     tabulate : bool
         Keep the table of every row's gains at every step (default); False looks them up
         controller by controller at each call (for a few calls).
@@ -116,7 +117,7 @@ class JointFeedback:
         n = len(self.index)
         contiguous = bool(np.array_equal(self.index, np.arange(self.index[0],
                                                                 self.index[0] + n)))
-        self._take: slice | NDArray[np.intp] = \
+        self.take: slice | NDArray[np.intp] = \
             slice(int(self.index[0]), int(self.index[0]) + n) if contiguous else self.index
         self._bounds = _bounds(self.rows)
         self._steps = self.controllers[0]._steps  # the same step grid (feedback_groups)
@@ -150,7 +151,7 @@ class JointFeedback:
 
     def act(self, obs: NDArray[Any], t: NDArray[np.float64]) -> NDArray[np.float32]:
         """The actions of the rows, ``(rows, m)``, from the whole batch's ``obs`` and ``t``."""
-        take = self._take
+        take = self.take
         return feedback_actions(self.gains(t[take]), obs[take], *self._key[1:])
 
 

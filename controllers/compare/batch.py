@@ -209,5 +209,5 @@ def _calls(controllers: Sequence[Controller], together: list[list[int]], flying:
                 joint[live] = JointFeedback([controllers[c] for c in live],
                                             [blocks[c] for c in live])
             actor = joint[live]
-            out.append((actor, actor._take))
+            out.append((actor, actor.take))
     return out
