@@ -36,7 +36,8 @@ DIRECTION = np.array([0.5, 0.2 * DEG, 0.0, 0.0, 0.2 * DEG, 0.5 * DEG, 0.0, 0.0])
 NAMES = ("du", "d_alpha", "dq", "d_theta", "d_beta", "dp", "dr", "d_phi")
 
 
-def _fly(env_id: str, x0: np.ndarray, start: float, fidelity: str) -> tuple[Any, float, Any]:
+def fly(env_id: str, x0: np.ndarray, start: float, fidelity: str) -> tuple[Any, float, Any]:
+    """Open loop for :data:`STEPS` steps from ``x0`` at ``start`` (s): env, t0, states."""
     import gymnasium as gym
 
     env = gym.make(env_id, fidelity=fidelity, disable_env_checker=True)
@@ -48,8 +49,13 @@ def _fly(env_id: str, x0: np.ndarray, start: float, fidelity: str) -> tuple[Any,
     return env.unwrapped, t0, np.array(xs)
 
 
-def _full_linear(case: str, env: Any, x0: np.ndarray, t0: float,
-                 drop: tuple[int, ...] = ()) -> np.ndarray:
+def full_linear(case: str, env: Any, x0: np.ndarray, t0: float,
+                drop: tuple[int, ...] = ()) -> np.ndarray:
+    """``solve_ivp`` of the 12-state linear model from the loop perturbation ``x0``.
+
+    At the step times of :func:`fly`, the loop's states; ``drop``: states held at the
+    nominal (their columns removed).
+    """
     from scipy.integrate import solve_ivp
     from scipy.interpolate import CubicSpline
 
@@ -96,10 +102,10 @@ def main() -> None:
         rows: dict[str, Any] = {}
         for size in (1.0, 0.1, 0.01):
             x0 = size * DIRECTION
-            env, t0, nl = _fly(env_id, x0, start, "nonlinear")
-            _, _, lin = _fly(env_id, x0, start, "linear")
-            ref = _full_linear(case, env, x0, t0)
-            no_h = _full_linear(case, env, x0, t0, drop=(9,))
+            env, t0, nl = fly(env_id, x0, start, "nonlinear")
+            _, _, lin = fly(env_id, x0, start, "linear")
+            ref = full_linear(case, env, x0, t0)
+            no_h = full_linear(case, env, x0, t0, drop=(9,))
             scale = np.abs(ref).max(axis=0)
             rows[f"{size:g}"] = {
                 "nonlinear_vs_full": dict(zip(NAMES, (np.abs(nl - ref).max(axis=0) / scale)

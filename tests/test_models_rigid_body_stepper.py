@@ -2,73 +2,46 @@
 
 from __future__ import annotations
 
+import importlib
 import math
+import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import hypergym  # noqa: F401
-from hypergym.models.entry_6dof import entry_ltv
-from hypergym.models.minor_circle import minor_circle_ltv
 from hypergym.models.rigid_body_stepper import MAX_PHASE, substeps_for
 
 DEG = math.pi / 180
-N_STEPS = 60
+BENCH_DIR = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
-def _fly(env_id, x0, start, fidelity, steps=N_STEPS):
-    env = gym.make(env_id, fidelity=fidelity, disable_env_checker=True)
-    _, info = env.reset(seed=0, options={"initial_state": x0, "start": start})
-    t0, xs = float(info["t"]), [info["state"]]
-    for _ in range(steps):
-        *_, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
-        xs.append(info["state"])
-    return env.unwrapped, t0, np.array(xs)
+@pytest.fixture(scope="module")
+def bench():
+    """benchmarks/nonlinear_fidelity.py: the open-loop flights and their 12-state reference."""
+    sys.path.insert(0, str(BENCH_DIR))
+    try:
+        yield importlib.import_module("nonlinear_fidelity")
+    finally:
+        sys.path.remove(str(BENCH_DIR))
 
 
-def _full_linear(ltv_A, t_grid, rows, x0, t0, dt, steps):
-    """solve_ivp of the 12-state linear model from the loop perturbation ``x0``."""
-    from scipy.interpolate import CubicSpline
-
-    A = CubicSpline(t_grid, ltv_A, axis=0)
-    y0 = np.zeros(12)
-    y0[list(rows)] = x0
-    t_eval = t0 + dt * np.arange(steps + 1)
-    sol = solve_ivp(lambda t, y: A(t) @ y, (t0, t_eval[-1]), y0, method="DOP853",
-                    t_eval=t_eval, rtol=1e-11, atol=1e-14)
-    return sol.y.T[:, list(rows)]
-
-
-CASES = {
-    # the coupled loops on the r_bar = 0.5 circle, from 10 s; and the entry's, from 300 s
-    "minor-circle": ("hypergym/MinorCircle-v0", 10.0,
-                     np.array([0.5, 0.2 * DEG, 0.0, 0.0, 0.2 * DEG, 0.5 * DEG, 0.0, 0.0])),
-    "entry": ("hypergym/Reentry-v0", 300.0,
-              np.array([0.5, 0.2 * DEG, 0.0, 0.0, 0.2 * DEG, 0.5 * DEG, 0.0, 0.0])),
-}
-
-
-@pytest.mark.parametrize("case", sorted(CASES))
-def test_nonlinear_mode_is_the_full_linear_model_to_first_order(case):
-    """Two upset sizes, open loop: the 6-DoF env's states against solve_ivp of the 12-state
-    linear model (the nominal's own Jacobian, splined over its grid). The difference relative
-    to the response shrinks in proportion to the size (slope 1), which is what a nonlinear
-    model linearised correctly does, and what an error of the stepper's sign, scale, axes or
-    nominal would not."""
-    env_id, start, d = CASES[case]
+@pytest.mark.parametrize("case", ["minor-circle", "entry"])
+def test_nonlinear_mode_is_the_full_linear_model_to_first_order(bench, case):
+    """Two upset sizes, open loop (the coupled loops on the r_bar = 0.5 circle from 10 s, and
+    the entry's from 300 s; the benchmark's flights): the 6-DoF env's states against solve_ivp
+    of the 12-state linear model (the nominal's own Jacobian, splined over its grid). The
+    difference relative to the response shrinks in proportion to the size (slope 1), which is
+    what a nonlinear model linearised correctly does, and what an error of the stepper's sign,
+    scale, axes or nominal would not."""
+    env_id, start = bench.CASES[case]
     errors = []
     for size in (1.0, 0.1):
-        env, t0, x = _fly(env_id, size * d, start, "nonlinear")
-        plant = env.config.plant
-        if case == "entry":
-            ltv = entry_ltv(plant.profile)
-            grid_t, A = ltv.t, ltv.A
-        else:
-            ltv = minor_circle_ltv(plant.profile)
-            grid_t, A = plant.profile.t, ltv.A
-        ref = _full_linear(A, grid_t, plant.loop.rows, size * d, t0, env.config.dt, N_STEPS)
+        x0 = size * bench.DIRECTION
+        env, t0, x = bench.fly(env_id, x0, start, "nonlinear")
+        ref = bench.full_linear(case, env, x0, t0)
         scale = 1.0 / np.abs(ref).max(axis=0)  # each state relative to its own response
         errors.append(np.abs((x - ref) * scale).max())
     slope = math.log10(errors[0] / errors[1])
@@ -79,11 +52,11 @@ def test_nonlinear_mode_is_the_full_linear_model_to_first_order(case):
 
 
 @pytest.mark.parametrize("env_id", ["hypergym/MinorCircleLateral-v0", "hypergym/Reentry-v0"])
-def test_the_unperturbed_env_stays_on_the_nominal(env_id):
+def test_the_unperturbed_env_stays_on_the_nominal(bench, env_id):
     """The nominal is an exact solution of the flown equations: from a zero state, the zero
     command keeps the perturbation at the RK4 and spline-evaluation round-off."""
-    _, _, x = _fly(env_id, np.zeros(8 if env_id.endswith("Reentry-v0") else 4), 20.0,
-                   "nonlinear")
+    _, _, x = bench.fly(env_id, np.zeros(8 if env_id.endswith("Reentry-v0") else 4), 20.0,
+                        "nonlinear")
     assert np.abs(x).max() < 1e-9
 
 

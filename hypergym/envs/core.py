@@ -406,9 +406,10 @@ class LTVCore:
                            w: FloatArray | None) -> FloatArray:
         assert self.stepper is not None and self.nl_state is not None
         self.nl_state = self.stepper.step(self.nl_state, k, u, w)
-        if self.spec.free_limits is not None:
-            self.nl_outside = self.stepper.outside(self.nl_state, k + 1,  # type: ignore[attr-defined]
-                                                   self.spec.free_limits)
+        if self.spec.free_limits is not None:  # a 6-DoF stepper: its free states are checked
+            x, self.nl_outside = self.stepper.perturbation_and_outside(  # type: ignore[attr-defined]
+                self.nl_state, k + 1, self.spec.free_limits)
+            return np.asarray(x)
         return np.asarray(self.stepper.perturbation(self.nl_state, k + 1))
 
     def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:

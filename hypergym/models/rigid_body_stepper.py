@@ -149,11 +149,21 @@ class RigidBodyStepper:
         y[:, list(self.rows)] += x0
         return np.asarray(from_local(y, self.nominal.planet))
 
+    def _local_perturbation(self, X: FloatArray, k: NDArray[np.intp]) -> FloatArray:
+        """The eight local perturbations ``(N, 8)`` of states ``X`` (bank wrapped)."""
+        dy = to_local(X, self.nominal.planet)[:, :8] - self.local_nominal[k, :8]
+        dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
+        return np.asarray(dy)
+
     def perturbation(self, X: FloatArray, k: NDArray[np.intp]) -> FloatArray:
         """The loop perturbations ``(N, n)`` of states ``X (N, 13)`` at boundaries ``k``."""
-        dy = to_local(X, self.nominal.planet) - self.local_nominal[k]
-        dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
-        return np.asarray(dy[:, list(self.rows)])
+        return np.asarray(self._local_perturbation(X, k)[:, list(self.rows)])
+
+    def perturbation_and_outside(self, X: FloatArray, k: NDArray[np.intp], limits: FloatArray
+                                 ) -> tuple[FloatArray, NDArray[np.bool_]]:
+        """:meth:`perturbation` and :meth:`outside` from one conversion to local states."""
+        dy = self._local_perturbation(X, k)
+        return np.asarray(dy[:, list(self.rows)]), self._outside(dy, limits)
 
     def outside(self, X: FloatArray, k: NDArray[np.intp], limits: FloatArray
                 ) -> NDArray[np.bool_]:
@@ -166,8 +176,9 @@ class RigidBodyStepper:
         LTV model of the loop no longer describes the flight. A NaN state is outside, and so
         is a row that the last :meth:`step` could not evaluate (there it stopped).
         """
-        dy = to_local(X, self.nominal.planet)[:, :8] - self.local_nominal[k, :8]
-        dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
+        return self._outside(self._local_perturbation(X, k), limits)
+
+    def _outside(self, dy: FloatArray, limits: FloatArray) -> NDArray[np.bool_]:
         free = [i for i in range(8) if i not in self.rows]
         out = ~np.all(np.abs(dy[:, free]) <= np.asarray(limits)[free], axis=1)
         invalid = self._invalid.get("last")
