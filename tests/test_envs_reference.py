@@ -41,8 +41,8 @@ it equals N scalar envs bit for bit (``tests/test_envs_ltv_vector.py``)."""
                          ids=[f"{e.split('/')[1]}-{c}" for e, c, _ in record.cases()])
 @pytest.mark.parametrize("kind", ["scalar", "vector"])
 def test_reference_rollout_is_reproduced_bit_for_bit(env_id, case, kw, kind):
-    if env_id in record.ADDED_SINCE_FIRST and f"{env_id}|{case}|{kind}|obs" not in REFERENCE:
-        pytest.skip("registered after the first file: pinned in the AVX2 file only")
+    if record.added_since_first(env_id, case) and f"{env_id}|{case}|{kind}|obs" not in REFERENCE:
+        pytest.skip("added after the first file: pinned in the AVX2 file only")
     if (env_id, case, kind) in CHANGED and REFERENCE is FIRST:
         pytest.skip("intended change of behaviour; covered by the vector-equals-scalar tests")
     run = record.scalar_run if kind == "scalar" else record.vector_run
@@ -59,8 +59,8 @@ def test_the_references_of_every_machine_kind_agree(env_id, case, kw, kind):
     # each later file is the first one's behaviour, replayed on another kind of machine
     if (env_id, case, kind) in CHANGED:
         pytest.skip("intended change of behaviour after the first file")
-    if env_id in record.ADDED_SINCE_FIRST:
-        pytest.skip("registered after the first file: nothing to agree with")
+    if record.added_since_first(env_id, case):
+        pytest.skip("added after the first file: nothing to agree with")
     for key in ("avx2", "baseline"):
         path = record.reference_path(key)
         if path.exists():

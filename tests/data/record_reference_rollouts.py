@@ -34,7 +34,8 @@ one thread, flew other last bits). A file recorded since carries the key
 deflections), the re-entry runs still bit for bit.
 The AVX2 file was re-recorded then; the first file was not (no AVX-512 machine was at hand).
 The generic entry's envs (:data:`ADDED_SINCE_FIRST`) were added to the AVX2 file later the same
-day; the first file does not have them.
+day, and the 6-DoF nonlinear mode (:data:`SIXDOF_EXTRA`) on 2026-12-22 with ``--add-missing``
+(which records only the runs a file lacks); the first file has neither.
 """
 
 from __future__ import annotations
@@ -138,13 +139,23 @@ PITCH_EXTRA: dict[str, dict[str, Any]] = {
     "nonlinear_turbulence": {"fidelity": "nonlinear", "turbulence": "severe",
                              "sensor_noise": 1e-3},
 }
+SIXDOF_EXTRA: dict[str, dict[str, Any]] = {"nonlinear": {"fidelity": "nonlinear",
+                                                         "sensor_noise": 1e-3}}
+"""The 6-DoF nonlinear mode (added 2026-12-22, in the AVX2 file only), on two of its envs."""
+SIXDOF_IDS = ("hypergym/MinorCircleLateral-v0", "hypergym/ReentryLateral-v0")
+
+
+def added_since_first(env_id: str, case: str) -> bool:
+    """Whether the run was added after the first (AVX-512) file was recorded."""
+    return env_id in ADDED_SINCE_FIRST or (env_id in SIXDOF_IDS and case in SIXDOF_EXTRA)
 
 
 def cases() -> list[tuple[str, str, dict[str, Any]]]:
     """``(env_id, case name, make-kwargs)`` of every recorded run."""
     out = []
     for env_id, base in BASE.items():
-        extra = PITCH_EXTRA if env_id == "hypergym/ReentryPitch-v0" else {}
+        extra = PITCH_EXTRA if env_id == "hypergym/ReentryPitch-v0" else (
+            SIXDOF_EXTRA if env_id in SIXDOF_IDS else {})
         for name, kw in {**CASES, **extra}.items():
             out.append((env_id, name, {**base, **kw}))
     return out
@@ -208,7 +219,27 @@ def record() -> dict[str, np.ndarray]:
     return out
 
 
+def add_missing(path: Path) -> list[str]:
+    """Record into ``path`` only the runs it does not hold (the others are left as they are:
+    the test replays them bit for bit), and return their keys."""
+    have = dict(np.load(path))
+    added = []
+    for env_id, name, kw in cases():
+        for kind, run in (("scalar", scalar_run), ("vector", vector_run)):
+            if f"{env_id}|{name}|{kind}|obs" in have:
+                continue
+            for field, arr in run(env_id, kw).items():
+                have[f"{env_id}|{name}|{kind}|{field}"] = arr
+                added.append(f"{env_id}|{name}|{kind}|{field}")
+    np.savez_compressed(path, **have)
+    return added
+
+
 if __name__ == "__main__":
+    if "--add-missing" in sys.argv:
+        keys = add_missing(reference_path(machine_key()))
+        print(f"added {len(keys)} arrays", file=sys.stderr)
+        sys.exit(0)
     data = record()
     out = reference_path(machine_key())
     np.savez_compressed(out, **data)
