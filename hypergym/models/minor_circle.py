@@ -91,6 +91,7 @@ __all__ = [
     "linearisation_check",
     "local_jacobian",
     "minor_circle_ltv",
+    "wrap_angles",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -158,7 +159,8 @@ def local_jacobian(y: ArrayLike, u: ArrayLike, params: RigidBodyParams,
     return A, B
 
 
-def _wrap(dy: FloatArray) -> FloatArray:
+def wrap_angles(dy: FloatArray) -> FloatArray:
+    """Differences of local states ``(..., 12)`` with phi, psi and lon wrapped to (-pi, pi]."""
     out = dy.copy()
     for i in _ANGLES:
         out[..., i] = np.angle(np.exp(1j * dy[..., i]))
@@ -509,7 +511,7 @@ def linearisation_check(profile: Nominal6DoF, *, start_index: int = 0,
         t = t0
         for n in range(n_steps + 1):
             yn = to_local(X[:13], profile.planet)
-            hist[0, ik, n] = _wrap(to_local(X[13:26], profile.planet) - yn)
+            hist[0, ik, n] = wrap_angles(to_local(X[13:26], profile.planet) - yn)
             hist[1, ik, n] = X[26:38]
             hist[2, ik, n] = X[38:50]
             if n == n_steps:

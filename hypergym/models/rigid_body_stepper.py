@@ -58,6 +58,7 @@ from scipy.interpolate import CubicSpline
 from hypergym.flight.rigid_body import RigidBodyParams, from_local, rigid_body_rates, to_local
 from hypergym.flight.rk4 import rk4_step
 from hypergym.models.discretize import EpisodeGrid
+from hypergym.models.minor_circle import wrap_angles
 
 __all__ = ["MAX_PHASE", "RigidBodyStepper", "substeps_for"]
 
@@ -65,9 +66,6 @@ FloatArray = NDArray[np.float64]
 
 MAX_PHASE = 0.05
 """Largest ``rho h`` of an RK4 sub-step (module notes)."""
-
-_BANK = 7  # phi in the local states: its differences are wrapped
-
 
 def substeps_for(dt: float, rho: float) -> int:
     """RK4 sub-steps per control step ``dt`` (s) for the spectral radius ``rho`` (1/s)."""
@@ -151,9 +149,8 @@ class RigidBodyStepper:
 
     def _local_perturbation(self, X: FloatArray, k: NDArray[np.intp]) -> FloatArray:
         """The eight local perturbations ``(N, 8)`` of states ``X`` (bank wrapped)."""
-        dy = to_local(X, self.nominal.planet)[:, :8] - self.local_nominal[k, :8]
-        dy[:, _BANK] = np.angle(np.exp(1j * dy[:, _BANK]))
-        return np.asarray(dy)
+        return np.asarray(wrap_angles(to_local(X, self.nominal.planet)
+                                      - self.local_nominal[k])[:, :8])
 
     def perturbation(self, X: FloatArray, k: NDArray[np.intp]) -> FloatArray:
         """The loop perturbations ``(N, n)`` of states ``X (N, 13)`` at boundaries ``k``."""
