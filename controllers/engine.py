@@ -32,6 +32,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 from hypergym.envs.validate import positive_int
+from hypergym.threads import one_blas_thread
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -47,14 +48,16 @@ class SerialExecutor(cf.Executor):
     """Runs each submitted call at once, in this process; its future is already done.
 
     An exception raised by the call is held by its future, as a pool's would be, so that one
-    failed unit does not stop the others.
+    failed unit does not stop the others. The call runs with one BLAS thread, as the pool's
+    and the local cluster's workers do (:mod:`hypergym.threads`).
     """
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> cf.Future[Any]:
         """Call ``fn(*args, **kwargs)`` now; return a finished future holding the outcome."""
         future: cf.Future[Any] = cf.Future()
         try:
-            future.set_result(fn(*args, **kwargs))
+            with one_blas_thread():
+                future.set_result(fn(*args, **kwargs))
         except BaseException as exc:  # KeyboardInterrupt too: the caller re-raises it
             if not isinstance(exc, Exception):
                 raise

@@ -20,6 +20,21 @@ def test_the_serial_executor_runs_at_submit_and_holds_the_exception():
         bad.result()
 
 
+def _blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return [d["num_threads"] for d in threadpool_info() if d["user_api"] == "blas"]
+
+
+def test_the_serial_executor_runs_with_one_blas_thread_as_the_workers_do():
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(2, user_api="blas"):
+        inside = SerialExecutor().submit(_blas_threads).result()
+        assert all(n == 2 for n in _blas_threads())  # restored after the call
+    assert inside and all(n == 1 for n in inside)
+
+
 def test_serial_units_come_back_one_at_a_time_in_order():
     """Each result is handed back before the next unit starts: the caller can write it to the
     cache first, so an interrupted run loses at most the unit in flight."""

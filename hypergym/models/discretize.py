@@ -59,6 +59,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
+from hypergym.threads import one_blas_thread
+
 __all__ = ["CHUNK", "MAX_STEPS", "TAYLOR_TERMS", "THETA", "EpisodeGrid", "LazyTransitions",
            "expm_stack", "transition_rows", "zoh", "zoh_entries"]
 
@@ -201,6 +203,11 @@ def expm_stack(M: FloatArray) -> FloatArray:
     changes these internals fails there rather than changing the environments; without them
     this is ``scipy.linalg.expm``.
     """
+    with one_blas_thread():  # small matrices: BLAS threads only cost (hypergym.threads)
+        return _expm_stack(M)
+
+
+def _expm_stack(M: FloatArray) -> FloatArray:
     if _pade is None:
         return np.asarray(linalg.expm(M))
     pick_pade_structure, pade_UV_calc = _pade

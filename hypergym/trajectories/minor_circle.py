@@ -100,7 +100,6 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
-from threadpoolctl import threadpool_limits
 
 from hypergym.atmosphere import Atmosphere, ussa1976
 from hypergym.flight.planet import Planet, betts_earth
@@ -113,6 +112,7 @@ from hypergym.flight.trim import (
     trim_minor_circle,
     trim_residuals,
 )
+from hypergym.threads import one_blas_thread
 from hypergym.vehicles.registry import DEFAULT_VEHICLE, six_dof_vehicle
 from hypergym.vehicles.six_dof import SixDoFVehicle
 
@@ -344,7 +344,7 @@ def minor_circle_profile(r_bar: float, eps: float, altitude: float | None = None
         J = J4[:, rows][:, :, :, free].reshape(n * nf, n * nf)
         # one BLAS thread: a threaded LU rounds differently with the thread count, and the
         # nominal (and every episode flown on it) would then depend on the machine's cores
-        with threadpool_limits(1, user_api="blas"):
+        with one_blas_thread():
             step = np.linalg.solve(J, res[:, rows].ravel())
         zs[:, free] -= step.reshape(n, nf)
     res = residuals(zs)

@@ -36,6 +36,15 @@ The AVX2 file was re-recorded then; the first file was not (no AVX-512 machine w
 The generic entry's envs (:data:`ADDED_SINCE_FIRST`) were added to the AVX2 file later the same
 day, and the 6-DoF nonlinear mode (:data:`SIXDOF_EXTRA`) on 2026-12-22 with ``--add-missing``
 (which records only the runs a file lacks); the first file has neither.
+
+Since 2026-12-22 the general zero-order hold (:func:`hypergym.models.discretize.expm_stack`)
+runs on one BLAS thread as well: scipy's Pade step rounds some 14 x 14 and 18 x 18 matrices
+differently on two threads, so the transitions depended on the machine's cores. Of the AVX2
+file's runs one moved, the vector ``Reentry-v0`` run of the case ``all`` (one reward of 750
+and three of its 6,024 true-state values, each by one or two units in the last place); it was
+re-recorded with ``--replace`` (which drops the runs
+named and records them again), every other run replaying bit for bit. The first file's runs
+on that path are the minor-circle ones, already compared to :data:`TOLERANCE`.
 """
 
 from __future__ import annotations
@@ -235,7 +244,24 @@ def add_missing(path: Path) -> list[str]:
     return added
 
 
+def replace(path: Path, runs: list[str]) -> list[str]:
+    """Drop the runs ``"{env_id}|{case}|{kind}"`` from ``path`` and record them again (with
+    :func:`add_missing`); return the keys written."""
+    have = dict(np.load(path))
+    for run in runs:
+        if f"{run}|obs" not in have:
+            raise KeyError(f"{path.name} has no run {run!r}")
+        for key in [k for k in have if k.startswith(f"{run}|")]:
+            del have[key]
+    np.savez_compressed(path, **have)
+    return add_missing(path)
+
+
 if __name__ == "__main__":
+    if "--replace" in sys.argv:  # --replace "env_id|case|kind" ...
+        keys = replace(reference_path(machine_key()), sys.argv[sys.argv.index("--replace") + 1:])
+        print(f"re-recorded {len(keys)} arrays", file=sys.stderr)
+        sys.exit(0)
     if "--add-missing" in sys.argv:
         keys = add_missing(reference_path(machine_key()))
         print(f"added {len(keys)} arrays", file=sys.stderr)
