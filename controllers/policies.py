@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr_stack
 from controllers.design.schedule import GainSchedule
+from controllers.protocol import unit_command
 
 __all__ = ["TVLQR", "ScheduledFeedback", "StepTimes", "ZeroControl", "env_io",
            "feedback_actions", "state_from_obs"]
@@ -154,14 +155,14 @@ def feedback_actions(K: NDArray[np.float64], obs: NDArray[Any], to_state: NDArra
         x = np.asarray(obs[:, :K.shape[2]], dtype=np.float64) * to_state
         rows = np.zeros((len(x), len(u_max)))
         rows[:, cols] = -_matrix_actions(K, x) / u_max[cols]
-        return np.clip(rows, -1.0, 1.0).astype(np.float32)
+        return unit_command(rows)
     if K.shape == (1, 2):
         return _action(-(float(K[0, 0]) * float(obs[0]) + float(K[0, 1]) * float(obs[1])) * _DEG,
                        float(u_max[0]))
     x = np.asarray(obs[:K.shape[1]], dtype=np.float64) * to_state
     a = np.zeros(len(u_max))
     a[cols] = -(K @ x) / u_max[cols]
-    return np.clip(a, -1.0, 1.0).astype(np.float32)
+    return unit_command(a)
 
 
 class ScheduledFeedback:

@@ -13,7 +13,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Controller", "bound"]
+__all__ = ["Controller", "bound", "unit_command"]
 
 
 @runtime_checkable
@@ -50,3 +50,17 @@ def bound(controller: Any, scenario: Any, env: Any) -> Any:
     """
     bind = getattr(controller, "bind", None)
     return controller if bind is None else bind(scenario, env)
+
+
+def unit_command(a: Any) -> NDArray[np.float32]:
+    """``a`` clipped to the normalised command range ``[-1, 1]``, as float32.
+
+    The values are clipped in their own precision and rounded to float32 once on storing:
+    what ``np.clip(a, -1.0, 1.0).astype(np.float32)`` gives, NaN kept, in two ufunc calls
+    rather than through ``np.clip``'s Python wrapper (about 5 us a call, which a batched
+    rollout pays at every step for every controller).
+    """
+    v = np.maximum(a, -1.0)
+    out = np.empty(v.shape, dtype=np.float32)
+    np.minimum(v, 1.0, out=out)
+    return out

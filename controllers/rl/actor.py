@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from controllers.protocol import unit_command
 from controllers.rl.tasks import Normalizer
 
 __all__ = ["NumpyActor", "network_layers"]
@@ -149,7 +150,7 @@ class NumpyActor:
         a = _run(self._head, h)
         if self._squash:
             a = np.tanh(a)
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        return unit_command(a)
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:
         """Normalised command at one raw observation ``obs``, or at a batch (``t`` unused)."""

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controllers.compare.scenarios import ENTRY_LATERAL, Scenario, build_controllers
-from controllers.protocol import Controller
+from controllers.protocol import Controller, unit_command
 from controllers.rl.tasks import Family
 
 __all__ = ["BASE", "ResidualActor", "ResidualWrapper", "base_controller", "residual_train_env",
@@ -93,8 +93,7 @@ class ResidualWrapper(gym.Wrapper):
         """Fly ``clip(design + action, -1, 1)``; ``action`` is the correction (normalised)."""
         if self._obs is None:
             raise RuntimeError("call reset() before step()")
-        total = np.clip(self.base.act(self._obs, self._t) + np.asarray(action, np.float32),
-                        -1.0, 1.0).astype(np.float32)
+        total = unit_command(self.base.act(self._obs, self._t) + np.asarray(action, np.float32))
         obs, r, terminated, truncated, info = self.env.step(total)
         self._obs, self._t = obs, float(info["t"])
         return obs, float(r), terminated, truncated, info
@@ -148,8 +147,7 @@ class ResidualActor:
         """
         if self.base is None:
             raise RuntimeError("bind() the residual actor to a scenario before flying it")
-        return np.clip(self.base.act(obs, t) + self.residual.act(obs, t), -1.0,
-                       1.0).astype(np.float32)
+        return unit_command(self.base.act(obs, t) + self.residual.act(obs, t))
 
     def actions(self, obs: NDArray[Any]) -> NDArray[np.float32]:
         """The correction's actions on a batch of raw observations (the offset metric).
