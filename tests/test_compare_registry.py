@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from controllers.compare import Scenario
-from controllers.compare.registry import REGISTRY, Entry, register
+from controllers.compare.registry import REGISTRY, Entry, register, scheduled_designs
 from controllers.compare.scenarios import CONTROLLERS, build_controllers
 from controllers.policies import ZeroControl
 
@@ -21,6 +21,18 @@ def test_every_builtin_controller_is_registered_for_both_families():
         assert entry.description and entry.reentry is not None, name
         assert entry.minor_circle is not None, name
         assert entry.learned == (name in ("ppo", "sac", "td3", "ppo-residual")), name
+    assert scheduled_designs() == ("gms", "gms-order0", "frozen-8", "frozen-4-nearest")
+
+
+def test_a_registered_scheduled_design_is_ranked_by_the_report(monkeypatch):
+    from controllers.compare.report import _favours
+
+    monkeypatch.setitem(REGISTRY, "gms-x", Entry("a new schedule (test)", scheduled=True))
+    a = {"cost_ratio_to_lqr": {"mean": 1.0}, "spec_violations": 0, "half_time_s": {"mean": 1.0},
+         "not_halved": 0, "overshoot": {"mean": 0.1}, "hq_share": None}
+    worse = {**a, "cost_ratio_to_lqr": {"mean": 2.0}}
+    row = _favours({"scenarios": {"s": {"controllers": {"gms": worse, "gms-x": a}}}}, ["s"])[-1]
+    assert row.startswith("| s | gms-x | gms, gms-x |")
 
 
 class _Hold:

@@ -19,7 +19,9 @@ How to add a controller
    republished policy is flown again instead of being read from the cache.
 4. Add the entry, ``Entry(description, reentry=..., minor_circle=...)``, to
    :data:`REGISTRY` with :func:`register`: either factory may be None where the controller
-   has no design for that family (the comparison then refuses the pair by name).
+   has no design for that family (the comparison then refuses the pair by name). A
+   scheduled design (GMS or frozen-point gains) says ``scheduled=True``, and the report
+   ranks it with the others.
 5. Add it to the README's controller table (the report writes the descriptions itself), and a
    test in ``tests/test_compare.py`` that builds it on one scenario of each family it serves.
 """
@@ -34,7 +36,7 @@ from typing import Any
 
 from controllers.protocol import Controller
 
-__all__ = ["REGISTRY", "BuildContext", "Entry", "Factory", "register"]
+__all__ = ["REGISTRY", "BuildContext", "Entry", "Factory", "register", "scheduled_designs"]
 
 Factory = Callable[["BuildContext"], Controller]
 """A controller factory: the build context in, the controller out."""
@@ -96,12 +98,16 @@ class Entry:
     learned : bool
         Whether it is loaded from policy files (skipped, with the reason, when they are
         missing or corrupt).
+    scheduled : bool
+        Whether it is a scheduled design (GMS or frozen-point gains): the report ranks these
+        against each other, criterion by criterion (:func:`scheduled_designs`).
     """
 
     description: str
     reentry: Factory | None = None
     minor_circle: Factory | None = None
     learned: bool = False
+    scheduled: bool = False
 
     def factory(self, ctx: BuildContext) -> Factory | None:
         """The factory for ``ctx``'s family, or None."""
@@ -121,3 +127,8 @@ def register(name: str, entry: Entry) -> None:
     if not isinstance(entry, Entry):
         raise TypeError(f"entry must be an Entry, got {type(entry).__name__}")
     REGISTRY[name] = entry
+
+
+def scheduled_designs() -> tuple[str, ...]:
+    """The registered scheduled designs (``Entry.scheduled``), in the registry's order."""
+    return tuple(name for name, entry in REGISTRY.items() if entry.scheduled)

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.compare.metrics import HALF
+from controllers.compare.registry import scheduled_designs
 from controllers.compare.scenarios import ENTRY_LATERAL
 from controllers.figures import pyplot, save_figure
 from controllers.files import atomic_write_bytes
@@ -70,10 +71,6 @@ def _table(results: dict[str, Any], names: list[str]) -> list[str]:
     return lines
 
 
-DESIGNS = ("gms", "gms-order0", "frozen-8", "frozen-4-nearest")
-"""The scheduled designs whose criteria the report ranks against each other."""
-
-
 def _criteria_table(results: dict[str, Any], names: list[str]) -> list[str]:
     """Designer-neutral criteria per scenario and controller (``metrics.response_criteria``)."""
     lines = ["| scenario | controller | time to halve the upset s, mean (p95) | not halved | "
@@ -121,9 +118,10 @@ def _favours(results: dict[str, Any], names: list[str]) -> list[str]:
     ]
     lines = ["| scenario | " + " | ".join(c for c, _ in criteria) + " |",
              "|---|" + "---|" * len(criteria)]
+    designs = scheduled_designs()
     for sc in names:
         ctrls = results["scenarios"][sc]["controllers"]
-        flown = {c: a for c, a in ctrls.items() if c in DESIGNS and "half_time_s" in a}
+        flown = {c: a for c, a in ctrls.items() if c in designs and "half_time_s" in a}
         if not flown:
             continue
         cells = []

@@ -556,20 +556,21 @@ def _register_builtin() -> None:
     register("gms", Entry(
         "GMS-scheduled state feedback, first-order design: the modal envelopes decay at the "
         f"specified rate ({where})",
-        _pitch("gms", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 1)), _circle("gms")))
+        _pitch("gms", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 1)), _circle("gms"),
+        scheduled=True))
     register("gms-order0", Entry(
         "the same, zeroth order (frozen targets placed continuously)",
         _pitch("gms-order0", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 0)),
-        _circle("gms-order0")))
+        _circle("gms-order0"), scheduled=True))
     register("frozen-8", Entry(
         "frozen-point pole placement at 8 points, gains interpolated linearly",
         _pitch("frozen-8", lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 8, "linear", tr)),
-        _circle("frozen-8")))
+        _circle("frozen-8"), scheduled=True))
     register("frozen-4-nearest", Entry(
         "frozen-point pole placement at 4 points, nearest-point gains",
         _pitch("frozen-4-nearest",
                lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 4, "nearest", tr)),
-        _circle("frozen-4-nearest")))
+        _circle("frozen-4-nearest"), scheduled=True))
     for algo in ("ppo", "sac", "td3"):
         register(algo, Entry(
             f"stable-baselines3 {algo.upper()} policy of the RL benchmark (seed 0 of its "
