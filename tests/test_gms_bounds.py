@@ -36,6 +36,18 @@ def test_bound_growth_oscillatory_and_exponential():
     assert bound_growth(f, True)[1] == pytest.approx(1e-12, rel=1e-10)
 
 
+def test_bound_growth_is_infinite_past_overflow_without_a_warning():
+    import warnings
+
+    f = np.array([1.0, 800.0, np.inf])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an overflow warning would fail here
+        g = bound_growth(f, True)
+        h = bound_growth(np.array([1500.0]), False)  # e^750 - 1 overflows too
+    assert g[0] == pytest.approx(np.e - 1.0, rel=1e-15) and np.isposinf(g[1:]).all()
+    assert np.isposinf(h).all()
+
+
 def test_slowness_airy():
     x = np.linspace(-9.0, -1.0, 5)
     assert np.allclose(slowness(-x, -np.ones_like(x)), np.abs(x) ** -1.5, rtol=1e-15)

@@ -158,9 +158,12 @@ def bound_growth(F: FloatArray, oscillatory: bool) -> FloatArray:
     Returns
     -------
     ndarray
-        ``G(F)``, accurate also for small ``F`` (``expm1``).
+        ``G(F)``, accurate also for small ``F`` (``expm1``); ``inf`` where it overflows
+        (``F`` above about 709, as near a turning point: no error control, an infinite
+        bound), without a warning.
     """
-    return np.asarray(np.expm1(F if oscillatory else 0.5 * F))
+    with np.errstate(over="ignore"):
+        return np.asarray(np.expm1(F if oscillatory else 0.5 * F))
 
 
 @dataclass(frozen=True)
