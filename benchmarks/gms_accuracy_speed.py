@@ -64,9 +64,10 @@ Equal accuracy
     M points) and the cheapest setting with ``error <= error(GMS)`` is taken; the best peer is the
     cheapest of those.
 
-Run ``python benchmarks/gms_accuracy_speed.py [--quick] [--out benchmarks/results]``; it writes
-``gms_accuracy_speed.json`` and ``.png`` (``--quick``: Bessel 10 and 100 cycles, 2 repeats,
-files with a ``_quick`` suffix).
+Run ``python benchmarks/gms_accuracy_speed.py [--quick] [--cases NAME,...] [--out
+benchmarks/results]``; it writes ``gms_accuracy_speed.json`` and ``.png`` (``--quick``: Bessel
+10 and 100 cycles, 2 repeats, files with a ``_quick`` suffix; ``--cases bessel-1000,airy``:
+those cases only, files with a ``_subset`` suffix).
 """
 
 from __future__ import annotations
@@ -1062,15 +1063,37 @@ def plot_results(results: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
-def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
-    """Build the cases, warm up, measure everything; returns the JSON-ready results."""
+CASE_NAMES = (*(f"bessel-{n:g}" for n in BESSEL_CYCLES), "shuttle", "airy", "minor-circle-sp")
+
+
+def build_cases(names: Sequence[str], points: int = POINTS) -> list[Case]:
+    """The cases called ``names`` (from :data:`CASE_NAMES`), in that order."""
+    unknown = [n for n in names if n not in CASE_NAMES]
+    if unknown:
+        raise ValueError(f"unknown case(s) {unknown}; choose from {', '.join(CASE_NAMES)}")
+    builders: dict[str, Callable[[], Case]] = {
+        "shuttle": lambda: shuttle_case(points), "airy": lambda: airy_case(points),
+        "minor-circle-sp": lambda: minor_circle_case(points)}
+    for n in BESSEL_CYCLES:
+        builders[f"bessel-{n:g}"] = functools.partial(bessel_case, n, points)
+    if any(n in ("shuttle", "minor-circle-sp") for n in names):
+        tqdm.write("building the sampled cases (references) ...")
+    return [builders[n]() for n in names]
+
+
+def run_benchmark(quick: bool = False, points: int = POINTS,
+                  case_names: Sequence[str] | None = None) -> dict[str, Any]:
+    """Build the cases, warm up, measure everything; returns the JSON-ready results.
+
+    ``case_names`` (default: every case, or Bessel 10 and 100 cycles with ``quick``) selects a
+    subset of :data:`CASE_NAMES`; the profiles are taken of the selected cases only.
+    """
     repeats, sweep_repeats = (2, 2) if quick else (7, 3)
     started = time.perf_counter()
+    if case_names is None:
+        case_names = [f"bessel-{n:g}" for n in QUICK_CYCLES] if quick else list(CASE_NAMES)
+    cases = build_cases(case_names, points)
     warm_up()
-    cases = [bessel_case(n, points) for n in (QUICK_CYCLES if quick else BESSEL_CYCLES)]
-    if not quick:
-        tqdm.write("building the Shuttle, Airy and minor-circle cases (references) ...")
-        cases += [shuttle_case(points), airy_case(points), minor_circle_case(points)]
     machine = machine_info()
     load, ncpu = machine["loadavg_start"], machine["cpu_count"] or 1
     machine["busy_at_start"] = bool(load and load[0] > 0.5 * ncpu)
@@ -1091,8 +1114,8 @@ def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
                 results_cases[-1]["loadavg_after"] = list(os.getloadavg())
     profile = {} if quick else {c.name: profile_gms(c) for c in cases
                                 if c.name in ("bessel-10000", "shuttle")}
-    if not quick:  # where the lean, second-order and batched paths spend their time
-        big = next(c for c in cases if c.name == "bessel-10000")
+    big = next((c for c in cases if c.name == "bessel-10000"), None)
+    if not quick and big is not None:  # where the lean, second-order and batched paths go
         stack = batch_profiles(big, 1000)[0]
         profile["bessel-10000 GMS-lean"] = profile_gms(big, 200, run=lambda c: run_lean(c, 1))
         profile["bessel-10000 GMS-2"] = profile_gms(big, 200, run=lambda c: run_lean(c, 2))
@@ -1103,7 +1126,7 @@ def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
         "benchmark": "gms_accuracy_speed",
         "machine": machine,
         "settings": {
-            "quick": quick, "points": points, "repeats": repeats,
+            "quick": quick, "cases": list(case_names), "points": points, "repeats": repeats,
             "sweep_repeats": sweep_repeats,
             "timing": ("time.perf_counter, median; runs drop to 3 if the first run takes "
                        "> 0.5 s and to 1 if > 3 s; one untimed warm-up of every solver"),
@@ -1126,10 +1149,15 @@ def run_benchmark(quick: bool = False, points: int = POINTS) -> dict[str, Any]:
     }
 
 
-def write_results(results: dict[str, Any], out: Path, quick: bool) -> tuple[Path, Path]:
-    """Write the JSON and the PNG into ``out``; returns their paths."""
+def write_results(results: dict[str, Any], out: Path, quick: bool,
+                  subset: bool = False) -> tuple[Path, Path]:
+    """Write the JSON and the PNG into ``out``; returns their paths.
+
+    The files are ``gms_accuracy_speed`` with a ``_quick`` suffix for a quick run and
+    ``_subset`` for a chosen subset of cases (neither overwrites the full run's files).
+    """
     out.mkdir(parents=True, exist_ok=True)
-    stem = "gms_accuracy_speed" + ("_quick" if quick else "")
+    stem = "gms_accuracy_speed" + ("_quick" if quick else "") + ("_subset" if subset else "")
     started = results.pop("_wall_start", None)
     if started is not None:
         results["settings"]["wall_time_s"] = time.perf_counter() - started
@@ -1147,9 +1175,17 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="Bessel 10 and 100 cycles only, 2 repeats (smoke run)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results",
                         help="output directory (default benchmarks/results)")
+    parser.add_argument("--cases", type=lambda s: [n.strip() for n in s.split(",") if n.strip()],
+                        default=None, metavar="NAME[,NAME...]",
+                        help=f"run only these cases (of {', '.join(CASE_NAMES)}); files get "
+                             "a _subset suffix")
     args = parser.parse_args(argv)
-    results = run_benchmark(quick=args.quick)
-    json_path, png_path = write_results(results, args.out, args.quick)
+    try:
+        results = run_benchmark(quick=args.quick, case_names=args.cases)
+    except ValueError as exc:  # an unknown case name
+        parser.error(str(exc))
+    json_path, png_path = write_results(results, args.out, args.quick,
+                                        subset=args.cases is not None)
     print(format_report(results))
     if results["gms_profile_top5"]:
         print("\nGMS hotspots (cProfile, own time per call):")

@@ -228,3 +228,15 @@ def test_variants_and_batch_on_a_tiny_case(bench, tiny):
     text = bench.format_report(results)
     assert "Batched path" in text and "GMS-2" in text and "Second-order gain" in text
     assert results["summary"]["second_order_gain"]["bessel-3"] > 100.0
+
+
+def test_cases_are_built_by_name_and_unknown_names_refused(bench, tmp_path, capsys):
+    built = bench.build_cases(["bessel-100", "airy"], points=101)
+    assert [c.name for c in built] == ["bessel-100", "airy"]
+    assert set(bench.CASE_NAMES) >= {"bessel-10", "bessel-10000", "shuttle", "minor-circle-sp"}
+    with pytest.raises(ValueError, match=r"unknown case\(s\) \['bessel-7'\]"):
+        bench.build_cases(["bessel-10", "bessel-7"])
+    with pytest.raises(SystemExit):  # the command line says so too, before running anything
+        bench.main(["--cases", "bessel-7", "--out", str(tmp_path)])
+    assert "unknown case" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
