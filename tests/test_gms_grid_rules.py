@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import cumulative_simpson
 
+from controllers.gms import propagate
 from controllers.gms.clock import second_derivative
 from controllers.gms.grid_rules import GridRule
 
@@ -69,3 +70,49 @@ def test_quadratics_are_exact(name):
     assert np.allclose(rule.cumulative(f), exact, rtol=0.0, atol=64 * EPS * scale)
     assert np.allclose(rule.derivative(f), -2.0 + 1.4 * x, rtol=0.0,
                        atol=64 * EPS * np.max(np.abs(f)) / np.min(np.diff(x)))
+
+
+def test_kept_rules_are_reused_only_for_an_equal_grid():
+    x = np.linspace(0.0, 1.0, 101)
+    rule = GridRule.on(x)
+    assert GridRule.on(x.copy()) is rule  # an equal grid: the same rules
+    assert GridRule.cached(x) is rule
+    assert not rule.x.flags.writeable and rule.x is not x  # its own read-only copy
+    assert all(not w.flags.writeable for w in rule._cell)
+    x[40] += 1e-3  # changed in place: a different grid, new rules
+    assert GridRule.cached(x) is None
+    moved = GridRule.on(x)
+    assert moved is not rule and np.array_equal(moved.x, x)
+    assert np.array_equal(rule.x[40], np.linspace(0.0, 1.0, 101)[40])
+    f = np.exp(x)
+    ref = cumulative_simpson(f, x=x, initial=0.0)
+    assert np.all(np.abs(moved.cumulative(f) - ref) <= 8.0 * EPS * np.abs(ref) + EPS)
+    assert GridRule.cached(np.where(x == x[3], np.nan, x)) is None  # NaN never matches
+
+
+@pytest.mark.parametrize("name", ["uniform-odd", "uneven-even", "three", "four"])
+def test_cumulative_starts_from_initial_and_one_row_equals_the_stack(name):
+    x = grids()[name]
+    rule = GridRule.on(x)
+    f = np.array([np.sin(x) + 2.0, x**2 + 1.0, np.exp(-x)])
+    start = np.array([0.5, -3.0, 1e3])
+    got = rule.cumulative(f, start)
+    assert np.array_equal(got[:, 0], start)
+    plain = rule.cumulative(f)
+    # The running sum starts from the initial value: equal to it plus the integral to the
+    # rounding of the running sums (a few eps of their size).
+    size = np.abs(start)[:, None] + np.abs(plain)
+    assert np.all(np.abs(got - (start[:, None] + plain)) <= 8.0 * EPS * size)
+    for i in range(3):  # a stack of one (scalar code paths) gives the rows' bits
+        assert np.array_equal(rule.cumulative(f[i:i + 1], start[i])[0], got[i])
+        assert np.array_equal(rule.start_slope(f[i:i + 1]), rule.start_slope(f)[i:i + 1])
+
+
+def test_only_valid_grids_are_kept():
+    # GridRule.on does not check its grid; a kept grid vouches for equal grids in propagate,
+    # so an invalid one must not be kept.
+    bad = np.array([0.0, 2.0, 1.0, 3.0])
+    GridRule.on(bad)
+    assert GridRule.cached(bad) is None
+    with pytest.raises(ValueError, match="strictly increasing"):
+        propagate(bad, np.zeros(4), np.ones(4), 1.0, 0.0)

@@ -1,5 +1,7 @@
 """The lean path (propagate) against the full path, exact solutions and bad input."""
 
+import re
+
 import numpy as np
 import pytest
 from scipy.integrate import cumulative_simpson
@@ -139,3 +141,53 @@ def test_bad_derivative_is_named():
 
     with pytest.raises(ValueError, match=r"omega0 derivative 2\[0\] = nan"):
         propagate(X, np.zeros(11), Broken(1.0, 1.0), 1.0, 0.0, order=2)
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("index", [0, 1, 5, 9, 10])
+@pytest.mark.parametrize(("name", "base"), [("omega1", 0.0), ("omega1", 0.1), ("omega0", 1.0)])
+def test_non_finite_coefficient_is_named_wherever_it_is(name, base, index, value):
+    # The float64 fast path (a finite sum means finite entries) must refuse what the entry by
+    # entry check refuses, with the same message, flat or damped, at the ends and inside.
+    args = {"omega1": np.zeros(11), "omega0": np.ones(11)}
+    arr = np.full(11, base if name == "omega1" else 1.0)
+    arr[index] = value
+    args[name] = arr
+    where = re.escape(f"{name}[{index}] = {value!r} at x={float(X[index])!r} is not finite")
+    with pytest.raises(ValueError, match=where):
+        propagate(X, args["omega1"], args["omega0"], 1.0, 0.0)
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("index", [0, 1, 5, 9, 10])
+def test_non_finite_grid_is_named_also_next_to_a_kept_one(index, value):
+    propagate(X, np.zeros(11), np.ones(11), 1.0, 0.0)  # X's rules are now kept
+    x = X.copy()
+    x[index] = value
+    with pytest.raises(ValueError, match=re.escape(f"x[{index}] = {value!r} is not finite")):
+        propagate(x, np.zeros(11), np.ones(11), 1.0, 0.0)
+
+
+def test_other_dtypes_and_an_overflowing_sum_take_the_checked_path():
+    # int and float32 inputs are converted as before; a float64 omega0 whose sum overflows
+    # fails the fast test but is valid, and gives what the entry-by-entry path gives.
+    x = np.arange(11)
+    ref = propagate(x.astype(float), np.zeros(11), np.full(11, 4.0), 1.0, 0.0)
+    assert np.array_equal(ref, propagate(x, np.zeros(11, dtype=int), np.full(11, 4), 1.0, 0.0))
+    assert np.array_equal(ref, propagate(x.astype(np.float32), np.zeros(11, dtype=np.float32),
+                                         np.full(11, 4.0, dtype=np.float32), 1.0, 0.0))
+    big = np.full(11, 1.7e307)
+    assert not np.isfinite(big.sum())
+    with np.errstate(all="ignore"):
+        assert np.array_equal(propagate(X, np.zeros(11), big, 1.0, 0.0),
+                              propagate(list(X), [0.0] * 11, list(big), 1.0, 0.0),
+                              equal_nan=True)
+
+
+def test_flat_and_damped_paths_agree_where_they_meet():
+    # omega1 = 0 exactly skips the damping terms; a damping of 1e-300 takes the general path
+    # and must give the same total to rounding (its terms are below the last place).
+    x, _, w0 = cases()["bessel-100"]
+    flat = propagate(x, np.zeros_like(x), w0, 0.0, 1.0)
+    damped = propagate(x, np.full_like(x, 1e-300), w0, 0.0, 1.0)
+    assert np.allclose(flat, damped, rtol=0.0, atol=1e-12 * np.max(np.abs(flat)))

@@ -17,9 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from controllers.gms.clock import FloatArray
-from controllers.gms.grid_rules import GridRule
-from controllers.gms.lean import check_order, lean_rows
-from controllers.gms.second_order import _grid, _real_finite
+from controllers.gms.lean import check_order, grid_rule, lean_rows
+from controllers.gms.second_order import _real_finite
 
 __all__ = ["propagate_batch"]
 
@@ -89,7 +88,7 @@ def propagate_batch(
         indices); an ``order`` other than 1, 2.
     """
     order_ = check_order(order)
-    xg = _grid(x)
+    xg, rule = grid_rule(x)
     w1, w0 = _stack("omega1", omega1, xg), _stack("omega0", omega0, xg)
     a, b = _starts("y0", y0), _starts("dy0", dy0)
     sizes = {"omega1": w1.shape[0], "omega0": w0.shape[0], "y0": a.size, "dy0": b.size}
@@ -100,7 +99,6 @@ def propagate_batch(
         raise ValueError(f"the batch sizes do not match ({given}); each must be {m} or 1")
     w1, w0 = np.broadcast_to(w1, (m, xg.size)), np.broadcast_to(w0, (m, xg.size))
     a, b = np.broadcast_to(a, (m,)), np.broadcast_to(b, (m,))
-    rule = GridRule.on(xg)
     out = np.empty((m, xg.size))
     step = max(1, _CHUNK // xg.size)  # rows per pass: the temporaries stay in the cache
     for i in range(0, m, step):

@@ -15,6 +15,10 @@ weight with its sample differs (the weights are formed first), so results agree 
 path's to a few units in the last place of each term; the cumulative sum adds the terms in the
 same order.
 
+:meth:`GridRule.on` keeps the rules of the last few grids it built (:data:`_CACHE_SIZE`), each
+with its own read-only copy of the grid, and hands one back only for a grid equal to that copy
+element for element: a grid changed in place after a call is a different grid.
+
 Cumulative Simpson (the piecewise-quadratic rule of scipy's ``cumulative_simpson``): the
 integral over cell ``[x_i, x_{i+1}]`` is that of the parabola through ``x_i, x_{i+1}, x_{i+2}``
 for even ``i`` and through ``x_{i-1}, x_i, x_{i+1}`` for odd ``i`` and for the last cell.
@@ -23,6 +27,7 @@ Error :math:`O(h^4)` per unit length for smooth integrands.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -31,9 +36,11 @@ from numpy.typing import NDArray
 
 from controllers.gms.clock import FloatArray
 
-__all__ = ["GridRule"]
+__all__ = ["GridRule", "is_grid"]
 
 _Weights = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+_CACHE_SIZE = 8  # grids whose rules are kept (most recent first)
+_CACHE: list[GridRule] = []
 _UNIFORM = 64.0 * float(np.finfo(float).eps)  # cell-width spread of a uniform grid, per |x|
 
 
@@ -55,6 +62,33 @@ def _start_weights(dx: FloatArray) -> tuple[float, float, float]:
     h1, h2 = float(dx[0]), float(dx[1])
     return (-(2.0 * h1 + h2) / (h1 * (h1 + h2)), (h1 + h2) / (h1 * h2),
             -h1 / (h2 * (h1 + h2)))
+
+
+_Cells = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def _compact(w0: FloatArray, w1: FloatArray, w2: FloatArray, wm: FloatArray) -> _Cells:
+    """The cell weights without the zeros of the third point's weight.
+
+    ``w0, w1`` weigh ``f_i, f_{i+1}`` in every cell ``i``; ``w2`` (cells ``0 .. n-3``) weighs
+    ``f_{i+2}`` and is zero except in the forward cells, the even ``i < n - 2``; ``wm`` (cells
+    ``1 .. n-2``) weighs ``f_{i-1}`` and is zero except in the others: the odd cells and, for an
+    even ``n``, the last one. Returns ``w0, w1``, ``w2`` on the forward cells, ``wm`` on the odd
+    cells, and ``wm`` of the last cell (empty for an odd ``n``, whose last cell is odd).
+    """
+    n = w0.size + 1
+    last = wm[n - 3:] if n % 2 == 0 else wm[:0]
+    return w0, w1, w2[0:n - 2:2].copy(), wm[0:n - 2:2].copy(), last.copy()
+
+
+def is_grid(x: FloatArray, step: FloatArray) -> bool:
+    """Whether ``x`` (1-D float, ``step = x[1:] - x[:-1]``) is finite and strictly increasing.
+
+    Finite ends and positive steps suffice: a NaN or infinite value inside makes a step NaN or
+    not positive (``min`` propagates NaN), and the values lie between the ends.
+    """
+    return bool(step.size and step.min() > 0.0 and math.isfinite(x[0])
+                and math.isfinite(x[-1]))
 
 
 @lru_cache(maxsize=16)
@@ -89,7 +123,7 @@ class GridRule:
     """
 
     x: FloatArray
-    _cell: tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+    _cell: _Cells
     _uniform: bool
     _h: FloatArray
     _start: tuple[float, float, float]
@@ -97,6 +131,9 @@ class GridRule:
     @classmethod
     def on(cls, x: FloatArray) -> GridRule:
         """Weights for the grid ``x`` (1-D, strictly increasing, at least 3 points; not checked).
+
+        The rules of a grid equal to one of the last :data:`_CACHE_SIZE` valid grids are reused
+        (the rule holds its own read-only copy of the grid, compared element for element).
 
         Parameters
         ----------
@@ -108,6 +145,45 @@ class GridRule:
         GridRule
             The rules of this grid.
         """
+        rule = cls.cached(x)
+        if rule is not None:
+            return rule
+        own = np.array(x, dtype=float)
+        rule = cls._build(own)
+        if not is_grid(own, rule._h):  # kept grids vouch for their copies: valid ones only
+            return rule
+        for arr in (own, rule._h, *rule._cell):
+            arr.flags.writeable = False
+        _CACHE.insert(0, rule)
+        del _CACHE[_CACHE_SIZE:]
+        return rule
+
+    @staticmethod
+    def cached(x: FloatArray) -> GridRule | None:
+        """The kept rules of a grid equal to ``x`` element for element, else None.
+
+        Only valid grids (:func:`is_grid`) given to :meth:`on` are kept, as read-only copies,
+        so a hit also means that ``x`` is a valid grid (a NaN in ``x`` never compares equal).
+
+        Parameters
+        ----------
+        x : ndarray, shape (N,)
+            A grid (units [x]).
+
+        Returns
+        -------
+        GridRule or None
+            The rules, or None if no kept grid equals ``x``.
+        """
+        for rule in tuple(_CACHE):
+            cx = rule.x
+            if cx.size == x.size and cx[0] == x[0] and cx[-1] == x[-1] and (cx == x).all():
+                return rule
+        return None
+
+    @classmethod
+    def _build(cls, x: FloatArray) -> GridRule:
+        """The rules of ``x`` (computed; :meth:`on` caches them)."""
         n = x.size
         dx = x[1:] - x[:-1]
         dx1, dx2 = dx[:-1], dx[1:]
@@ -117,7 +193,8 @@ class GridRule:
         if float(dx.max() - dx.min()) <= _UNIFORM * max(abs(float(x[0])), abs(float(x[-1]))):
             third = dx / 6
             k0, k1, k2, km = _uniform_pattern(n)
-            return cls(x=x, _cell=(third * k0, third * k1, third[:-1] * k2, third[1:] * km),
+            return cls(x=x, _cell=_compact(third * k0, third * k1, third[:-1] * k2,
+                                           third[1:] * km),
                        _uniform=True, _h=dx, _start=_start_weights(dx))
         fs, f1, f2, f3 = _parabola_weights(dx1, dx2)  # forward, cells 0 .. n-3
         bs, b1, b2, b3 = _parabola_weights(dx2, dx1)  # backward, cells 1 .. n-2
@@ -128,7 +205,7 @@ class GridRule:
         w1 = np.where(fwd, np.concatenate((fs * f2, pad)), np.concatenate((pad, bs * b1)))
         w2 = np.where(fwd[:-1], fs * f3, 0.0)
         wm = np.where(fwd[1:], 0.0, bs * b3)
-        return cls(x=x, _cell=(w0, w1, w2, wm), _uniform=False, _h=dx,
+        return cls(x=x, _cell=_compact(w0, w1, w2, wm), _uniform=False, _h=dx,
                    _start=_start_weights(dx))
 
     @cached_property
@@ -146,30 +223,42 @@ class GridRule:
         """Number of grid points ``N``."""
         return int(self.x.size)
 
-    def cumulative(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
+    def cumulative(self, f: NDArray[np.float64],
+                   initial: NDArray[np.float64] | float = 0.0) -> NDArray[np.float64]:
         r"""Cumulative Simpson integral :math:`\int_{x_0}^{x_j} f\,dx` along the last axis.
 
         Parameters
         ----------
         f : ndarray, shape (..., N)
             Integrand samples (units [f]).
+        initial : float or ndarray, shape (...), optional
+            The value at ``x[0]`` (units [f][x]); the running sum starts from it.
 
         Returns
         -------
         ndarray, shape (..., N)
-            Zero at ``x[0]`` (units [f][x]); error :math:`O(h^4)` per unit length.
+            ``initial`` at ``x[0]`` (units [f][x]); error :math:`O(h^4)` per unit length.
         """
-        w0, w1, w2, wm = self._cell
-        cells = w0 * f[..., :-1]
-        cells += w1 * f[..., 1:]
-        cells[..., :-1] += w2 * f[..., 2:]
-        cells[..., 1:] += wm * f[..., :-2]
+        w0, w1, w2, wm, last = self._cell
+        n = f.shape[-1]
         out = np.empty(f.shape)
-        out[..., 0] = 0.0
-        if f.ndim == 2 and f.shape[0] == 1:  # numpy's 1-D cumsum is the faster loop
-            np.cumsum(cells[0], out=out[0, 1:])
+        out[..., 0] = initial
+        cells = out[..., 1:]
+        np.multiply(w0, f[..., :-1], out=cells)
+        term = w1 * f[..., 1:]
+        cells += term
+        part = term[..., :w2.size]
+        np.multiply(w2, f[..., 2::2], out=part)  # forward cells: f_{i+2}
+        cells[..., 0:n - 2:2] += part
+        part = term[..., :wm.size]
+        np.multiply(wm, f[..., 0:n - 2:2], out=part)  # odd cells: f_{i-1}
+        cells[..., 1:n - 1:2] += part
+        if last.size:  # an even n: the last cell is a backward one too
+            cells[..., -1] += last[0] * f[..., -3]
+        if f.ndim == 2 and f.shape[0] == 1:  # numpy's 1-D loop is the faster one
+            np.add.accumulate(out[0], out=out[0])
         else:
-            np.cumsum(cells, axis=-1, out=out[..., 1:])
+            np.add.accumulate(out, axis=-1, out=out)
         return out
 
     def derivative(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -211,4 +300,6 @@ class GridRule:
             The slope at ``x[0]``.
         """
         a, b, c = self._start
+        if f.ndim == 2 and f.shape[0] == 1:  # one profile: scalar arithmetic, the same bits
+            return np.array([a * f[0, 0] + b * f[0, 1] + c * f[0, 2]])
         return np.asarray(a * f[..., 0] + b * f[..., 1] + c * f[..., 2])

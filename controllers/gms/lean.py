@@ -14,8 +14,14 @@ mathematics, evaluated more cheaply:
   where a coefficient comes with exact derivatives (an object with a ``derivative(nu)``
   method, e.g. :class:`scipy.interpolate.CubicSpline`) those are used instead;
 * the real combination :math:`a\,e^{-\frac12\int\omega_1} R\cos(\theta - \phi)` (one cosine)
-  instead of two complex exponentials; the envelope integral is skipped when
-  :math:`\omega_1 \equiv 0`.
+  instead of two complex exponentials, with :math:`-\phi` as the running sum's start; the
+  envelope integral is skipped when :math:`\omega_1 \equiv 0`;
+* the input checks in as few passes as give the same verdicts: a grid equal to one whose rules
+  are kept was valid, a float64 grid with finite ends and positive steps is valid, a float64
+  coefficient with a finite sum has no NaN or infinite entry; anything else goes through the
+  entry-by-entry checks of :func:`controllers.gms.solve_second_order`, which name the entry;
+* for one profile, the fit at ``x[0]`` in scalar arithmetic (the same IEEE operations as on the
+  rows of a stack, so :func:`controllers.gms.propagate_batch` gives the same bits).
 
 Equality with the full path. With sampled coefficients (arrays or plain callables) every
 operation is one of the full path's, up to the grouping of a product and the cosine form, so the
@@ -30,6 +36,8 @@ Past the first sign change of :math:`q` or :math:`\Omega` (and of :math:`P_2` fo
 
 from __future__ import annotations
 
+import functools
+import math
 from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
@@ -37,7 +45,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controllers.gms.clock import FloatArray, cumulative_integral, second_derivative
-from controllers.gms.grid_rules import GridRule
+from controllers.gms.grid_rules import GridRule, is_grid
 from controllers.gms.reference import (
     LiouvilleDerivatives,
     liouville_derivatives,
@@ -71,6 +79,53 @@ def check_order(order: object) -> int:
     return int(order)
 
 
+def checked_grid(x: ArrayLike) -> Array:
+    """``x`` as a float grid after :func:`controllers.gms.second_order._grid`'s checks.
+
+    A float64 1-D array of at least 3 points whose first and last values are finite and whose
+    differences are all positive is a valid grid (the differences are NaN or not positive
+    wherever a value is NaN or infinite), and is returned as it is, without a copy; anything
+    else goes through ``_grid``, which converts it or raises its error by name.
+    """
+    if (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.ndim == 1 and x.size >= 3
+            and is_grid(x, x[1:] - x[:-1])):
+        return x
+    return _grid(x)
+
+
+def grid_rule(x: ArrayLike) -> tuple[Array, GridRule]:
+    """``x`` checked as a grid (:func:`checked_grid`), and its rules (:meth:`GridRule.on`).
+
+    A float64 array equal to a grid whose rules are kept is valid without further checks.
+    """
+    if isinstance(x, np.ndarray) and x.dtype == np.float64 and x.ndim == 1:
+        rule = GridRule.cached(x)
+        if rule is not None:
+            return x, rule
+    xg = checked_grid(x)
+    return xg, GridRule.on(xg)
+
+
+def _coefficient(name: str, value: Coefficient, x: Array) -> Array:
+    """:func:`controllers.gms.second_order._sample`, without its copy for a valid float64 array.
+
+    A float64 array of ``x``'s shape whose sum is finite has no NaN or infinite entry (either
+    would make the sum NaN or infinite) and is returned as it is; anything else (a callable,
+    another dtype or shape, or a sum that is not finite, also when it merely overflows) goes
+    through ``_sample``, which samples, converts and checks entry by entry.
+    """
+    if (isinstance(value, np.ndarray) and value.dtype == np.float64 and value.shape == x.shape
+            and math.isfinite(np.add.reduce(value))):
+        return value
+    return _sample(name, value, x)
+
+
+def _zeros(value: object, x: Array) -> bool:
+    """Whether ``value`` is a float64 array of zeros of ``x``'s shape (a valid, flat omega1)."""
+    return (isinstance(value, np.ndarray) and value.dtype == np.float64
+            and value.shape == x.shape and not value.any())
+
+
 def _derivatives(name: str, value: Coefficient, x: FloatArray, count: int) -> list[Array] | None:
     """Exact derivatives 1..count of a :class:`Differentiable` coefficient on ``x``, else None."""
     derivative = getattr(value, "derivative", None)
@@ -94,9 +149,15 @@ def _exact_liouville(rule: GridRule, w1: Array, w0: Array, d_w1: list[Array] | N
                                 b2 - 0.5 * (a1**2 + w1 * a2) - 0.5 * a3)
 
 
-def _first_change(p: Array) -> NDArray[np.intp]:
-    """Per row, :func:`controllers.gms.turning_points.first_sign_change` of ``p`` (M, N)."""
-    if (p[:, 0] > 0.0).all():  # the usual case, one pass
+def _first_change(p: Array) -> NDArray[np.intp] | None:
+    """Per row, :func:`controllers.gms.turning_points.first_sign_change` of ``p`` (M, N).
+
+    None when no row changes sign (the usual case: one reduction; NaN fails it and takes the
+    long way, in which NaN counts as no sign change).
+    """
+    if p.min() > 0.0:
+        return None
+    if (p[:, 0] > 0.0).all():
         bad = p <= 0.0
     else:
         bad = p * np.sign(p[:, :1]) <= 0.0
@@ -105,61 +166,110 @@ def _first_change(p: Array) -> NDArray[np.intp]:
     return np.asarray(np.where(hit, idx, p.shape[1]), dtype=np.intp)
 
 
+def _earliest(*changes: NDArray[np.intp] | None) -> NDArray[np.intp] | None:
+    """Row by row, the first of several :func:`_first_change` results (None: no change)."""
+    found = [n for n in changes if n is not None]
+    if not found:
+        return None
+    return functools.reduce(np.minimum, found)
+
+
+Start = Array | float
+"""A value per profile at ``x[0]``: shape (M,), or a float for one profile."""
+
+
+def _first(f: Array) -> Start:
+    """``f[:, 0]``, as a float when there is one profile (its arithmetic is then scalar)."""
+    return float(f[0, 0]) if f.shape[0] == 1 else f[:, 0]
+
+
+def _column(v: Start) -> Start:
+    """``v`` broadcast along the grid: ``v[:, None]`` (a float as it is)."""
+    return v if isinstance(v, float) else v[:, None]
+
+
 def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | None,
              y0: Array, dy0: Array) -> Array:
     """LG total of the invariant ``p`` (M, n) for rows with no sign change, fitted at ``x[0]``.
 
-    ``w1`` is None when omega1 vanishes identically (no envelope integral).
+    ``w1`` is None when omega1 vanishes identically (no envelope integral). With every row
+    oscillatory (the usual case) the fit at ``x[0]`` is done on ``(M,)`` arrays, or on floats
+    for one profile: the same IEEE operations either way, so a row of a stack and the single
+    call give the same bits.
     """
-    def integral(f: Array) -> Array:
+    def integral(f: Array, initial: Start = 0.0) -> Array:
         if rule is not None:
-            return rule.cumulative(f)
-        return np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
+            return rule.cumulative(f, initial)
+        out = np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
+        out += _column(initial)
+        return out
 
-    osc = p[:, 0] > 0.0
-    every = bool(osc.all())
+    every = p[0, 0] > 0.0 if p.shape[0] == 1 else bool((p[:, 0] > 0.0).all())
     rate = np.sqrt(p if every else np.abs(p))  # p keeps its sign here
     root = np.sqrt(rate)  # |p|^(1/4) = 1/amplitude
-    theta = integral(rate)
-    p0, amp0, rate0 = p[:, 0], 1.0 / root[:, 0], rate[:, 0]
-    lam0 = -dp0 / (4.0 * p0)
-    env = None
+    if every:  # the usual case: no masks
+        one = p.shape[0] == 1
+        a, b = _fit(_first(root), _first(rate), _first(p), float(dp0[0]) if one else dp0,
+                    None if w1 is None else _first(w1), float(y0[0]) if one else y0,
+                    float(dy0[0]) if one else dy0)
+        out = integral(rate, -np.arctan2(b, a))  # theta - phi
+        np.cos(out, out=out)
+        out *= _column(np.hypot(a, b))
+        out /= root
+        if w1 is not None:
+            out *= _envelope(integral, w1)
+        return out
+    osc = p[:, 0] > 0.0
+    a, b = _fit(root[osc, 0], rate[osc, 0], p[osc, 0], dp0[osc],
+                None if w1 is None else w1[osc, 0], y0[osc], dy0[osc])
+    start = np.zeros(p.shape[0])
+    start[osc] = -np.arctan2(b, a)
+    theta = integral(rate, start)  # theta - phi on the oscillatory rows, theta on the others
+    env = None if w1 is None else _envelope(integral, w1)
+    amp0, rate0 = 1.0 / root[:, 0], rate[:, 0]
+    lam0 = -dp0 / (4.0 * p[:, 0])
     if w1 is not None:
         lam0 = lam0 - 0.5 * w1[:, 0]
-        env = np.exp(-0.5 * integral(w1))
-    if every:  # the usual case: no masks
-        out = _oscillatory(root, theta, amp0, rate0, lam0, y0, dy0)
-        if env is not None:
-            out *= env
-        return out
-    amp = 1.0 / root if env is None else env / root
     out = np.empty(p.shape)
     if osc.any():
-        out[osc] = _oscillatory(root[osc], theta[osc], amp0[osc], rate0[osc], lam0[osc],
-                                y0[osc], dy0[osc])
+        part = theta[osc]
+        np.cos(part, out=part)
+        part *= np.hypot(a, b)[:, None]
+        part /= root[osc]
         if env is not None:
-            out[osc] *= env[osc]
+            part *= env[osc]
+        out[osc] = part
     e = ~osc
+    amp = 1.0 / root[e] if env is None else env[e] / root[e]
     c_plus = (dy0[e] - (lam0[e] - rate0[e]) * y0[e]) / (amp0[e] * 2.0 * rate0[e])
     c_minus = y0[e] / amp0[e] - c_plus
-    out[e] = amp[e] * (c_plus[:, None] * np.exp(theta[e]) + c_minus[:, None] * np.exp(-theta[e]))
+    out[e] = amp * (c_plus[:, None] * np.exp(theta[e]) + c_minus[:, None] * np.exp(-theta[e]))
     return out
 
 
-def _oscillatory(root: Array, theta: Array, amp0: Array, rate0: Array, lam0: Array, y0: Array,
-                 dy0: Array) -> Array:
-    """``(a cos(theta) + b sin(theta)) / root`` fitted to ``y0, dy0``, one cosine per point."""
-    a = y0 / amp0
-    b = (dy0 - lam0 * y0) / (rate0 * amp0)
-    theta -= np.arctan2(b, a)[:, None]
-    np.cos(theta, out=theta)
-    theta *= np.hypot(a, b)[:, None]
-    theta /= root
-    return theta
+def _envelope(integral: Callable[[Array], Array], w1: Array) -> Array:
+    r""":math:`e^{-\frac12\int\omega_1}` on the grid (in the integral's buffer)."""
+    env = integral(w1)
+    env *= -0.5
+    return np.exp(env, out=env)
+
+
+def _fit(root0: Start, rate0: Start, p0: Start, dp0: Start, w1_0: Start | None, y0: Start,
+         dy0: Start) -> tuple[Start, Start]:
+    """``a, b`` of ``(a cos(theta) + b sin(theta)) / root`` through ``y0, dy0`` at ``x[0]``.
+
+    The slope of the slow factor there is ``lam0 = -p'/(4 p) - omega1/2``.
+    """
+    amp0 = 1.0 / root0
+    lam0 = -dp0 / (4.0 * p0)
+    if w1_0 is not None:
+        lam0 = lam0 - 0.5 * w1_0
+    return y0 / amp0, (dy0 - lam0 * y0) / (rate0 * amp0)
 
 
 def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order: int,
-              d_w1: list[Array] | None = None, d_w0: list[Array] | None = None) -> Array:
+              d_w1: list[Array] | None = None, d_w0: list[Array] | None = None, *,
+              flat: bool | None = None) -> Array:
     """The lean total for a stack of profiles on one grid (the kernel of the public functions).
 
     Parameters
@@ -174,6 +284,8 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
         First order (``slow="full"``) or with the second-order correction (``slow="second"``).
     d_w1, d_w0 : list of ndarray, optional
         Exact derivatives of ``w1`` (first to third) and ``w0`` (first and second), same shape.
+    flat : bool, optional
+        Whether ``w1`` is zero everywhere, if the caller knows (checked here otherwise).
 
     Returns
     -------
@@ -181,14 +293,23 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
         The totals, NaN from each row's first sign change of ``q``, ``Omega`` (or ``P_2``) on.
     """
     x = rule.x
-    flat = not w1.any()
-    q = w0 if flat else w0 - 0.25 * w1**2  # (w0 - 0.25 * 0 is w0 exactly)
+    if flat is None:
+        flat = not w1.any()
+    if flat:
+        q = w0  # (w0 - 0.25 * 0 is w0 exactly)
+    else:
+        q = np.square(w1)
+        q *= -0.25
+        q += w0
     exact = d_w1 is not None or d_w0 is not None
     if d_w1 is not None:
-        dw1 = d_w1[0]
+        om = q - 0.5 * d_w1[0]
+    elif flat:
+        om = q
     else:
-        dw1 = np.zeros_like(w1) if flat else rule.derivative(w1)
-    om = q if flat and d_w1 is None else q - 0.5 * dw1
+        om = rule.derivative(w1)
+        om *= -0.5
+        om += q
     d_om: LiouvilleDerivatives | None = None
     if exact:
         d_om = _exact_liouville(rule, w1, w0, d_w1, d_w0)
@@ -200,7 +321,7 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
             dp0 = rule.start_slope(q)
             if not flat:
                 dp0 = dp0 - 0.5 * second_derivative(w1[:, :4], x[:4])[:, 0]
-        n = _first_change(q) if flat else np.minimum(_first_change(q), _first_change(om))
+        n = _first_change(q) if flat else _earliest(_first_change(q), _first_change(om))
     else:
         if d_om is None:
             d_om = liouville_derivatives(w1, q, rule.derivative,
@@ -209,13 +330,13 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
         with np.errstate(invalid="ignore"):
             p = om + g
         dp0 = d_om.d1[:, 0] + rule.start_slope(g)
-        n = np.minimum(_first_change(q), _first_change(om))
-        n = np.minimum(n, _first_change(np.where(np.isfinite(p), p, 0.0)))
+        n = _earliest(_first_change(q), _first_change(om),
+                      _first_change(np.where(np.isfinite(p), p, 0.0)))
     w1_used = None if flat else w1
+    if n is None:
+        return _combine(rule, x, p, dp0, w1_used, y0, dy0)
     out = np.full(p.shape, np.nan)
     whole = n == x.size
-    if whole.all():
-        return _combine(rule, x, p, dp0, w1_used, y0, dy0)
     if whole.any():
         out[whole] = _combine(rule, x, p[whole], dp0[whole],
                               None if w1_used is None else w1_used[whole], y0[whole], dy0[whole])
@@ -266,9 +387,10 @@ def propagate(
         shape, complex, NaN or inf; non-finite initial conditions; an ``order`` other than 1, 2.
     """
     order_ = check_order(order)
-    xg = _grid(x)
-    w1 = _sample("omega1", omega1, xg)
-    w0 = _sample("omega0", omega0, xg)
+    xg, rule = grid_rule(x)
+    flat = _zeros(omega1, xg)  # valid as it is, and no damping terms
+    w1 = np.asarray(omega1, dtype=float) if flat else _coefficient("omega1", omega1, xg)
+    w0 = _coefficient("omega0", omega0, xg)
     d_w1 = _derivatives("omega1", omega1, xg, 3 if order_ == 2 else 2)
     d_w0 = _derivatives("omega0", omega0, xg, 2 if order_ == 2 else 1)
     if d_w1 is not None and len(d_w1) < 3:  # first order uses Omega' only: no third derivative
@@ -277,8 +399,7 @@ def propagate(
         d_w0.append(np.zeros_like(xg))
     y = np.array([_scalar("y0", y0)])
     dy = np.array([_scalar("dy0", dy0)])
-    rule = GridRule.on(xg)
     stack = [None if d is None else [v[None, :] for v in d] for d in (d_w1, d_w0)]
     return np.asarray(lean_rows(rule, w1[None, :], w0[None, :], y, dy, order_, stack[0],
-                                stack[1])[0])
+                                stack[1], flat=flat or None)[0])
 
