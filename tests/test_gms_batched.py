@@ -76,3 +76,16 @@ def test_bad_input_raises(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         propagate_batch(**args)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_undamped_rows_among_damped_ones_equal_their_single_calls(order):
+    # The stack takes the damped path (its damping is not zero everywhere); a zero row's
+    # damping terms are then exact zeros and ones, so it must give the bits of the single
+    # call, which takes the undamped path.
+    w1, w0 = profiles(6)
+    w1[[0, 3]] = 0.0
+    w0[1], w0[2] = w0[4], w0[5]  # no turning points here
+    batch = propagate_batch(X, w1, w0, 0.3, 1.0, order=order)
+    for i in range(6):
+        assert np.array_equal(batch[i], propagate(X, w1[i], w0[i], 0.3, 1.0, order=order))

@@ -97,11 +97,16 @@ def propagate_batch(
     if wrong:
         given = ", ".join(f"{k}: {v}" for k, v in sizes.items())
         raise ValueError(f"the batch sizes do not match ({given}); each must be {m} or 1")
+    flat = not w1.any()  # once, on the stack as given (a zero row is the same on either path)
     w1, w0 = np.broadcast_to(w1, (m, xg.size)), np.broadcast_to(w0, (m, xg.size))
     a, b = np.broadcast_to(a, (m,)), np.broadcast_to(b, (m,))
     out = np.empty((m, xg.size))
     step = max(1, _CHUNK // xg.size)  # rows per pass: the temporaries stay in the cache
     for i in range(0, m, step):
         rows = slice(i, i + step)
-        out[rows] = lean_rows(rule, w1[rows], w0[rows], a[rows], b[rows], order_)
+        part = out[rows]
+        res = lean_rows(rule, w1[rows], w0[rows], a[rows], b[rows], order_, flat=flat,
+                        out=part)
+        if res is not part:
+            part[...] = res
     return out

@@ -223,8 +223,8 @@ class GridRule:
         """Number of grid points ``N``."""
         return int(self.x.size)
 
-    def cumulative(self, f: NDArray[np.float64],
-                   initial: NDArray[np.float64] | float = 0.0) -> NDArray[np.float64]:
+    def cumulative(self, f: NDArray[np.float64], initial: NDArray[np.float64] | float = 0.0,
+                   out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         r"""Cumulative Simpson integral :math:`\int_{x_0}^{x_j} f\,dx` along the last axis.
 
         Parameters
@@ -233,6 +233,8 @@ class GridRule:
             Integrand samples (units [f]).
         initial : float or ndarray, shape (...), optional
             The value at ``x[0]`` (units [f][x]); the running sum starts from it.
+        out : ndarray, shape (..., N), optional
+            Where to write the result (float64, not overlapping ``f``).
 
         Returns
         -------
@@ -241,7 +243,8 @@ class GridRule:
         """
         w0, w1, w2, wm, last = self._cell
         n = f.shape[-1]
-        out = np.empty(f.shape)
+        if out is None:
+            out = np.empty(f.shape)
         out[..., 0] = initial
         cells = out[..., 1:]
         np.multiply(w0, f[..., :-1], out=cells)

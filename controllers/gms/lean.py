@@ -189,20 +189,20 @@ def _column(v: Start) -> Start:
 
 
 def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | None,
-             y0: Array, dy0: Array) -> Array:
+             y0: Array, dy0: Array, out: Array | None = None) -> Array:
     """LG total of the invariant ``p`` (M, n) for rows with no sign change, fitted at ``x[0]``.
 
     ``w1`` is None when omega1 vanishes identically (no envelope integral). With every row
     oscillatory (the usual case) the fit at ``x[0]`` is done on ``(M,)`` arrays, or on floats
     for one profile: the same IEEE operations either way, so a row of a stack and the single
-    call give the same bits.
+    call give the same bits. ``out``, if given, receives the result in the usual case.
     """
-    def integral(f: Array, initial: Start = 0.0) -> Array:
+    def integral(f: Array, initial: Start = 0.0, buffer: Array | None = None) -> Array:
         if rule is not None:
-            return rule.cumulative(f, initial)
-        out = np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
-        out += _column(initial)
-        return out
+            return rule.cumulative(f, initial, buffer)
+        res = np.array([cumulative_integral(row, x) for row in f])  # fewer than 3 points
+        res += _column(initial)
+        return res
 
     every = p[0, 0] > 0.0 if p.shape[0] == 1 else bool((p[:, 0] > 0.0).all())
     rate = np.sqrt(p if every else np.abs(p))  # p keeps its sign here
@@ -212,7 +212,7 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
         a, b = _fit(_first(root), _first(rate), _first(p), float(dp0[0]) if one else dp0,
                     None if w1 is None else _first(w1), float(y0[0]) if one else y0,
                     float(dy0[0]) if one else dy0)
-        out = integral(rate, -np.arctan2(b, a))  # theta - phi
+        out = integral(rate, -np.arctan2(b, a), out)  # theta - phi
         np.cos(out, out=out)
         out *= _column(np.hypot(a, b))
         out /= root
@@ -269,7 +269,7 @@ def _fit(root0: Start, rate0: Start, p0: Start, dp0: Start, w1_0: Start | None, 
 
 def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order: int,
               d_w1: list[Array] | None = None, d_w0: list[Array] | None = None, *,
-              flat: bool | None = None) -> Array:
+              flat: bool | None = None, out: Array | None = None) -> Array:
     """The lean total for a stack of profiles on one grid (the kernel of the public functions).
 
     Parameters
@@ -285,7 +285,12 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
     d_w1, d_w0 : list of ndarray, optional
         Exact derivatives of ``w1`` (first to third) and ``w0`` (first and second), same shape.
     flat : bool, optional
-        Whether ``w1`` is zero everywhere, if the caller knows (checked here otherwise).
+        Whether ``w1`` is zero everywhere, if the caller knows (checked here otherwise). A zero
+        row gives the same bits on the damped path (its damping terms are exact zeros and
+        ones), so ``False`` for a stack with some zero rows is right too.
+    out : ndarray, shape (M, N), optional
+        A float64 buffer that may receive the result (then returned); the caller uses the
+        returned array either way.
 
     Returns
     -------
@@ -334,7 +339,7 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
                       _first_change(np.where(np.isfinite(p), p, 0.0)))
     w1_used = None if flat else w1
     if n is None:
-        return _combine(rule, x, p, dp0, w1_used, y0, dy0)
+        return _combine(rule, x, p, dp0, w1_used, y0, dy0, out)
     out = np.full(p.shape, np.nan)
     whole = n == x.size
     if whole.any():
