@@ -241,10 +241,14 @@ class GridRule:
         ndarray, shape (..., N)
             ``initial`` at ``x[0]`` (units [f][x]); error :math:`O(h^4)` per unit length.
         """
-        w0, w1, w2, wm, last = self._cell
-        n = f.shape[-1]
         if out is None:
             out = np.empty(f.shape)
+        if f.ndim == 2 and f.shape[0] == 1:  # one profile: the 1-D views are the faster ones
+            start = initial if isinstance(initial, float) else np.ravel(initial)[0]
+            self.cumulative(f[0], start, out[0])
+            return out
+        w0, w1, w2, wm, last = self._cell
+        n = f.shape[-1]
         out[..., 0] = initial
         cells = out[..., 1:]
         np.multiply(w0, f[..., :-1], out=cells)
@@ -258,10 +262,7 @@ class GridRule:
         cells[..., 1:n - 1:2] += part
         if last.size:  # an even n: the last cell is a backward one too
             cells[..., -1] += last[0] * f[..., -3]
-        if f.ndim == 2 and f.shape[0] == 1:  # numpy's 1-D loop is the faster one
-            np.add.accumulate(out[0], out=out[0])
-        else:
-            np.add.accumulate(out, axis=-1, out=out)
+        np.add.accumulate(out, axis=-1, out=out)
         return out
 
     def derivative(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
