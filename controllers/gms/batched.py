@@ -97,7 +97,7 @@ def propagate_batch(
     if wrong:
         given = ", ".join(f"{k}: {v}" for k, v in sizes.items())
         raise ValueError(f"the batch sizes do not match ({given}); each must be {m} or 1")
-    flat = not w1.any()  # once, on the stack as given (a zero row is the same on either path)
+    flat = not np.count_nonzero(w1)  # once, on the stack as given (zero rows: same bits)
     w1, w0 = np.broadcast_to(w1, (m, xg.size)), np.broadcast_to(w0, (m, xg.size))
     a, b = np.broadcast_to(a, (m,)), np.broadcast_to(b, (m,))
     out = np.empty((m, xg.size))

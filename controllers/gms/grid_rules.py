@@ -17,7 +17,7 @@ same order.
 
 :meth:`GridRule.on` keeps the rules of the last few grids it built (:data:`_CACHE_SIZE`), each
 with its own read-only copy of the grid, and hands one back only for a grid equal to that copy
-element for element: a grid changed in place after a call is a different grid.
+bit for bit: a grid changed in place after a call is a different grid.
 
 Cumulative Simpson (the piecewise-quadratic rule of scipy's ``cumulative_simpson``): the
 integral over cell ``[x_i, x_{i+1}]`` is that of the parabola through ``x_i, x_{i+1}, x_{i+2}``
@@ -40,7 +40,7 @@ __all__ = ["GridRule", "is_grid"]
 
 _Weights = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
 _CACHE_SIZE = 8  # grids whose rules are kept (most recent first)
-_CACHE: list[GridRule] = []
+_CACHE: list[tuple[bytes, GridRule]] = []  # (the grid's float64 bytes, its rules)
 _UNIFORM = 64.0 * float(np.finfo(float).eps)  # cell-width spread of a uniform grid, per |x|
 
 
@@ -133,7 +133,7 @@ class GridRule:
         """Weights for the grid ``x`` (1-D, strictly increasing, at least 3 points; not checked).
 
         The rules of a grid equal to one of the last :data:`_CACHE_SIZE` valid grids are reused
-        (the rule holds its own read-only copy of the grid, compared element for element).
+        (the rule holds its own read-only copy of the grid, compared bit for bit).
 
         Parameters
         ----------
@@ -154,13 +154,13 @@ class GridRule:
             return rule
         for arr in (own, rule._h, *rule._cell):
             arr.flags.writeable = False
-        _CACHE.insert(0, rule)
+        _CACHE.insert(0, (own.tobytes(), rule))
         del _CACHE[_CACHE_SIZE:]
         return rule
 
     @staticmethod
     def cached(x: FloatArray) -> GridRule | None:
-        """The kept rules of a grid equal to ``x`` element for element, else None.
+        """The kept rules of a grid equal to ``x`` bit for bit, else None.
 
         Only valid grids (:func:`is_grid`) given to :meth:`on` are kept, as read-only copies,
         so a hit also means that ``x`` is a valid grid (a NaN in ``x`` never compares equal).
@@ -175,9 +175,11 @@ class GridRule:
         GridRule or None
             The rules, or None if no kept grid equals ``x``.
         """
-        for rule in tuple(_CACHE):
-            cx = rule.x
-            if cx.size == x.size and cx[0] == x[0] and cx[-1] == x[-1] and (cx == x).all():
+        if x.dtype != np.float64 or x.ndim != 1:
+            return None
+        key = x.tobytes()  # equal bytes: equal values (a kept grid has no NaN; -0.0 misses)
+        for kept, rule in tuple(_CACHE):
+            if kept == key:
                 return rule
         return None
 
@@ -290,7 +292,7 @@ class GridRule:
                         + (2.0 * h2 + h1) / (h2 * (h1 + h2)) * f[..., -1])
         return out
 
-    def start_slope(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
+    def start_slope(self, f: NDArray[np.float64]) -> NDArray[np.float64] | float:
         """:math:`f'(x_0)` by the one-sided second-order difference of :meth:`derivative`.
 
         Parameters
@@ -300,10 +302,12 @@ class GridRule:
 
         Returns
         -------
-        ndarray, shape (...)
-            The slope at ``x[0]``.
+        ndarray, shape (...), or float
+            The slope at ``x[0]`` (a float for 1-D samples).
         """
         a, b, c = self._start
-        if f.ndim == 2 and f.shape[0] == 1:  # one profile: scalar arithmetic, the same bits
+        if f.ndim == 1:  # one profile: scalar arithmetic, the same bits
+            return float(a * f[0] + b * f[1] + c * f[2])
+        if f.ndim == 2 and f.shape[0] == 1:
             return np.array([a * f[0, 0] + b * f[0, 1] + c * f[0, 2]])
         return np.asarray(a * f[..., 0] + b * f[..., 1] + c * f[..., 2])

@@ -123,7 +123,7 @@ def _coefficient(name: str, value: Coefficient, x: Array) -> Array:
 def _zeros(value: object, x: Array) -> bool:
     """Whether ``value`` is a float64 array of zeros of ``x``'s shape (a valid, flat omega1)."""
     return (isinstance(value, np.ndarray) and value.dtype == np.float64
-            and value.shape == x.shape and not value.any())
+            and value.shape == x.shape and not np.count_nonzero(value))
 
 
 def _derivatives(name: str, value: Coefficient, x: FloatArray, count: int) -> list[Array] | None:
@@ -153,10 +153,12 @@ def _first_change(p: Array) -> NDArray[np.intp] | None:
     """Per row, :func:`controllers.gms.turning_points.first_sign_change` of ``p`` (M, N).
 
     None when no row changes sign (the usual case: one reduction; NaN fails it and takes the
-    long way, in which NaN counts as no sign change).
+    long way, in which NaN counts as no sign change). One profile, shape (N,), is a stack of
+    one.
     """
     if p.min() > 0.0:
         return None
+    p = p.reshape(-1, p.shape[-1])
     if (p[:, 0] > 0.0).all():
         bad = p <= 0.0
     else:
@@ -179,8 +181,23 @@ Start = Array | float
 
 
 def _first(f: Array) -> Start:
-    """``f[:, 0]``, as a float when there is one profile (its arithmetic is then scalar)."""
+    """``f[..., 0]``, as a float for one profile, (N,) or (1, N) (its arithmetic is scalar)."""
+    if f.ndim == 1:
+        return float(f[0])
     return float(f[0, 0]) if f.shape[0] == 1 else f[:, 0]
+
+
+def _value(v: Start) -> Start:
+    """A per-profile value as a float when there is one (a float, a 0-d or a (1,) array)."""
+    if isinstance(v, float):
+        return float(v)
+    return float(v.reshape(-1)[0]) if v.size == 1 else v
+
+
+def _stack_of_one(*arrays: Array | float | None) -> list[Array | None]:
+    """One profile's arrays, (N,) or scalars, as a stack of one: (1, N) or (1,)."""
+    return [None if a is None else np.asarray(a)[None] if np.ndim(a) else np.atleast_1d(a)
+            for a in arrays]
 
 
 def _column(v: Start) -> Start:
@@ -188,9 +205,11 @@ def _column(v: Start) -> Start:
     return v if isinstance(v, float) else v[:, None]
 
 
-def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | None,
-             y0: Array, dy0: Array, out: Array | None = None) -> Array:
+def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Start, w1: Array | None,
+             y0: Start, dy0: Start, out: Array | None = None) -> Array:
     """LG total of the invariant ``p`` (M, n) for rows with no sign change, fitted at ``x[0]``.
+
+    One profile may come as ``p`` of shape (n,) with floats for ``dp0, y0, dy0``.
 
     ``w1`` is None when omega1 vanishes identically (no envelope integral). With every row
     oscillatory (the usual case) the fit at ``x[0]`` is done on ``(M,)`` arrays, or on floats
@@ -204,14 +223,17 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
         res += _column(initial)
         return res
 
-    every = p[0, 0] > 0.0 if p.shape[0] == 1 else bool((p[:, 0] > 0.0).all())
+    if p.ndim == 1 and not p[0] > 0.0:  # one profile, exponential at x[0]: a stack of one
+        p2, w2, o2 = _stack_of_one(p, w1, out)
+        d2, a2, b2 = _stack_of_one(dp0, y0, dy0)
+        assert p2 is not None and d2 is not None and a2 is not None and b2 is not None
+        return _combine(rule, x, p2, d2, w2, a2, b2, o2)[0]
+    every = p.ndim == 1 or bool((p[:, 0] > 0.0).all())
     rate = np.sqrt(p if every else np.abs(p))  # p keeps its sign here
     root = np.sqrt(rate)  # |p|^(1/4) = 1/amplitude
     if every:  # the usual case: no masks
-        one = p.shape[0] == 1
-        a, b = _fit(_first(root), _first(rate), _first(p), float(dp0[0]) if one else dp0,
-                    None if w1 is None else _first(w1), float(y0[0]) if one else y0,
-                    float(dy0[0]) if one else dy0)
+        a, b = _fit(_first(root), _first(rate), _first(p), _value(dp0),
+                    None if w1 is None else _first(w1), _value(y0), _value(dy0))
         out = integral(rate, -np.arctan2(b, a), out)  # theta - phi
         np.cos(out, out=out)
         out *= _column(np.hypot(a, b))
@@ -219,6 +241,8 @@ def _combine(rule: GridRule | None, x: Array, p: Array, dp0: Array, w1: Array | 
         if w1 is not None:
             out *= _envelope(integral, w1)
         return out
+    assert isinstance(dp0, np.ndarray) and isinstance(y0, np.ndarray)
+    assert isinstance(dy0, np.ndarray)
     osc = p[:, 0] > 0.0
     a, b = _fit(root[osc, 0], rate[osc, 0], p[osc, 0], dp0[osc],
                 None if w1 is None else w1[osc, 0], y0[osc], dy0[osc])
@@ -267,7 +291,7 @@ def _fit(root0: Start, rate0: Start, p0: Start, dp0: Start, w1_0: Start | None, 
     return y0 / amp0, (dy0 - lam0 * y0) / (rate0 * amp0)
 
 
-def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order: int,
+def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Start, dy0: Start, order: int,
               d_w1: list[Array] | None = None, d_w0: list[Array] | None = None, *,
               flat: bool | None = None, out: Array | None = None) -> Array:
     """The lean total for a stack of profiles on one grid (the kernel of the public functions).
@@ -276,10 +300,10 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
     ----------
     rule : GridRule
         The grid's rules (``N`` points).
-    w1, w0 : ndarray, shape (M, N)
-        Validated coefficients.
-    y0, dy0 : ndarray, shape (M,)
-        Initial conditions.
+    w1, w0 : ndarray, shape (M, N) or (N,)
+        Validated coefficients (one profile may come as 1-D arrays, then the result is 1-D).
+    y0, dy0 : ndarray, shape (M,), or float
+        Initial conditions (floats for one profile as 1-D arrays).
     order : {1, 2}
         First order (``slow="full"``) or with the second-order correction (``slow="second"``).
     d_w1, d_w0 : list of ndarray, optional
@@ -288,18 +312,18 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
         Whether ``w1`` is zero everywhere, if the caller knows (checked here otherwise). A zero
         row gives the same bits on the damped path (its damping terms are exact zeros and
         ones), so ``False`` for a stack with some zero rows is right too.
-    out : ndarray, shape (M, N), optional
+    out : ndarray, shape of ``w0``, optional
         A float64 buffer that may receive the result (then returned); the caller uses the
         returned array either way.
 
     Returns
     -------
-    ndarray, shape (M, N)
+    ndarray, shape (M, N) or (N,)
         The totals, NaN from each row's first sign change of ``q``, ``Omega`` (or ``P_2``) on.
     """
     x = rule.x
     if flat is None:
-        flat = not w1.any()
+        flat = not np.count_nonzero(w1)
     if flat:
         q = w0  # (w0 - 0.25 * 0 is w0 exactly)
     else:
@@ -318,14 +342,15 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
     d_om: LiouvilleDerivatives | None = None
     if exact:
         d_om = _exact_liouville(rule, w1, w0, d_w1, d_w0)
+    dp0: Start
     if order == 1:
         p = om
         if d_om is not None:
-            dp0 = d_om.d1[:, 0]
+            dp0 = d_om.d1[..., 0]
         else:  # Omega'(x0) = q'(x0) - omega1''(x0)/2, from the first four points only
             dp0 = rule.start_slope(q)
             if not flat:
-                dp0 = dp0 - 0.5 * second_derivative(w1[:, :4], x[:4])[:, 0]
+                dp0 = dp0 - 0.5 * second_derivative(w1[..., :4], x[:4])[..., 0]
         n = _first_change(q) if flat else _earliest(_first_change(q), _first_change(om))
     else:
         if d_om is None:
@@ -334,12 +359,26 @@ def lean_rows(rule: GridRule, w1: Array, w0: Array, y0: Array, dy0: Array, order
         g = second_order_shift(om, d_om)
         with np.errstate(invalid="ignore"):
             p = om + g
-        dp0 = d_om.d1[:, 0] + rule.start_slope(g)
+        dp0 = d_om.d1[..., 0] + rule.start_slope(g)
         n = _earliest(_first_change(q), _first_change(om),
                       _first_change(np.where(np.isfinite(p), p, 0.0)))
     w1_used = None if flat else w1
     if n is None:
         return _combine(rule, x, p, dp0, w1_used, y0, dy0, out)
+    if p.ndim == 1:  # one profile with a turning point: as a stack of one
+        p2, w2 = _stack_of_one(p, w1_used)
+        d2, a2, b2 = _stack_of_one(dp0, y0, dy0)
+        assert p2 is not None and d2 is not None and a2 is not None and b2 is not None
+        return _cut(rule, p2, d2, w2, a2, b2, n)[0]
+    assert isinstance(dp0, np.ndarray) and isinstance(y0, np.ndarray)
+    assert isinstance(dy0, np.ndarray)
+    return _cut(rule, p, dp0, w1_used, y0, dy0, n)
+
+
+def _cut(rule: GridRule, p: Array, dp0: Array, w1_used: Array | None, y0: Array, dy0: Array,
+         n: NDArray[np.intp]) -> Array:
+    """The totals of a stack whose rows ``~(n == N)`` have a sign change at ``n``: NaN on."""
+    x = rule.x
     out = np.full(p.shape, np.nan)
     whole = n == x.size
     if whole.any():
@@ -402,9 +441,6 @@ def propagate(
         d_w1.append(np.zeros_like(xg))
     if d_w0 is not None and len(d_w0) < 2:
         d_w0.append(np.zeros_like(xg))
-    y = np.array([_scalar("y0", y0)])
-    dy = np.array([_scalar("dy0", dy0)])
-    stack = [None if d is None else [v[None, :] for v in d] for d in (d_w1, d_w0)]
-    return np.asarray(lean_rows(rule, w1[None, :], w0[None, :], y, dy, order_, stack[0],
-                                stack[1], flat=flat or None)[0])
+    return lean_rows(rule, w1, w0, _scalar("y0", y0), _scalar("dy0", dy0), order_, d_w1, d_w0,
+                     flat=flat or None)
 
