@@ -458,16 +458,19 @@ def _mc_model(r_bar: float, eps: float, vehicle: str = "generic-delta") -> Any:
 
 @cache
 def mc_schedule(loop: str, r_bar: float, eps: float, kind: str, thrust: bool = False,
-                method: str | None = None, vehicle: str = "generic-delta") -> Any:
+                method: str | None = None, vehicle: str = "generic-delta",
+                hold: float | None = None) -> Any:
     """A minor-circle gain schedule of :mod:`controllers.design.minor_circle` (cached).
 
     ``kind``: ``"gms"``, ``"gms-order0"``, ``"frozen-8"`` or ``"frozen-4-nearest"``, all with
     the specification :data:`MC_SPEC`, placed by ``method`` (default loop at a time); with
     ``thrust`` (``"long"`` only) on thrust and elevon by eigenstructure assignment, with
-    :data:`MC_SPEC_THRUST`; on ``vehicle``'s circle.
+    :data:`MC_SPEC_THRUST`; on ``vehicle``'s circle; with ``hold`` (s) the gains compensated
+    for the env's zero-order hold of that step (:func:`controllers.design.hold.
+    hold_compensation`).
     """
     how = method or ("eigenstructure" if thrust else "loop_at_a_time")
-    return _vector_schedule(_mc_model(r_bar, eps, vehicle), loop, kind, thrust, how)
+    return _vector_schedule(_mc_model(r_bar, eps, vehicle), loop, kind, thrust, how, hold)
 
 
 @cache
@@ -491,15 +494,36 @@ def entry_lateral_schedule(kind: str, compression: float = 1.0) -> Any:
 
 
 def schedule_of(scenario: Scenario, kind: str) -> Any:
-    """The gain schedule of kind ``kind`` for a minor-circle or entry-lateral scenario."""
+    """The gain schedule of kind ``kind`` for a minor-circle or entry-lateral scenario.
+
+    The two-input (eigenstructure) designs of the minor circle are compensated for the env's
+    zero-order hold (:func:`hold_of`); the one-input designs fly their continuous gains.
+    """
     if scenario.profile == ENTRY_LATERAL:
         return entry_lateral_schedule(kind, float(scenario.compression))
     return mc_schedule(str(scenario.loop), scenario.r_bar, scenario.eps, kind, scenario.thrust,
-                       scenario.method, scenario.vehicle)
+                       scenario.method, scenario.vehicle, hold_of(scenario))
+
+
+def hold_of(scenario: Scenario) -> float | None:
+    """The control step (s) a minor-circle scenario's designs are compensated for, or None.
+
+    The env's ``dt`` for the two-input designs (``mc-long-thrust-*`` and ``mc-lat-es-*``): the
+    50 ms hold, uncompensated, broke the lateral specification in 4 of 20 episodes at
+    eps = 1e-3 (:mod:`controllers.design.minor_circle`, notes on ``hold``). None for the
+    one-input designs, whose published tables were measured with their continuous gains.
+    """
+    if scenario.loop is None or scenario.profile == ENTRY_LATERAL:
+        return None
+    if not (scenario.thrust or scenario.method == "eigenstructure"):
+        return None
+    from hypergym.envs.minor_circle import DEFAULT_DT
+
+    return float(scenario.env_kwargs.get("dt", DEFAULT_DT))
 
 
 def _vector_schedule(ltv: Any, loop: str, kind: str, thrust: bool = False,
-                     method: str = "loop_at_a_time") -> Any:
+                     method: str = "loop_at_a_time", hold: float | None = None) -> Any:
     from controllers.design import minor_circle as mc
 
     if thrust and method != "eigenstructure":
@@ -510,10 +534,12 @@ def _vector_schedule(ltv: Any, loop: str, kind: str, thrust: bool = False,
     scale = thrust_input_scale(ltv) if thrust else None
     if kind in ("gms", "gms-order0"):
         return mc.gms_schedule(ltv, loop, spec, 1 if kind == "gms" else 0,  # type: ignore[arg-type]
-                               method=method, input_scale=scale)  # type: ignore[arg-type]
+                               method=method, input_scale=scale,  # type: ignore[arg-type]
+                               hold=hold)
     n, interp = {"frozen-8": (8, "linear"), "frozen-4-nearest": (4, "nearest")}[kind]
     return mc.frozen_schedule(ltv, loop, spec, n, interp,  # type: ignore[arg-type]
-                              method=method, input_scale=scale)  # type: ignore[arg-type]
+                              method=method, input_scale=scale,  # type: ignore[arg-type]
+                              hold=hold)
 
 
 def thrust_input_scale(ltv: Any) -> tuple[float, float]:

@@ -113,6 +113,15 @@ Schedules
 * :func:`frozen_schedule`: the order-0 design at ``n_points`` frozen times, gains
   interpolated (classical gain scheduling).
 
+Both take ``hold``, the control step of the zero-order hold the gains are flown through (the
+envs hold each action over ``dt``): the gains are then compensated for it by
+:func:`~controllers.design.hold.hold_compensation`, ``K (I + dt/2 (A - B K))``, at every point
+of the schedule. Uncompensated, the 50 ms hold of the minor-circle envs acts like a 25 ms
+delay that rotates the sampled closed loop's modes: on ``mc-lat-es-r0.5`` (eps = 1e-3) it
+moved one pair's amplitude into the other's modal coordinate early in the episode, by up to
+exp(0.33) of a pair's specified envelope (initially three times smaller than the other pair),
+while the same gains in continuous time kept every episode within exp(0.13).
+
 Controllability
 ---------------
 :func:`modal_controllability` gives, per pair and time, the smallest modal input cosine
@@ -145,8 +154,9 @@ from __future__ import annotations
 from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from controllers.design.hold import hold_compensation
 from controllers.design.loop_design import (
     LATERAL_SEQUENCES,
     METHODS,
@@ -156,9 +166,15 @@ from controllers.design.loop_design import (
     Sequence_,
     loop_design,
 )
-from controllers.design.mode_spec import LOOPS, PAIRS, Loop, ModeSpec, slow_pair
+from controllers.design.mode_spec import LOOPS, PAIRS, Loop, ModeSpec
 from controllers.design.placement import modal_controllability
 from controllers.design.schedule import FROZEN_INTERPOLATIONS, GainSchedule, check_interpolation
+from controllers.design.schedule_notes import (
+    CONTROLLABILITY_TOL,
+    assumptions,
+    control_warnings,
+    span,
+)
 from controllers.gms.clock import FloatArray
 from controllers.gms.modal import ModalFamily
 
@@ -177,86 +193,6 @@ N_ITERATIONS = 8
 """Most correction evaluations of the first-order fixed point (module notes)."""
 FIXED_POINT_TOL = 1e-3
 """The fixed point stops when its residual is below this fraction of the smallest sigma."""
-CONTROLLABILITY_TOL = 1e-3
-"""Modal controllability below which a schedule warns (module notes)."""
-
-
-def _span(t: FloatArray, bad: NDArray[np.bool_]) -> str:
-    frac = float(np.sum(np.diff(t)[bad[:-1] | bad[1:]]) / (t[-1] - t[0]))
-    return f"{100 * frac:.1f} % of the profile, t = {t[bad].min():.4g} to {t[bad].max():.4g} s"
-
-
-def _control_warnings(d: LoopDesign, ctrl: FloatArray, max_gain: float) -> list[str]:
-    out = []
-    for j, name in enumerate(PAIRS[d.loop]):
-        low = ctrl[:, j] < CONTROLLABILITY_TOL
-        if not np.any(low):
-            continue
-        i = int(np.argmin(ctrl[:, j]))
-        what = (f"the design moves it, so its gains grow as the inverse: max |K| = "
-                f"{max_gain:.3g}" if j in d.specified else
-                f"this design leaves it open loop (slow='open'), so the gains stay bounded: "
-                f"max |K| = {max_gain:.3g}")
-        out.append(f"{name}: nearly uncontrollable by the inputs used (modal controllability "
-                   f"down to {ctrl[i, j]:.2g} at t = {d.t[i]:.4g} s, below "
-                   f"{CONTROLLABILITY_TOL:g} on {_span(d.t, low)}): {what}")
-    if d.slow == "open":
-        slow = slow_pair(d.open_eigenvalues)
-        unstable = slow.real.max(axis=1) > 0
-        if np.any(unstable):
-            out.append(f"{PAIRS[d.loop][1]}: left open loop and unstable there (largest real "
-                       f"part {slow.real.max():.3g} 1/s) on {_span(d.t, unstable)}")
-    return out
-
-
-def _assumptions(d: LoopDesign, fam: ModalFamily) -> list[str]:
-    fast_name, slow_name = PAIRS[d.loop]
-    spec_b = [b for j in d.specified for b in (2 * j, 2 * j + 1)]
-    sep = fam.separation[:, spec_b]
-    i = np.unravel_index(np.argmin(sep), sep.shape)
-    names = " and ".join(PAIRS[d.loop][j] for j in d.specified)
-    out = [
-        "the loop is decoupled from the other block (the block matrices of the model)",
-        f"the specified targets ({names}) are complex pairs (zeta = {d.spec.zeta}): minimum "
-        f"modal separation of a specified mode {float(sep[i]):.4g} 1/s at t = "
-        f"{d.t[i[0]]:.4g} s",
-    ]
-    if d.method == "eigenstructure":
-        choice = ("the Dutch roll without bank and the roll/spiral pair without sideslip"
-                  if d.loop == "lat" else
-                  "the short period's alpha and the phugoid's speed set to one, the rest the "
-                  "least input in the units " + str(None if d.input_scale is None
-                                                     else d.input_scale.tolist()))
-        out.append(f"both pairs placed with both inputs by eigenstructure assignment: {choice}")
-    slow_tps = [x for n, x in d.turning_points if n == slow_name]
-    if d.slow == "open":
-        lam = fam.eigenvalues
-        gap = np.abs(lam[:, :2, None] - lam[:, None, 2:]).min(axis=(1, 2))
-        k = int(np.argmin(gap))
-        out.append(f"the {slow_name} is left open loop (slow='open'): its frozen closed-loop "
-                   f"eigenvalues are the open-loop ones, it has no specified rate and is not "
-                   f"measured; the gains feed back only the {fast_name} modal amplitudes")
-        where = ("where it has its open-loop turning point at t = "
-                 + ", ".join(f"{x:.4g}" for x in slow_tps) + " s (also one of the closed loop), "
-                 if slow_tps else "")
-        out.append(f"{where}only the {fast_name} pair is corrected, its validity ratio taking "
-                   f"the {slow_name} as one block; the {fast_name}/{slow_name} separation "
-                   f"stays >= {gap[k]:.4g} 1/s (at t = {d.t[k]:.4g} s)")
-    fast_tps = [(n, x) for n, x in d.turning_points if d.slow == "placed" or n == fast_name]
-    if fast_tps:
-        tp = ", ".join(f"{n} at t = {x:.4g} s" for n, x in fast_tps)
-        out.append(f"open-loop turning points (pair turns between complex and two real roots): "
-                   f"{tp}; the design is frozen pole placement there, valid because the "
-                   "placed poles stay separated (the open-loop eigenvectors, singular there, "
-                   "are not used)")
-    elif not d.turning_points:
-        out.append("no open-loop turning point on the profile")
-    out.append(f"the first-order correction is applied where the closed-loop validity ratio "
-               f"of a specified pair <= r_max = {d.spec.r_max} and tapered linearly to order "
-               f"0 at 2 r_max")
-    return out
-
-
 def _shift(d: LoopDesign, fam: ModalFamily, weight: FloatArray) -> FloatArray:
     """Real-part shift ``(n, 2)`` making the specified envelopes decay at sigma."""
     shift = fam.correction.real.reshape(-1, 2, 2).mean(axis=2) * weight
@@ -264,10 +200,17 @@ def _shift(d: LoopDesign, fam: ModalFamily, weight: FloatArray) -> FloatArray:
     return np.asarray(shift, dtype=float)
 
 
+def _check_hold(hold: float | None) -> None:
+    if hold is not None and (isinstance(hold, bool) or not isinstance(
+            hold, int | float | np.integer | np.floating) or not np.isfinite(hold)
+            or not hold > 0):
+        raise ValueError(f"hold={hold!r} must be None or a positive finite control step (s)")
+
+
 def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
                  order: Literal[0, 1] = 1, sequence: Sequence_ = "aileron_first",
-                 method: Method = "loop_at_a_time", input_scale: ArrayLike | None = None
-                 ) -> GainSchedule:
+                 method: Method = "loop_at_a_time", input_scale: ArrayLike | None = None,
+                 hold: float | None = None) -> GainSchedule:
     """GMS-scheduled gains of one loop (order 0 or 1, see the module notes).
 
     Parameters
@@ -293,6 +236,10 @@ def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
         Units of the two inputs in which the longitudinal eigenstructure design takes the
         least input (for example the env's cost scales: 5 % of the weight in N, 5 deg in rad);
         default unit columns of ``B``.
+    hold : float, optional
+        Control step (s) of the zero-order hold the gains will be flown through: the gains are
+        then compensated for it (:func:`~controllers.design.hold.hold_compensation`, module
+        notes); default None, the continuous-time gains.
 
     Returns
     -------
@@ -301,10 +248,11 @@ def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
     Raises
     ------
     ValueError
-        For a bad loop, order, sequence or spec.
+        For a bad loop, order, sequence, spec or hold.
     """
     if order not in (0, 1) or isinstance(order, bool):
         raise ValueError(f"order={order!r} must be 0 or 1")
+    _check_hold(hold)
     d = loop_design(ltv, loop, spec, sequence, method, input_scale)
     target = d.poles
     K0 = d.place(target)
@@ -320,7 +268,7 @@ def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
             warnings.append(
                 f"{PAIRS[d.loop][j]}: the variation is too fast for the first-order GMS design "
                 f"(validity ratio up to {ratio[:, j].max():.3g} > r_max = {d.spec.r_max}) on "
-                f"{_span(d.t, bad)}: {what}")
+                f"{span(d.t, bad)}: {what}")
     K, poles, fam = K0, target, fam0
     sigma = d.spec.zeta * d.omega[:, d.specified]
     n_eval, resid = 1, 0.0
@@ -344,11 +292,13 @@ def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
         if resid > 10 * FIXED_POINT_TOL:
             warnings.append(f"the first-order fixed point stopped after {n_eval} evaluations "
                             f"with residual {resid:.3g} sigma (tolerance {FIXED_POINT_TOL:g})")
+    if hold is not None:
+        K = hold_compensation(d.A, d.B[:, :, d.inputs], K, hold)
     rate = fam.envelope_rate.reshape(-1, 2, 2).mean(axis=2)
     rate[:, [j for j in (0, 1) if j not in d.specified]] = np.nan
     ctrl = modal_controllability(d.A, d.B[:, :, d.inputs])
     max_gain = float(np.abs(K).max())
-    warnings += _control_warnings(d, ctrl, max_gain)
+    warnings += control_warnings(d, ctrl, max_gain)
     info: dict[str, Any] = {
         "spec": d.spec, "slow": d.slow, "order": order, "method": d.method,
         "sequence": (d.sequence if loop == "lat" and d.slow == "placed"
@@ -356,19 +306,21 @@ def gms_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None,
         "turning_points": d.turning_points, "validity": ratio, "weight": weight,
         "placed_poles": poles, "predicted_rate": rate, "iterations": n_eval,
         "fixed_point_residual": resid, "controllability": ctrl, "max_gain": max_gain,
+        "hold": hold,
         "min_separation": float(fam0.separation[:, [b for j in d.specified
                                                      for b in (2 * j, 2 * j + 1)]].min()),
     }
     return GainSchedule(f"gms-order{order}", d.t, K, "spline", tuple(warnings),
-                        tuple(_assumptions(d, fam0)), {"loop": loop, **info}, model=ltv, design=d)
+                        tuple(assumptions(d, fam0, hold)), {"loop": loop, **info}, model=ltv,
+                        design=d)
 
 
 def frozen_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None, n_points: int = 8,
                     interpolation: Literal["linear", "nearest", "cubic"] = "linear",
                     t_range: tuple[float, float] | None = None,
                     sequence: Sequence_ = "aileron_first",
-                    method: Method = "loop_at_a_time", input_scale: ArrayLike | None = None
-                    ) -> GainSchedule:
+                    method: Method = "loop_at_a_time", input_scale: ArrayLike | None = None,
+                    hold: float | None = None) -> GainSchedule:
     """Frozen gain scheduling: the order-0 design at ``n_points`` times, interpolated.
 
     Parameters
@@ -391,6 +343,9 @@ def frozen_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None, n_po
         Placement (:data:`METHODS`), as for :func:`gms_schedule`.
     input_scale : array_like of 2 positive floats, optional
         As for :func:`gms_schedule`.
+    hold : float, optional
+        As for :func:`gms_schedule`: each design point's gains compensated for a zero-order
+        hold of this step (s).
 
     Returns
     -------
@@ -399,6 +354,7 @@ def frozen_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None, n_po
     if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 1:
         raise ValueError(f"n_points={n_points!r} must be a positive integer")
     check_interpolation(interpolation, int(n_points), FROZEN_INTERPOLATIONS)
+    _check_hold(hold)
     d = loop_design(ltv, loop, spec, sequence, method, input_scale)
     lo, hi = float(d.t[0]), float(d.t[-1])
     t0, t1 = (lo, hi) if t_range is None else (float(t_range[0]), float(t_range[1]))
@@ -408,6 +364,9 @@ def frozen_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None, n_po
     n = int(n_points)
     pts = np.linspace(t0, t1, n) if n > 1 else np.array([(t0 + t1) / 2])
     K = d.reference_gains(pts)
+    if hold is not None:
+        A, B = d.ltv.matrices(pts, d.loop)
+        K = hold_compensation(A, np.asarray(B)[:, :, d.inputs], K, hold)
     fam0 = d.modes(d.place(d.poles), d.poles)
     ratio = d.validity(fam0)
     top = float(np.nanmax(ratio))
@@ -415,10 +374,11 @@ def frozen_schedule(ltv: LTVLike, loop: Loop, spec: ModeSpec | None = None, n_po
             f"up to {top:.3g}"] if top > d.spec.r_max else []
     ctrl = modal_controllability(d.A, d.B[:, :, d.inputs])
     max_gain = float(np.abs(K).max())
-    warn += _control_warnings(d, ctrl, max_gain)
+    warn += control_warnings(d, ctrl, max_gain)
     return GainSchedule(
         f"frozen-{n}-{interpolation}", pts, K, interpolation, tuple(warn),
-        tuple(_assumptions(d, fam0)),
+        tuple(assumptions(d, fam0, hold)),
         {"loop": loop, "spec": d.spec, "slow": d.slow, "method": d.method, "points": pts,
          "interpolation": interpolation, "turning_points": d.turning_points, "validity": ratio,
+         "hold": hold,
          "controllability": ctrl, "max_gain": max_gain}, model=ltv, design=d)
