@@ -154,7 +154,7 @@ def test_bad_two_input_arguments(ltv3):
             frozen_schedule(ltv3, "long", method="eigenstructure", input_scale=bad)
     with pytest.raises(ValueError, match="slow_kappa"):
         ModeSpec(slow_kappa=-1.0)
-    with pytest.raises(ValueError, match="both zero"):
+    with pytest.raises(ValueError, match="all zero"):
         ModeSpec(slow_floor=0.0, slow_kappa=0.0)
 
 

@@ -284,8 +284,10 @@ def aggregate(per_seed: dict[int, dict[str, Any]], lqr: dict[int, dict[str, Any]
         out["overshoot"] = _stats([per_seed[s]["overshoot"] for s in seeds])
         for key in HQ_KEYS:  # the mean share, and the worst episode's
             shares = [per_seed[s][key] for s in seeds if per_seed[s][key] is not None]
-            out[key] = ({"mean": float(np.mean(shares)), "min": float(np.min(shares))}
-                        if shares else None)
+            # a mean of equal shares can round below their minimum (0.35 -> 0.3499...)
+            lo = float(np.min(shares)) if shares else 0.0
+            out[key] = ({"mean": float(np.clip(np.mean(shares), lo, np.max(shares))),
+                         "min": lo} if shares else None)
     out["divergences"] = int(sum(per_seed[s]["diverged"] for s in seeds))
     flags = [per_seed[s]["spec_violation"] for s in seeds]
     out["spec_violations"] = None if any(f is None for f in flags) else int(sum(flags))

@@ -72,17 +72,24 @@ lets the bank drift to 7 deg from a 1 deg/s roll-rate upset (1 deg with the LQR)
 the LQR at eps = 1e-3 and 21x at 1e-4, against 4.3x and 2.9x here (four clean episodes,
 r_bar = 0.5)."""
 
-MC_SPEC_THRUST = ModeSpec(zeta=0.7, kappa=2.0, slow_floor=0.0, slow_kappa=5.0)
-"""The specification of the longitudinal designs with thrust (``mc-long-thrust-*``): the short
-period as in :data:`MC_SPEC`, and the phugoid placed too, by thrust and elevon together
-(eigenstructure assignment), at damping 0.7 and five times its open-loop frequency (0.026 rad/s
-at the start of the program, 0.005 near its end on r_bar = 0.5). The frozen LQR of the env's
-cost puts the phugoid at about the same place (-0.027 +- 0.007j 1/s at t = 0 on r_bar = 1 and
-0.5). A faster phugoid costs more: with a floor of 1 % or 3 % of the short-period frequency
-r_bar = 0.5 cost 182x and 381x the TV-LQR (eps = 1e-3, five clean episodes; 57x without, over
-20), and with
-the decoupled eigenvectors first tried the thrust gains grew from 24 weights per rad of
-attitude to 1,200 and 7e5 with floors of 1 % and 25 %."""
+MC_SPEC_THRUST = ModeSpec(zeta=0.95, kappa=2.0, slow_floor=0.0, slow_kappa=0.0,
+                          slow_omega=0.025, slow_taper=True)
+"""The specification of the longitudinal designs with thrust (``mc-long-thrust-*``): both pairs
+placed by thrust and elevon together (eigenstructure assignment), at damping 0.95, the short
+period at twice its open-loop frequency and the phugoid at a constant 0.025 rad/s, tapered
+toward its open-loop frequency where moving it needs more gain than the rest of the placement
+(``slow_taper``: the pitch attitude where the bank passes 90 deg).
+
+Why: the frozen LQR of the env's cost has an overdamped short period (damping 1.2 to 7) and its
+phugoid at a nearly constant frequency with damping 1.0 (0.023 to 0.039 rad/s along r_bar = 1,
+0.028 on r_bar = 0.5 but 0.010 where the bank passes 90 deg), while the open-loop phugoid slows
+six-fold (0.008 to 0.0013 rad/s on r_bar = 1). The first thrust specification (damping 0.7,
+phugoid at five times its open-loop frequency) cost 5.0x the LQR in the frozen loop at the start
+of r_bar = 1 (steady-state cost over the initial-state distribution), which at eps = 1e-4, whose
+cost is spent in the first tenth of a 564 s episode, flew as 4.45x (2.28x at 3e-4); this one
+costs 1.16x there. Without the taper the faster phugoid made r_bar = 0.5 cost 177x (five clean
+episodes, eps = 1e-3): the gain moving the phugoid peaked at 3.5e3 (input units per SI state)
+at t = 45.2 s against 18 for the rest of the placement."""
 
 MC_SPEC_FLOOR = 1e-2
 """Decay over which the minor-circle specification is checked (two decades of each pair).

@@ -47,6 +47,7 @@ __all__ = [
     "desired_vectors",
     "loop_design",
     "loop_inputs",
+    "taper_slow",
 ]
 
 Sequence_ = Literal["aileron_first", "rudder_first"]
@@ -189,6 +190,8 @@ class LoopDesign:
         Open-loop frozen eigenvalues (1/s).
     turning_points : tuple of (str, float)
         Open-loop turning points (pair name, time in s).
+    slow_weight : ndarray, shape (n,), or None
+        The slow pair's taper weight ``w`` (:func:`taper_slow`), None without the taper.
     """
 
     ltv: LTVLike
@@ -204,6 +207,7 @@ class LoopDesign:
     omega: FloatArray
     open_eigenvalues: ComplexArray
     turning_points: tuple[tuple[str, float], ...]
+    slow_weight: FloatArray | None = None
 
     @property
     def inputs(self) -> list[int]:
@@ -293,6 +297,63 @@ class LoopDesign:
         return out
 
 
+def taper_slow(A: FloatArray, B: FloatArray, loop: str, omega: FloatArray,
+               open_slow: FloatArray, zeta: float, sequence: str, method: str,
+               input_scale: FloatArray | None) -> tuple[FloatArray, FloatArray]:
+    r"""The slow target frequency tapered where the slow pair is nearly uncontrollable.
+
+    With :math:`K_1` the gains placing both specified pairs, :math:`K_0` those placing the
+    slow pair at its open-loop frequency :math:`\Omega_s` instead (same damping), and norms in
+    the design's input units (``input_scale``, default the columns of ``B``),
+
+    .. math::
+
+        \rho = \frac{\|K_1 - K_0\|_F}{\|K_0\|_F}, \qquad w = (1 + \rho^4)^{-1/4},
+        \qquad \omega_s \leftarrow \Omega_s + w\,(\omega_s - \Omega_s).
+
+    The gain moving a mode grows as its move over its controllability, so where the slow
+    pair is nearly uncontrollable :math:`\rho \gg 1` and its move shrinks to about
+    :math:`1/\rho` of the specified one: the gain added stays about that of the rest of the
+    placement, as an LQR leaves a mode that is expensive to move nearly where it is. Where
+    :math:`\rho < 0.5`, :math:`w > 0.98`.
+
+    Parameters
+    ----------
+    A, B : ndarray, shape (n, 4, 4) and (n, 4, 2)
+        Block matrices (SI).
+    loop : {"long", "lat"}
+        Loop.
+    omega : ndarray, shape (n, 2)
+        Specified (fast, slow) frequencies (rad/s).
+    open_slow : ndarray, shape (n,)
+        Open-loop slow-pair frequency :math:`\Omega_s` (rad/s).
+    zeta : float
+        Damping ratio of the targets (-).
+    sequence, method : str
+        The loop's placement (:func:`loop_design`).
+    input_scale : ndarray of shape (2,) or None
+        Input units of the norms.
+
+    Returns
+    -------
+    omega : ndarray, shape (n, 2)
+        Frequencies with the slow one tapered (rad/s).
+    w : ndarray, shape (n,)
+        Taper weight (-), in (0, 1].
+    """
+    units = (np.linalg.norm(B[:, :, loop_inputs(loop, method)], axis=1)
+             if input_scale is None else np.broadcast_to(input_scale, (A.shape[0], 2)))
+    base = omega.copy()
+    base[:, 1] = open_slow
+    K1, K0 = (_place(A, B, loop, "placed", target_poles(om, zeta, None), sequence, om[:, 0],
+                     method, input_scale) / units[:, :, None] for om in (omega, base))
+    rho = np.linalg.norm(K1 - K0, axis=(1, 2)) / np.linalg.norm(K0, axis=(1, 2))
+    w = (1.0 + rho**4) ** -0.25
+    out = omega.copy()
+    out[:, 1] = open_slow + w * (omega[:, 1] - open_slow)
+    return out, np.asarray(w, dtype=float)
+
+
 def loop_inputs(loop: str, method: str = "loop_at_a_time") -> list[int]:
     """Columns of the block's ``B`` a loop design uses.
 
@@ -373,5 +434,8 @@ def loop_design(ltv: LTVLike, loop: str, spec: ModeSpec | None, sequence: str,
     tps = tuple(sorted([(names[0], x) for x in locate_sign_changes(t, df).tolist()]
                        + [(names[1], x) for x in locate_sign_changes(t, ds).tolist()],
                        key=lambda p: p[1]))
-    return LoopDesign(ltv, loop, spec, slow, sequence, method, scale, t, A, B,
-                      spec.frequencies(of, os_), lam, tps)
+    omega, weight = spec.frequencies(of, os_), None
+    if spec.slow_taper and slow == "placed":
+        omega, weight = taper_slow(A, B, loop, omega, os_, spec.zeta, sequence, method, scale)
+    return LoopDesign(ltv, loop, spec, slow, sequence, method, scale, t, A, B, omega, lam, tps,
+                      weight)

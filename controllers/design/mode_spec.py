@@ -71,7 +71,24 @@ class ModeSpec:
         ``omega_s = hypot(slow_kappa Omega_s, slow_floor Omega_f)``. The default 1 keeps the
         open-loop frequency under the floor; a thrust design that moves the phugoid on its own
         time scale takes a small floor and ``slow_kappa > 1`` (the gains moving the phugoid
-        grow with its target frequency: :data:`controllers.compare.scenarios.MC_SPEC_THRUST`).
+        grow with its target frequency).
+    slow_omega : float
+        A constant term of the slow-pair frequency (rad/s), non-negative:
+        ``omega_s = sqrt((slow_kappa Omega_s)^2 + (slow_floor Omega_f)^2 + slow_omega^2)``.
+        Default 0. A speed loop closed by thrust against the env's constant cost weights has
+        its optimal (LQR) phugoid at a nearly constant frequency along the circle, while the
+        open-loop phugoid slows six-fold (:data:`controllers.compare.scenarios.
+        MC_SPEC_THRUST`).
+    slow_taper : bool
+        Taper the placed slow pair's frequency toward its open-loop frequency where moving it
+        would need more gain than the fast pair's placement (a nearly uncontrollable slow
+        mode, e.g. the pitch attitude where the bank passes 90 deg): with ``rho`` the gain
+        the slow move adds over the gain of the slow pair placed at its open-loop frequency,
+        relative to the latter (Frobenius norms in the design's input units), the slow
+        frequency becomes ``Omega_s + w (omega_s - Omega_s)``, ``w = (1 + rho^4)^(-1/4)``
+        (about 1 where ``rho < 0.5``, about ``1/rho`` where ``rho >> 1``: the added gain
+        stays about the fast pair's). Default False
+        (:func:`controllers.design.loop_design.taper_slow`).
     """
 
     zeta: float = 0.7
@@ -80,6 +97,8 @@ class ModeSpec:
     r_max: float = 0.25
     slow: Slow = "auto"
     slow_kappa: float = 1.0
+    slow_omega: float = 0.0
+    slow_taper: bool = False
 
     def slow_mode(self, loop: str) -> str:
         """The slow-pair choice (``"placed"`` or ``"open"``) for ``loop``."""
@@ -88,7 +107,7 @@ class ModeSpec:
     def __post_init__(self) -> None:
         if self.slow not in ("auto", "placed", "open"):
             raise ValueError(f"slow={self.slow!r}: use 'auto', 'placed' or 'open'")
-        for name in ("zeta", "kappa", "slow_floor", "r_max", "slow_kappa"):
+        for name in ("zeta", "kappa", "slow_floor", "r_max", "slow_kappa", "slow_omega"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating) \
                     or not np.isfinite(v):
@@ -102,9 +121,13 @@ class ModeSpec:
                              f"{self.kappa!r}) so the slow target stays below the fast one")
         if not self.slow_kappa >= 0:
             raise ValueError(f"slow_kappa={self.slow_kappa!r} must be non-negative")
-        if self.slow_floor == 0 and self.slow_kappa == 0:
-            raise ValueError("slow_floor and slow_kappa are both zero: the slow target would "
-                             "have zero frequency")
+        if not isinstance(self.slow_taper, bool | np.bool_):
+            raise ValueError(f"slow_taper={self.slow_taper!r} must be a bool")
+        if not self.slow_omega >= 0:
+            raise ValueError(f"slow_omega={self.slow_omega!r} must be non-negative (rad/s)")
+        if self.slow_floor == 0 and self.slow_kappa == 0 and self.slow_omega == 0:
+            raise ValueError("slow_floor, slow_kappa and slow_omega are all zero: the slow "
+                             "target would have zero frequency")
         if not self.r_max > 0:
             raise ValueError(f"r_max={self.r_max!r} must be positive")
 
@@ -118,8 +141,9 @@ class ModeSpec:
         """
         of = np.asarray(open_fast, dtype=float)
         os_ = np.asarray(open_slow, dtype=float)
-        return np.stack([self.kappa * of, np.hypot(self.slow_kappa * os_, self.slow_floor * of)],
-                        axis=-1)
+        # hypot(x, 0) = |x| exactly: without slow_omega the targets are those of before
+        slow = np.hypot(np.hypot(self.slow_kappa * os_, self.slow_floor * of), self.slow_omega)
+        return np.stack([self.kappa * of, slow], axis=-1)
 
 
 def pair_poles(omega: FloatArray, zeta: float) -> ComplexArray:
