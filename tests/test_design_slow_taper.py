@@ -73,6 +73,8 @@ def test_taper_leaves_the_nearly_uncontrollable_attitude_alone(ltv):
     # w is about one while the bank is small and drops where it passes 90 deg (t = 46 s)
     assert np.all(w[d.t < 28.0] > 0.9)
     assert w.min() < 0.01 and 44.0 < d.t[np.argmin(w)] < 48.0
+    assert any("tapered toward its open-loop frequency" in a for a in g.assumptions)
+    assert not any("tapered toward" in a for a in g_plain.assumptions)
 
     def peak(s):
         k = np.abs(s.K / SCALE[None, :, None]).max(axis=(1, 2))

@@ -104,6 +104,12 @@ def assumptions(d: LoopDesign, fam: ModalFamily, hold: float | None = None) -> l
                    "are not used)")
     elif not d.turning_points:
         out.append("no open-loop turning point on the profile")
+    if d.slow_weight is not None:
+        k = int(np.argmin(d.slow_weight))
+        out.append(f"the {PAIRS[d.loop][1]} target is tapered toward its open-loop frequency "
+                   f"where moving it needs more gain than the rest of the placement (weight "
+                   f"down to {d.slow_weight[k]:.3g} at t = {d.t[k]:.4g} s): there it is "
+                   f"nearly uncontrollable and left nearly where it is")
     if hold is not None:
         out.append(f"the gains are compensated for a zero-order hold of {hold:g} s, "
                    "K (I + dt/2 (A - B K)): the sampled loop follows the continuous design "
