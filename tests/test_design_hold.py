@@ -102,3 +102,18 @@ def test_schedules_refuse_a_bad_hold_by_name(ltv, hold):
         gms_schedule(ltv, "lat", SPEC, 0, method="eigenstructure", hold=hold)
     with pytest.raises(ValueError, match="hold="):
         frozen_schedule(ltv, "lat", SPEC, 4, method="eigenstructure", hold=hold)
+
+
+def test_the_two_input_scenarios_are_compensated_for_their_env_step():
+    from controllers.compare.scenarios import hold_of, scenarios
+
+    main, sweep = scenarios(full=True)
+    by_name = {s.name: s for s in main + sweep}
+    for name in ("mc-long-thrust-r0.5", "mc-lat-es-r1", "mc-lat-es-cone-r0.5"):
+        s = by_name[name]
+        env = s.make_env()
+        assert hold_of(s) == env.unwrapped.config.dt
+    assert hold_of(by_name["mc-lat-es-cone-r0.5"]) != hold_of(by_name["mc-lat-es-r1"])
+    # the one-input designs and the re-entry and entry designs fly their continuous gains
+    for name in ("mc-long-r0.5", "mc-lat-r1", "shuttle", "entry-lat"):
+        assert hold_of(by_name[name]) is None
