@@ -1,9 +1,11 @@
 """The slow pair's constant frequency term and its taper (ModeSpec.slow_omega, slow_taper).
 
-The taper (:func:`controllers.design.loop_design.taper_slow`) is checked against its formula
-recomputed here from two untapered designs, and by what it is for: on r_bar = 0.5 the
-pitch attitude is nearly uncontrollable where the bank passes 90 deg (t = 46 s), and there
-the untapered phugoid placement's gains peak while the tapered ones do not.
+The taper (:mod:`controllers.design.slow_taper`) is checked against its formula recomputed
+here from two untapered designs, and by what it is for: on r_bar = 0.5 the pitch attitude is
+nearly uncontrollable where the bank passes 90 deg (t = 46 s), and there the untapered
+phugoid placement's gains peak while the tapered ones do not; on r_bar = 0.1, just past the
+open-loop phugoid's turning point, the gain cap does the same. The open-slow gain is checked
+by the eigenvalues it leaves (numpy), the invariant subspace by its invariance.
 """
 
 import numpy as np
@@ -103,3 +105,59 @@ def test_frozen_poles_equal_the_tapered_targets(ltv):
     tg5 = d.targets(fr.t)
     assert np.max(np.abs(np.sort_complex(ev5) - np.sort_complex(tg5))
                   / np.abs(tg5).min(axis=1, keepdims=True)) < 1e-7
+
+
+@pytest.fixture(scope="module")
+def ltv01():
+    return minor_circle_ltv(minor_circle_profile(0.1, 1e-3))
+
+
+def test_open_slow_gain_keeps_the_slow_pair_and_the_fast_placement(ltv01):
+    from controllers.design.eigenstructure import eigenstructure_place
+    from controllers.design.loop_design import desired_vectors
+    from controllers.design.slow_taper import cap_slow_gain, open_slow_gain, slow_subspace
+
+    d = gms_schedule(ltv01, "long", PLAIN, order=0, **KW).design
+    # through the open-loop phugoid's turning point (t = 35.1 s), where it is double
+    tp = next(x for n, x in d.turning_points if n == "phugoid")
+    idx = np.flatnonzero(np.abs(d.t - tp) < 1.0)
+    A, B = d.A[idx], d.B[idx] * SCALE[None, None, :]
+    Z = slow_subspace(A)
+    # invariant: A Z lies in the span of Z (its least-squares projection leaves nothing)
+    AZ = A @ Z
+    proj = Z @ np.linalg.solve(np.swapaxes(Z, 1, 2) @ Z, np.swapaxes(Z, 1, 2) @ AZ)
+    assert np.max(np.linalg.norm(AZ - proj, axis=(1, 2)) / np.linalg.norm(AZ, axis=(1, 2))) \
+        < 1e-6
+    desired, mask = desired_vectors("long")
+    res = eigenstructure_place(A, B, d.poles[idx], desired, mask)
+    K0 = open_slow_gain(A, res.K, res.vectors)
+    ev = np.linalg.eigvals(A - B @ K0)
+    want = np.concatenate([d.poles[idx, :2], d.open_eigenvalues[idx, 2:]], axis=1)
+    scale = np.abs(want).min(axis=1, keepdims=True)
+    # the slow pair is double here: its roots are accurate to the square root of rounding
+    assert np.max(np.abs(np.sort_complex(ev) - np.sort_complex(want)) / scale) < 1e-3
+    fast = np.take_along_axis(ev, np.argsort(-np.abs(ev), axis=1)[:, :2], axis=1)
+    assert np.max(np.abs(np.sort_complex(fast) - np.sort_complex(d.poles[idx, :2]))
+                  / np.abs(d.poles[idx, :2])) < 1e-9
+    # the cap: the slow share at most the rest, untouched where it is not larger
+    Kc, c = cap_slow_gain(A, res.K, res.vectors)
+    share = np.linalg.norm(Kc - K0, axis=(1, 2)) / np.linalg.norm(K0, axis=(1, 2))
+    assert np.all(share <= 1.0 + 1e-12)
+    assert np.array_equal(Kc[c == 1.0], res.K[c == 1.0])
+
+
+def test_cap_removes_the_gain_peak_past_the_phugoid_turning_point(ltv01):
+    g = gms_schedule(ltv01, "long", TAPERED, order=0, **KW)
+    g_plain = gms_schedule(ltv01, "long", PLAIN, order=0, **KW)
+
+    def peak(s):
+        k = np.abs(s.K / SCALE[None, :, None]).max(axis=(1, 2))
+        return k.max() / np.median(k)
+
+    assert peak(g_plain) > 100.0
+    assert peak(g) < 3.0
+    # the fast pair stays placed everywhere, capped or not
+    ev = np.linalg.eigvals(g.design.closed_loop(g.K))
+    fast = np.take_along_axis(ev, np.argsort(-np.abs(ev), axis=1)[:, :2], axis=1)
+    tg = g.design.poles[:, :2]
+    assert np.max(np.abs(np.sort_complex(fast) - np.sort_complex(tg)) / np.abs(tg)) < 1e-7

@@ -78,7 +78,9 @@ MC_SPEC_THRUST = ModeSpec(zeta=0.95, kappa=2.0, slow_floor=0.0, slow_kappa=0.0,
 placed by thrust and elevon together (eigenstructure assignment), at damping 0.95, the short
 period at twice its open-loop frequency and the phugoid at a constant 0.025 rad/s, tapered
 toward its open-loop frequency where moving it needs more gain than the rest of the placement
-(``slow_taper``: the pitch attitude where the bank passes 90 deg).
+(``slow_taper``: the pitch attitude where the bank passes 90 deg), and its share of the gain
+capped at the rest where even that does not suffice (just past the open-loop phugoid's
+turning point on r_bar = 0.1, :mod:`controllers.design.slow_taper`).
 
 Why: the frozen LQR of the env's cost has an overdamped short period (damping 1.2 to 7) and its
 phugoid at a nearly constant frequency with damping 1.0 (0.023 to 0.039 rad/s along r_bar = 1,

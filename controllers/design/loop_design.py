@@ -34,6 +34,7 @@ from controllers.design.placement import (
     modal_place,
     pair_coefficients,
 )
+from controllers.design.slow_taper import cap_slow_gain, taper_slow
 from controllers.gms.clock import ComplexArray, FloatArray
 from controllers.gms.modal import ModalFamily, modal_family
 from controllers.gms.turning_points import locate_sign_changes
@@ -47,7 +48,6 @@ __all__ = [
     "desired_vectors",
     "loop_design",
     "loop_inputs",
-    "taper_slow",
 ]
 
 Sequence_ = Literal["aileron_first", "rudder_first"]
@@ -126,33 +126,42 @@ def desired_vectors(loop: str) -> tuple[FloatArray, FloatArray]:
     return desired, mask
 
 
+def _input_units(B: FloatArray, input_scale: FloatArray | None) -> FloatArray:
+    """Units ``(n, 2)`` of the two inputs: ``input_scale``, or each column of ``B`` unit long."""
+    return (np.linalg.norm(B, axis=1) if input_scale is None
+            else np.broadcast_to(np.asarray(input_scale, dtype=float), (B.shape[0], 2)))
+
+
 def _place_eigenstructure(A: FloatArray, B: FloatArray, loop: str, poles: ComplexArray,
-                          input_scale: FloatArray | None) -> FloatArray:
+                          input_scale: FloatArray | None, cap: bool = False) -> FloatArray:
     """Gains ``(n, 2, 4)`` placing all four ``poles`` with :func:`desired_vectors`.
 
     The inputs are measured in ``input_scale`` (default: each column of ``B`` scaled to unit
     length; the thrust is in N, the surfaces in rad). Where the specified entries are met
     exactly (``"lat"``) the scaling changes nothing but the conditioning; where the input
     freedom is left (``"long"``) the least-squares choice is the smallest input in these units.
+    With ``cap`` the slow pair's share of the gain is capped
+    (:func:`controllers.design.slow_taper.cap_slow_gain`).
     """
-    scale = (np.linalg.norm(B, axis=1) if input_scale is None
-             else np.broadcast_to(np.asarray(input_scale, dtype=float), (B.shape[0], 2)))
+    scale = _input_units(B, input_scale)
     desired, mask = desired_vectors(loop)
-    K = eigenstructure_place(A, B * scale[:, None, :], poles, desired, mask).K
+    res = eigenstructure_place(A, B * scale[:, None, :], poles, desired, mask)
+    K = cap_slow_gain(A, res.K, res.vectors)[0] if cap else res.K
     return np.asarray(K * scale[:, :, None], dtype=float)
 
 
 def _place(A: FloatArray, B: FloatArray, loop: str, slow: str, poles: ComplexArray,
            sequence: str, omega_ref: FloatArray, method: str = "loop_at_a_time",
-           input_scale: FloatArray | None = None) -> FloatArray:
+           input_scale: FloatArray | None = None, cap: bool = False) -> FloatArray:
     """Gains ``(n, m, 4)``: both pairs (``"placed"``) or the fast pair only (``"open"``).
 
     ``B`` holds the block's two input columns; the gains are on the inputs of
-    :func:`loop_inputs`.
+    :func:`loop_inputs`. ``cap``: the eigenstructure design's slow gain capped
+    (:mod:`controllers.design.slow_taper`).
     """
     if method == "eigenstructure":
         return _place_eigenstructure(A, B[:, :, loop_inputs(loop, method)], loop, poles,
-                                     input_scale)
+                                     input_scale, cap)
     if slow == "placed":
         return _place_loop(A, B, loop, poles, sequence, omega_ref)
     K = np.zeros((A.shape[0], 1 if loop == "long" else 2, 4))
@@ -191,7 +200,8 @@ class LoopDesign:
     turning_points : tuple of (str, float)
         Open-loop turning points (pair name, time in s).
     slow_weight : ndarray, shape (n,), or None
-        The slow pair's taper weight ``w`` (:func:`taper_slow`), None without the taper.
+        The slow pair's taper weight ``w``
+        (:func:`controllers.design.slow_taper.taper_slow`), None without the taper.
     """
 
     ltv: LTVLike
@@ -232,7 +242,7 @@ class LoopDesign:
     def place(self, poles: ComplexArray) -> FloatArray:
         """Gains ``(n, m, 4)`` on :attr:`t` placing ``poles`` with the loop's design."""
         return _place(self.A, self.B, self.loop, self.slow, poles, self.sequence,
-                      self.omega[:, 0], self.method, self.input_scale)
+                      self.omega[:, 0], self.method, self.input_scale, self.spec.slow_taper)
 
     def omega_at(self, t: ArrayLike) -> FloatArray:
         """Specified frequencies ``(..., 2)`` (rad/s) at times ``t`` (s), by cubic spline."""
@@ -256,7 +266,7 @@ class LoopDesign:
         """
         poles, A, B, om = self.targets_at(t)
         K = _place(A, B, self.loop, self.slow, poles, self.sequence, om[:, 0], self.method,
-                   self.input_scale)
+                   self.input_scale, self.spec.slow_taper)
         return K.reshape(*np.shape(t), *K.shape[1:])
 
     def targets(self, t: ArrayLike) -> ComplexArray:
@@ -295,63 +305,6 @@ class LoopDesign:
         out = np.full((self.t.size, 2), np.nan)
         out[:, self.specified] = r
         return out
-
-
-def taper_slow(A: FloatArray, B: FloatArray, loop: str, omega: FloatArray,
-               open_slow: FloatArray, zeta: float, sequence: str, method: str,
-               input_scale: FloatArray | None) -> tuple[FloatArray, FloatArray]:
-    r"""The slow target frequency tapered where the slow pair is nearly uncontrollable.
-
-    With :math:`K_1` the gains placing both specified pairs, :math:`K_0` those placing the
-    slow pair at its open-loop frequency :math:`\Omega_s` instead (same damping), and norms in
-    the design's input units (``input_scale``, default the columns of ``B``),
-
-    .. math::
-
-        \rho = \frac{\|K_1 - K_0\|_F}{\|K_0\|_F}, \qquad w = (1 + \rho^4)^{-1/4},
-        \qquad \omega_s \leftarrow \Omega_s + w\,(\omega_s - \Omega_s).
-
-    The gain moving a mode grows as its move over its controllability, so where the slow
-    pair is nearly uncontrollable :math:`\rho \gg 1` and its move shrinks to about
-    :math:`1/\rho` of the specified one: the gain added stays about that of the rest of the
-    placement, as an LQR leaves a mode that is expensive to move nearly where it is. Where
-    :math:`\rho < 0.5`, :math:`w > 0.98`.
-
-    Parameters
-    ----------
-    A, B : ndarray, shape (n, 4, 4) and (n, 4, 2)
-        Block matrices (SI).
-    loop : {"long", "lat"}
-        Loop.
-    omega : ndarray, shape (n, 2)
-        Specified (fast, slow) frequencies (rad/s).
-    open_slow : ndarray, shape (n,)
-        Open-loop slow-pair frequency :math:`\Omega_s` (rad/s).
-    zeta : float
-        Damping ratio of the targets (-).
-    sequence, method : str
-        The loop's placement (:func:`loop_design`).
-    input_scale : ndarray of shape (2,) or None
-        Input units of the norms.
-
-    Returns
-    -------
-    omega : ndarray, shape (n, 2)
-        Frequencies with the slow one tapered (rad/s).
-    w : ndarray, shape (n,)
-        Taper weight (-), in (0, 1].
-    """
-    units = (np.linalg.norm(B[:, :, loop_inputs(loop, method)], axis=1)
-             if input_scale is None else np.broadcast_to(input_scale, (A.shape[0], 2)))
-    base = omega.copy()
-    base[:, 1] = open_slow
-    K1, K0 = (_place(A, B, loop, "placed", target_poles(om, zeta, None), sequence, om[:, 0],
-                     method, input_scale) / units[:, :, None] for om in (omega, base))
-    rho = np.linalg.norm(K1 - K0, axis=(1, 2)) / np.linalg.norm(K0, axis=(1, 2))
-    w = (1.0 + rho**4) ** -0.25
-    out = omega.copy()
-    out[:, 1] = open_slow + w * (omega[:, 1] - open_slow)
-    return out, np.asarray(w, dtype=float)
 
 
 def loop_inputs(loop: str, method: str = "loop_at_a_time") -> list[int]:
@@ -436,6 +389,12 @@ def loop_design(ltv: LTVLike, loop: str, spec: ModeSpec | None, sequence: str,
                        key=lambda p: p[1]))
     omega, weight = spec.frequencies(of, os_), None
     if spec.slow_taper and slow == "placed":
-        omega, weight = taper_slow(A, B, loop, omega, os_, spec.zeta, sequence, method, scale)
+        units = _input_units(B[:, :, loop_inputs(loop, method)], scale)
+
+        def place(poles: ComplexArray) -> FloatArray:
+            K = _place(A, B, loop, "placed", poles, sequence, omega[:, 0], method, scale)
+            return np.asarray(K / units[:, : K.shape[1], None], dtype=float)
+
+        omega, weight = taper_slow(place, omega, os_, spec.zeta)
     return LoopDesign(ltv, loop, spec, slow, sequence, method, scale, t, A, B, omega, lam, tps,
                       weight)

@@ -43,13 +43,14 @@ Both pairs are placed with two inputs by eigenstructure assignment
   thrust and elevon alike (``theta' = q cos(phi) + 1.6e-7 u``), and gains placing the phugoid
   peak there (3.5e3 input units per SI state at t = 45.2 s on r_bar = 0.5, eps = 1e-3, against
   18 for the rest of the placement). :attr:`ModeSpec.slow_taper` moves the phugoid target
-  toward its open-loop frequency there (:func:`~controllers.design.loop_design.taper_slow`),
+  toward its open-loop frequency there (:mod:`controllers.design.slow_taper`),
   as the LQR leaves that mode nearly alone; its weight is below 0.01 from t = 44.9 to 46.8 s
   on r_bar = 0.5 (below 0.5 from 41.7 s on) and at least 0.94 on r_bar = 1. Just past the
-  open-loop phugoid's turning point
-  (two real roots) even a complex target at the open-loop frequency needs large gains: on
-  r_bar = 0.1 up to 2.4e3 (median 9.3) from t = 35.2 to 37.9 s, the turning point at 35.1 s
-  (:data:`controllers.compare.scenarios.MC_SPEC_THRUST`).
+  open-loop phugoid's turning point (two real roots) even a complex target at the open-loop
+  frequency needs large gains (on r_bar = 0.1 up to 3.1e3, median 14, from t = 35.1 to
+  38.1 s, the turning point at 35.1 s); there the slow pair's share of the gain is capped at
+  the rest of it and the pair is left near its open-loop roots (3 % of that profile; nowhere
+  on r_bar = 1 and 0.5).
 
 The first-order correction and the frozen schedules are as for one input.
 

@@ -88,7 +88,7 @@ class ModeSpec:
         frequency becomes ``Omega_s + w (omega_s - Omega_s)``, ``w = (1 + rho^4)^(-1/4)``
         (about 1 where ``rho < 0.5``, about ``1/rho`` where ``rho >> 1``: the added gain
         stays about the fast pair's). Default False
-        (:func:`controllers.design.loop_design.taper_slow`).
+        (:mod:`controllers.design.slow_taper`).
     """
 
     zeta: float = 0.7
