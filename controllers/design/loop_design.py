@@ -34,6 +34,7 @@ from controllers.design.placement import (
     modal_place,
     pair_coefficients,
 )
+from controllers.design.slow_taper import cap_slow_gain, taper_slow
 from controllers.gms.clock import ComplexArray, FloatArray
 from controllers.gms.modal import ModalFamily, modal_family
 from controllers.gms.turning_points import locate_sign_changes
@@ -125,33 +126,42 @@ def desired_vectors(loop: str) -> tuple[FloatArray, FloatArray]:
     return desired, mask
 
 
+def _input_units(B: FloatArray, input_scale: FloatArray | None) -> FloatArray:
+    """Units ``(n, 2)`` of the two inputs: ``input_scale``, or each column of ``B`` unit long."""
+    return (np.linalg.norm(B, axis=1) if input_scale is None
+            else np.broadcast_to(np.asarray(input_scale, dtype=float), (B.shape[0], 2)))
+
+
 def _place_eigenstructure(A: FloatArray, B: FloatArray, loop: str, poles: ComplexArray,
-                          input_scale: FloatArray | None) -> FloatArray:
+                          input_scale: FloatArray | None, cap: bool = False) -> FloatArray:
     """Gains ``(n, 2, 4)`` placing all four ``poles`` with :func:`desired_vectors`.
 
     The inputs are measured in ``input_scale`` (default: each column of ``B`` scaled to unit
     length; the thrust is in N, the surfaces in rad). Where the specified entries are met
     exactly (``"lat"``) the scaling changes nothing but the conditioning; where the input
     freedom is left (``"long"``) the least-squares choice is the smallest input in these units.
+    With ``cap`` the slow pair's share of the gain is capped
+    (:func:`controllers.design.slow_taper.cap_slow_gain`).
     """
-    scale = (np.linalg.norm(B, axis=1) if input_scale is None
-             else np.broadcast_to(np.asarray(input_scale, dtype=float), (B.shape[0], 2)))
+    scale = _input_units(B, input_scale)
     desired, mask = desired_vectors(loop)
-    K = eigenstructure_place(A, B * scale[:, None, :], poles, desired, mask).K
+    res = eigenstructure_place(A, B * scale[:, None, :], poles, desired, mask)
+    K = cap_slow_gain(A, res.K, res.vectors)[0] if cap else res.K
     return np.asarray(K * scale[:, :, None], dtype=float)
 
 
 def _place(A: FloatArray, B: FloatArray, loop: str, slow: str, poles: ComplexArray,
            sequence: str, omega_ref: FloatArray, method: str = "loop_at_a_time",
-           input_scale: FloatArray | None = None) -> FloatArray:
+           input_scale: FloatArray | None = None, cap: bool = False) -> FloatArray:
     """Gains ``(n, m, 4)``: both pairs (``"placed"``) or the fast pair only (``"open"``).
 
     ``B`` holds the block's two input columns; the gains are on the inputs of
-    :func:`loop_inputs`.
+    :func:`loop_inputs`. ``cap``: the eigenstructure design's slow gain capped
+    (:mod:`controllers.design.slow_taper`).
     """
     if method == "eigenstructure":
         return _place_eigenstructure(A, B[:, :, loop_inputs(loop, method)], loop, poles,
-                                     input_scale)
+                                     input_scale, cap)
     if slow == "placed":
         return _place_loop(A, B, loop, poles, sequence, omega_ref)
     K = np.zeros((A.shape[0], 1 if loop == "long" else 2, 4))
@@ -189,6 +199,9 @@ class LoopDesign:
         Open-loop frozen eigenvalues (1/s).
     turning_points : tuple of (str, float)
         Open-loop turning points (pair name, time in s).
+    slow_weight : ndarray, shape (n,), or None
+        The slow pair's taper weight ``w``
+        (:func:`controllers.design.slow_taper.taper_slow`), None without the taper.
     """
 
     ltv: LTVLike
@@ -204,6 +217,7 @@ class LoopDesign:
     omega: FloatArray
     open_eigenvalues: ComplexArray
     turning_points: tuple[tuple[str, float], ...]
+    slow_weight: FloatArray | None = None
 
     @property
     def inputs(self) -> list[int]:
@@ -228,7 +242,7 @@ class LoopDesign:
     def place(self, poles: ComplexArray) -> FloatArray:
         """Gains ``(n, m, 4)`` on :attr:`t` placing ``poles`` with the loop's design."""
         return _place(self.A, self.B, self.loop, self.slow, poles, self.sequence,
-                      self.omega[:, 0], self.method, self.input_scale)
+                      self.omega[:, 0], self.method, self.input_scale, self.spec.slow_taper)
 
     def omega_at(self, t: ArrayLike) -> FloatArray:
         """Specified frequencies ``(..., 2)`` (rad/s) at times ``t`` (s), by cubic spline."""
@@ -252,7 +266,7 @@ class LoopDesign:
         """
         poles, A, B, om = self.targets_at(t)
         K = _place(A, B, self.loop, self.slow, poles, self.sequence, om[:, 0], self.method,
-                   self.input_scale)
+                   self.input_scale, self.spec.slow_taper)
         return K.reshape(*np.shape(t), *K.shape[1:])
 
     def targets(self, t: ArrayLike) -> ComplexArray:
@@ -373,5 +387,14 @@ def loop_design(ltv: LTVLike, loop: str, spec: ModeSpec | None, sequence: str,
     tps = tuple(sorted([(names[0], x) for x in locate_sign_changes(t, df).tolist()]
                        + [(names[1], x) for x in locate_sign_changes(t, ds).tolist()],
                        key=lambda p: p[1]))
-    return LoopDesign(ltv, loop, spec, slow, sequence, method, scale, t, A, B,
-                      spec.frequencies(of, os_), lam, tps)
+    omega, weight = spec.frequencies(of, os_), None
+    if spec.slow_taper and slow == "placed":
+        units = _input_units(B[:, :, loop_inputs(loop, method)], scale)
+
+        def place(poles: ComplexArray) -> FloatArray:
+            K = _place(A, B, loop, "placed", poles, sequence, omega[:, 0], method, scale)
+            return np.asarray(K / units[:, : K.shape[1], None], dtype=float)
+
+        omega, weight = taper_slow(place, omega, os_, spec.zeta)
+    return LoopDesign(ltv, loop, spec, slow, sequence, method, scale, t, A, B, omega, lam, tps,
+                      weight)
