@@ -177,8 +177,8 @@ def test_other_dtypes_and_an_overflowing_sum_take_the_checked_path():
     assert np.array_equal(ref, propagate(x.astype(np.float32), np.zeros(11, dtype=np.float32),
                                          np.full(11, 4.0, dtype=np.float32), 1.0, 0.0))
     big = np.full(11, 1.7e307)
-    assert not np.isfinite(big.sum())
     with np.errstate(all="ignore"):
+        assert not np.isfinite(big.sum())
         assert np.array_equal(propagate(X, np.zeros(11), big, 1.0, 0.0),
                               propagate(list(X), [0.0] * 11, list(big), 1.0, 0.0),
                               equal_nan=True)
