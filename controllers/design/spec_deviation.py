@@ -4,11 +4,29 @@ The measure of the module notes of :mod:`controllers.design.minor_circle`: the f
 are split into the modal amplitudes of the specified order-0 closed loop (component gauge of
 :mod:`controllers.gms.modal`), and each specified pair's envelope is compared with
 :math:`\exp(-\int \sigma_i\,dt)` while that stays above a floor.
+
+What the measure can resolve. A pair's modal amplitude is fed by the other pair through the
+first-order coupling :math:`C_{ij} = w_i^T v_j'` (the rotation of the eigenvectors along the
+profile, which no design of the pair removes): to first order the forced part of
+:math:`z_i` is :math:`-\sum_j C_{ij} z_j / (\lambda_j - \lambda_i)` over the other pair's
+branches ``j`` (:func:`other_pair_forcing`; against an independent integration of the closed
+loop it is the leaked amplitude to within the next order, tested). Where it reaches a
+sizeable share of the specified amplitude :math:`|z_i(t_0)| e^{-\int \sigma_i}` the measured
+envelope is the two parts' interference, not the pair's own decay.
+:attr:`SpecDeviation.leakage` is the largest ratio of the two over the compared window, per
+pair: well below the tolerance band (``ln 1.25 = 0.22``), a deviation is the pair's own;
+comparable with it or larger, the other pair's. ``benchmarks/spec_leakage.py`` measures it
+on the comparison's episodes: on the lateral eigenstructure circles, which hold their
+specification, at most 0.16 (Dutch roll) and 0.02 (roll/spiral); every short-period
+violation of the thrust-and-elevon design (8 and 10 in 20 on r_bar = 1 and 0.5 at
+eps = 1e-3) has a leakage of 0.28 to 2.2, none below; its phugoid violations (20 in 20)
+have at most 0.11 and are the phugoid's own; on the generic entry's lateral loop the Dutch
+roll's is 0.23 to 0.76 in every episode.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -22,7 +40,7 @@ from controllers.design.schedule import GainSchedule
 from controllers.gms.clock import FloatArray
 from controllers.gms.modal import modal_family
 
-__all__ = ["SpecDeviation", "SpecMeter", "spec_deviation"]
+__all__ = ["SpecDeviation", "SpecMeter", "other_pair_forcing", "spec_deviation"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +58,11 @@ class SpecDeviation:
         ``|z_i(t)|/|z_i(t_0)|`` and ``exp(-int sigma_i)`` per pair.
     initial_size : ndarray, shape (2,)
         Initial contribution of each pair to the balanced state.
+    leakage : dict of str to float
+        Per pair, the largest ratio over the compared window of the first-order forcing by
+        the other pair to the specified amplitude (-; module notes: well below the band, the
+        deviation is the pair's own; comparable or larger, the other pair's). NaN where
+        ``per_pair`` is.
     """
 
     deviation: float
@@ -47,6 +70,7 @@ class SpecDeviation:
     achieved: FloatArray
     specified: FloatArray
     initial_size: FloatArray
+    leakage: dict[str, float] = field(default_factory=dict)
 
 
 class SpecMeter:
@@ -110,22 +134,60 @@ class SpecMeter:
         d = self.schedule.design
         assert isinstance(d, LoopDesign)
         fam, s0, spec = self._basis(tt)
-        z = fam.amplitudes(xx)[:, [0, 2]]
+        z_all = fam.amplitudes(xx)
+        z = z_all[:, [0, 2]]
         size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None],
                                                  axis=0)
         with np.errstate(divide="ignore", invalid="ignore"):
             ach = np.abs(z) / np.abs(z[0])
         per: dict[str, float] = {}
+        leak: dict[str, float] = {}
         for j, name in enumerate(PAIRS[d.loop]):
             if (j not in d.specified or size[j] < self.min_fraction * size[1 - j]
                     or size[j] == 0):
-                per[name] = float("nan")
+                per[name] = leak[name] = float("nan")
                 continue
             w = spec[:, j] > self.floor
             per[name] = float(np.max(np.abs(np.log(ach[w, j] / spec[w, j]))))
+            leak[name] = _leakage(fam, z_all, 2 * j, w, spec[:, j])
         vals = [v for v in per.values() if np.isfinite(v)]
         return SpecDeviation(max(vals) if vals else float("nan"), per, np.asarray(ach),
-                             spec.copy(), np.asarray(size))
+                             spec.copy(), np.asarray(size), leak)
+
+
+def other_pair_forcing(fam: Any, z: Any, i: int) -> FloatArray:
+    r"""First-order forced part of modal amplitude ``i`` driven by the other pair.
+
+    With :math:`x = V z`, :math:`z_i' = \lambda_i z_i - \sum_j C_{ij} z_j`; while ``z_j``
+    follows its own mode, the particular solution is
+    :math:`-\sum_j C_{ij} z_j / (\lambda_j - \lambda_i)` (the module notes).
+
+    Parameters
+    ----------
+    fam : ModalFamily
+        The closed loop's tracked family (:func:`controllers.gms.modal.modal_family`) on the
+        episode's grid, four branches: one pair in branches 0-1, the other in 2-3.
+    z : ndarray, shape (n_t, 4)
+        The modal amplitudes of the episode (``fam.amplitudes(x)``).
+    i : int
+        The branch whose forcing is wanted.
+
+    Returns
+    -------
+    ndarray, shape (n_t,)
+        ``|sum_j C_ij z_j / (lambda_j - lambda_i)|`` over the other pair's branches ``j``, in
+        the units of ``z``.
+    """
+    other = [2, 3] if i < 2 else [0, 1]
+    C = fam.couplings[:, i, other]
+    gap = fam.eigenvalues[:, other] - fam.eigenvalues[:, [i]]
+    return np.asarray(np.abs(np.sum(C * np.asarray(z)[:, other] / gap, axis=1)))
+
+
+def _leakage(fam: Any, z: Any, i: int, window: Any, spec: FloatArray) -> float:
+    """Largest :func:`other_pair_forcing` over ``window`` relative to ``|z_i(t0)| spec``."""
+    forced = other_pair_forcing(fam, z, i)[window]
+    return float(np.max(forced / (np.abs(z[0, i]) * spec[window])))
 
 
 def spec_deviation(schedule: GainSchedule, t: ArrayLike, x: ArrayLike,
