@@ -83,3 +83,20 @@ def test_a_design_error_is_not_hidden_as_a_skip(monkeypatch):
     with pytest.raises(FileNotFoundError, match="design's own"):
         build_controllers(SHORT, env, ("gms",))
     env.close()
+
+
+def test_a_policy_without_a_design_is_found_by_its_env_and_a_residual_by_its_design():
+    # The eigenstructure scenarios fly the loop-at-a-time scenarios' env: plain PPO is the
+    # same policy on both and flies the same episode, bit for bit; the residual corrects one
+    # design, so the eigenstructure scenarios look for a residual of their own (none is
+    # committed) and say which file is missing.
+    from controllers.compare.batch import fly_episode
+
+    es = Scenario("mc-lat-es-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
+                  method="eigenstructure")
+    env_es, env = es.make_env(), CIRCLE.make_env()
+    (ppo_es,), skipped = build_controllers(es, env_es, ("ppo", "ppo-residual"))
+    assert len(skipped) == 1 and "ppo-residual_minor_circle_lat_es" in skipped[0]
+    (ppo,), _ = build_controllers(CIRCLE, env, ("ppo",))
+    a, b = fly_episode(env_es, ppo_es, 3), fly_episode(env, ppo, 3)
+    assert a.cost == b.cost and np.array_equal(a.x, b.x)

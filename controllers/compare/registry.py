@@ -75,13 +75,27 @@ class BuildContext:
         and elevon), ``"minor_circle_lat"``, ``"minor_circle_lat_es"`` (the eigenstructure
         designs' scenarios), or ``"reentry_lateral"`` (the generic entry's lateral loop).
         """
+        fam = self.env_family
+        if self.scenario.method != "eigenstructure":
+            return fam
+        cone = fam.endswith("_cone")
+        return fam.removesuffix("_cone") + "_es" + ("_cone" if cone else "")
+
+    @property
+    def env_family(self) -> str:
+        """The RL family of the scenario's env alone, whatever its designs.
+
+        :attr:`family` without the design method's ``"_es"``: the eigenstructure scenarios fly
+        the env of the loop-at-a-time ones, so a policy that does not build on a design (PPO,
+        SAC, TD3) is the same policy on both; a residual policy corrects one design and keeps
+        :attr:`family`.
+        """
         loop = self.scenario.loop
         if self.scenario.profile == "generic-entry":
             return "reentry_lateral"
         if loop is None:
             return "reentry_pitch"
         return f"minor_circle_{loop}" + ("_thrust" if self.scenario.thrust else "") + (
-            "_es" if self.scenario.method == "eigenstructure" else "") + (
             "_cone" if self.scenario.vehicle == "winged-cone" else "")
 
 

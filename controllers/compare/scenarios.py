@@ -419,16 +419,19 @@ def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
     return out, skipped
 
 
-def _learned(name: str) -> Factory:
+def _learned(name: str, on_design: bool = False) -> Factory:
     """The factory of the policy ``<policy_dir>/<name>_<family>/``, bound to the scenario.
 
-    A residual policy is bound to the scenario's design.
+    A residual policy (``on_design``) is bound to the scenario's design and found by its
+    :attr:`~controllers.compare.registry.BuildContext.family`; the others by the env's alone
+    (:attr:`~controllers.compare.registry.BuildContext.env_family`).
     """
 
     def build(ctx: BuildContext) -> Controller:
         from controllers.rl.protocol import load_actor
 
-        actor = load_actor(ctx.policy_dir / f"{name}_{ctx.family}", name=name)
+        fam = ctx.family if on_design else ctx.env_family
+        actor = load_actor(ctx.policy_dir / f"{name}_{fam}", name=name)
         return bound(actor, ctx.scenario, ctx.env)
 
     return build
@@ -614,7 +617,8 @@ def _register_builtin() -> None:
     register("ppo-residual", Entry(
         "`gms` plus a learned zero-offset PPO correction of its command "
         "(`controllers.rl.residual`, seed 0 of the RL benchmark)",
-        _learned("ppo-residual"), _learned("ppo-residual"), learned=True))
+        _learned("ppo-residual", on_design=True), _learned("ppo-residual", on_design=True),
+        learned=True))
     register("open-loop", Entry(
         "zero deflection", lambda ctx: ZeroControl(),
         lambda ctx: ZeroControl(int(ctx.env.unwrapped.config.n_actions))))
