@@ -159,11 +159,11 @@ class Scenario:
         METHODS`); None: the loop's default (loop at a time; eigenstructure with thrust).
         ``mc-lat-es-*`` scenarios fly the lateral loop with the eigenstructure designs:
         against the aileron-first loop-at-a-time design they bring the cost from 3.09x to
-        1.42x the TV-LQR's on r_bar = 0.5 (eps = 1e-3, 20 clean episodes); on the generic
-        entry the same eigenvectors cost 219x (the sideslip overshoots to 15 deg, five
-        episodes), so the entry's designs stay loop at a time. Their RL family is
-        ``minor_circle_lat_es``, for which no policy is trained: the learned policies fly the
-        same env in ``mc-lat-*``.
+        1.41x the TV-LQR's on r_bar = 0.5 (eps = 1e-3, 20 clean episodes, with the hold
+        compensation); on the generic entry the same eigenvectors cost 219x (the sideslip
+        overshoots to 15 deg, five episodes), so the entry's designs stay loop at a time.
+        They fly the env of ``mc-lat-*``, and so its PPO policy; a residual policy would be
+        ``minor_circle_lat_es`` (none is trained).
 
     vehicle : str
         The minor circle's vehicle (:data:`hypergym.vehicles.VEHICLE_NAMES`); the
