@@ -45,7 +45,7 @@ def main() -> None:
     t0 = time.perf_counter()
     fresh = [spec_deviation(sched, r.t, r.x, floor=MC_SPEC_FLOOR).deviation for r in records]
     t1 = time.perf_counter()
-    kept = [check(r) for r in records]
+    kept = [check(r).deviation for r in records]
     t2 = time.perf_counter()
     spec = {"episodes": len(records), "fresh_s": t1 - t0, "meter_s": t2 - t1,
             "speedup": (t1 - t0) / (t2 - t1), "equal": fresh == kept}

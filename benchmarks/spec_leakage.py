@@ -8,9 +8,11 @@ For each scenario (clean), the GMS design flies the comparison's episodes (seeds
 deviation from the envelope and the leakage
 (:attr:`controllers.design.spec_deviation.SpecDeviation.leakage`: the largest first-order
 forcing by the other pair over the compared window, relative to the specified amplitude).
-A violation whose leakage is below about a tenth is the pair's own; one whose leakage is
-comparable with the band (``ln 1.25 = 0.22``) or larger is the other pair's interference,
-which no design of the pair removes. Writes ``benchmarks/results/spec_leakage.json``.
+A violation whose leakage is below about a tenth is the pair's own; one within the
+interference the leakage allows (:func:`controllers.design.spec_deviation.interference_bound`:
+``ln(1 + leakage)`` above the envelope, ``-ln(1 - leakage)`` below it) can be the other
+pair's, which no design of the pair removes (the comparison reports those as
+"interference"). Writes ``benchmarks/results/spec_leakage.json``.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ BAND = math.log(1.25)
 def measure(name: str, episodes: int) -> dict[str, Any]:
     """Deviation and leakage per pair and episode of the GMS design on scenario ``name``."""
     from controllers.compare.batch import fly_episode
-    from controllers.design.spec_deviation import SpecMeter
+    from controllers.design.spec_deviation import SpecMeter, interference_bound
 
     S = importlib.import_module("controllers.compare.scenarios")
     main, sweep = S.scenarios(full=True)
@@ -52,17 +54,24 @@ def measure(name: str, episodes: int) -> dict[str, Any]:
     for seed in tqdm(range(episodes), desc=name, leave=False):
         rec = fly_episode(env, gms, seed)
         d = meter(rec.t, rec.x)
-        rows.append({"seed": seed, "deviation": d.per_pair, "leakage": d.leakage})
+        rows.append({"seed": seed, "deviation": d.per_pair, "signed": d.signed,
+                     "leakage": d.leakage, "interference": d.interference(BAND)})
     pairs: dict[str, Any] = {}
     for pair in rows[0]["deviation"]:
-        dev = [r["deviation"][pair] for r in rows]
-        leak = [r["leakage"][pair] for r in rows]
-        bad = [lk for dv, lk in zip(dev, leak, strict=True) if dv > BAND]
-        good = [lk for dv, lk in zip(dev, leak, strict=True) if dv <= BAND]
-        pairs[pair] = {"violations": len(bad),
-                       "leakage_of_violations": _span(bad), "leakage_of_the_rest": _span(good),
-                       "violations_with_leakage_below_0.1": sum(lk < 0.1 for lk in bad)}
-    return {"pairs": pairs, "episodes": rows}
+        bad = [r for r in rows if r["deviation"][pair] > BAND]
+        good = [r for r in rows if r["deviation"][pair] <= BAND]
+        pairs[pair] = {
+            "violations": len(bad),
+            "leakage_of_violations": _span([r["leakage"][pair] for r in bad]),
+            "leakage_of_the_rest": _span([r["leakage"][pair] for r in good]),
+            "violations_with_leakage_below_0.1": sum(r["leakage"][pair] < 0.1 for r in bad),
+            "violations_within_interference": sum(
+                r["deviation"][pair] <= interference_bound(r["leakage"][pair],
+                                                           r["signed"][pair]) for r in bad),
+            "dips": sum(r["signed"][pair] < 0 for r in bad)}
+    return {"pairs": pairs, "episodes": rows,
+            "episodes_violating": sum(r["interference"] is not None for r in rows),
+            "explained_by_interference": sum(r["interference"] is True for r in rows)}
 
 
 def _span(values: list[float]) -> list[float] | None:
@@ -88,8 +97,11 @@ def main() -> None:
         results["scenarios"][name] = res
         for pair, p in res["pairs"].items():
             print(f"{name:20s} {pair:13s} violations {p['violations']:2d}/{args.episodes}"
-                  f"  leakage: violations {p['leakage_of_violations']},"
+                  f" ({p['violations_within_interference']} within interference,"
+                  f" {p['dips']} dips)  leakage: violations {p['leakage_of_violations']},"
                   f" rest {p['leakage_of_the_rest']}")
+        print(f"{name:20s} episodes violating {res['episodes_violating']}, explained by "
+              f"interference {res['explained_by_interference']}")
     results["wall_s"] = time.perf_counter() - t0
     write_results(args.out, results)
 

@@ -38,6 +38,10 @@ def clean(tmp_path_factory):
     (b'{"cost": "high", "ise_deg2s": 1, "peak_error_deg": 1, "effort_deg2s": 1, '
      b'"saturation_s": 0, "diverged": false, "spec_deviation": null, '
      b'"spec_violation": null}', "cost = 'high' is not a number"),
+    (b'{"cost": 1, "ise_deg2s": 1, "peak_error_deg": 1, "effort_deg2s": 1, '
+     b'"saturation_s": 0, "diverged": false, "spec_deviation": 0.1, '
+     b'"spec_violation": false, "spec_leakage": 0.1, "spec_interference": "yes"}',
+     "spec_interference = 'yes' is neither"),
 ])
 def test_a_corrupt_episode_is_named_and_flown_again(clean, tmp_path, content, reason):
     src, expected = clean
@@ -140,11 +144,12 @@ def test_design_notes_appear_once_for_a_scenario_in_main_and_sweep(clean, tmp_pa
     assert notes and len(notes) == len(set(notes))
 
 
-@pytest.mark.parametrize("older", [("half_time_s", "overshoot"), ("hq_share", "hq_damping_share")])
+@pytest.mark.parametrize("older", [("half_time_s", "overshoot"), ("hq_share", "hq_damping_share"),
+                                   ("spec_leakage", "spec_interference")])
 def test_an_episode_cached_before_the_response_criteria_is_flown_again_silently(clean,
                                                                                  tmp_path,
                                                                                  older):
-    """Written before the response criteria, or before the handling-qualities band."""
+    """Written before the response criteria, the handling-qualities band or the leakage."""
     src, expected = clean
     out = tmp_path / "cmp"
     for f in src.rglob("*.json"):

@@ -79,3 +79,28 @@ def test_a_share_is_never_printed_above_its_mean():
     mean = float(np.mean(shares))
     assert _share({"mean": mean, "min": min(shares)}) == "95.5 % (95.5 %)"
     assert _share(None) == "-"
+
+
+def test_the_interference_of_a_violation_is_recorded_and_counted():
+    from controllers.compare.metrics import (
+        SpecOutcome,
+        aggregate,
+        episode_metrics,
+        episode_problem,
+    )
+    from controllers.compare.report import _viol_cell
+
+    t = np.linspace(0.0, 1.0, 11)
+    rec = _record(t, np.zeros((t.size, 2)))
+    found = {0: SpecOutcome(0.5, 0.6, True), 1: SpecOutcome(0.5, 0.1, False),
+             2: SpecOutcome(0.1, 0.6, None)}
+    per = {s: episode_metrics(rec, lambda r, s=s: found[s]) for s in found}
+    assert [per[s]["spec_interference"] for s in found] == [True, False, None]
+    assert [per[s]["spec_leakage"] for s in found] == [0.6, 0.1, 0.6]
+    assert all(episode_problem(m) is None for m in per.values())
+    agg = aggregate(per, None)
+    assert agg["spec_violations"] == 2 and agg["spec_interference"] == 1
+    assert _viol_cell(agg) == "2/3 (1 interference)"
+    assert _viol_cell({**agg, "spec_interference": 0}) == "2/3"
+    no_check = aggregate({0: episode_metrics(rec)}, None)
+    assert no_check["spec_violations"] is None and no_check["spec_interference"] is None

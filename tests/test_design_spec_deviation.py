@@ -96,3 +96,46 @@ def test_leakage_is_undefined_where_the_deviation_is(lateral):
     dev = SpecMeter(schedule)(t, x)
     assert np.isnan(dev.per_pair["dutch_roll"]) and np.isnan(dev.leakage["dutch_roll"])
     assert np.isfinite(dev.leakage["roll_spiral"])
+
+
+def test_interference_bound_is_the_envelope_of_own_plus_forced_part():
+    from controllers.design.spec_deviation import interference_bound
+
+    # own part on the envelope plus a forced part of relative size L: ratio in [1 - L, 1 + L]
+    # (log1p against log: equal to rounding)
+    assert interference_bound(0.5, 1.0) == pytest.approx(np.log(1.5), rel=1e-15)
+    assert interference_bound(0.5, -1.0) == pytest.approx(-np.log(0.5), rel=1e-15)
+    assert interference_bound(1.0, -1.0) == np.inf and interference_bound(2.0, -0.3) == np.inf
+    assert interference_bound(2.0, 0.3) == pytest.approx(np.log(3.0), rel=1e-15)
+    assert np.isnan(interference_bound(np.nan, 1.0)) and np.isnan(interference_bound(0.1, np.nan))
+
+
+def test_interference_needs_every_pair_outside_the_band_within_its_bound():
+    from controllers.design.spec_deviation import SpecDeviation
+
+    def dev(per, leak, signed):
+        return SpecDeviation(max(per.values()), per, np.zeros((1, 2)), np.zeros((1, 2)),
+                             np.ones(2), leak, signed)
+
+    band = np.log(1.25)
+    inside = dev({"a": 0.1, "b": 0.2}, {"a": 0.9, "b": 0.9}, {"a": -0.1, "b": 0.2})
+    assert inside.interference(band) is None  # nothing to explain
+    # a dip of 0.5 needs a leakage of at least 1 - e^-0.5 = 0.39; a rise of 0.5, e^0.5 - 1
+    dip = dev({"a": 0.5, "b": 0.1}, {"a": 0.40, "b": 0.0}, {"a": -0.5, "b": 0.1})
+    assert dip.interference(band) is True
+    rise = dev({"a": 0.5, "b": 0.1}, {"a": 0.40, "b": 0.0}, {"a": 0.5, "b": 0.1})
+    assert rise.interference(band) is False
+    both = dev({"a": 0.5, "b": 0.3}, {"a": 0.40, "b": 0.01}, {"a": -0.5, "b": -0.3})
+    assert both.interference(band) is False  # b is outside the band and not explained
+
+
+def test_signed_extreme_is_the_deviation_with_its_sign(lateral):
+    # the meter's signed value is the largest |ln(achieved/specified)| with its sign, and the
+    # deviation is its magnitude, bit for bit
+    schedule, t, _ = lateral
+    rng = np.random.default_rng(11)
+    x = rng.normal(size=(t.size, 4)) * [1.0, 0.01, 0.01, 0.01]
+    d = SpecMeter(schedule)(t, x)
+    for name, v in d.per_pair.items():
+        if np.isfinite(v):
+            assert abs(d.signed[name]) == v

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,9 +35,9 @@ from numpy.typing import NDArray
 from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
-__all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "HQ_KEYS", "SPEC_BAND", "EpisodeRecord",
-           "SpecCheck", "aggregate", "episode_metrics", "episode_problem", "pitch_spec_check",
-           "response_criteria"]
+__all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "HQ_KEYS", "SPEC_BAND", "SPEC_KEYS",
+           "EpisodeRecord", "SpecCheck", "SpecOutcome", "aggregate", "episode_metrics",
+           "episode_problem", "pitch_spec_check", "response_criteria"]
 
 FloatArray = NDArray[np.float64]
 SPEC_BAND = math.log(1.25)
@@ -100,13 +100,35 @@ def _spec_deviation(rec: EpisodeRecord, model: PitchModel, spec: PitchSpec) -> f
     return float(np.max(dev))
 
 
-SpecCheck = Callable[[EpisodeRecord], float]
-"""A scenario's specification check: the deviation of an episode (NaN if undefined)."""
+class SpecOutcome(NamedTuple):
+    """What a specification check finds in one episode.
+
+    Attributes
+    ----------
+    deviation : float
+        The largest ``|ln(achieved/specified envelope)|`` (-; NaN if undefined).
+    leakage : float or None
+        For a modal check, the first-order forcing of the most deviating pair by the other
+        pair, relative to its specified amplitude
+        (:attr:`controllers.design.spec_deviation.SpecDeviation.leakage`); None otherwise.
+    interference : bool or None
+        For a modal check outside the band, whether that forcing can cause every deviation
+        outside it (:meth:`~controllers.design.spec_deviation.SpecDeviation.interference`):
+        then the violation is not the design's own decay. None otherwise.
+    """
+
+    deviation: float
+    leakage: float | None = None
+    interference: bool | None = None
+
+
+SpecCheck = Callable[[EpisodeRecord], SpecOutcome]
+"""A scenario's specification check of an episode."""
 
 
 def pitch_spec_check(model: PitchModel, spec: PitchSpec) -> SpecCheck:
     """The re-entry pitch specification check (module notes) on ``model``."""
-    return lambda rec: _spec_deviation(rec, model, spec)
+    return lambda rec: SpecOutcome(_spec_deviation(rec, model, spec))
 
 
 HALF = 0.5
@@ -183,10 +205,13 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         ``cost``, ``ise_deg2s`` (integral of the squared error, deg^2 s), ``peak_error_deg``,
         ``effort_deg2s`` (integral of the squared deflections, deg^2 s), ``saturation_s``
         (time with an input at its limit), ``diverged``, ``spec_deviation`` and
-        ``spec_violation``; ``half_time_s`` and ``overshoot`` with ``to_obs``.
+        ``spec_violation``, ``spec_leakage`` and ``spec_interference`` (:class:`SpecOutcome`;
+    the latter only for a violation); ``half_time_s`` and ``overshoot`` with ``to_obs``.
     """
     dt = rec.dt
-    dev = spec_check(rec) if spec_check is not None else None
+    found = spec_check(rec) if spec_check is not None else None
+    dev = None if found is None else found.deviation
+    violation = None if dev is None else bool(not dev <= SPEC_BAND)
     e = rec.x[:, error_index] * _DEG
     u = np.reshape(rec.controls, (len(rec.controls), -1)) * _DEG
     a = np.reshape(rec.action, (len(rec.action), -1))
@@ -198,7 +223,9 @@ def episode_metrics(rec: EpisodeRecord, spec_check: SpecCheck | None = None,
         "saturation_s": float(np.sum(np.any(np.abs(a) >= 0.999, axis=1)) * dt),
         "diverged": bool(rec.terminated),
         "spec_deviation": dev,
-        "spec_violation": None if dev is None else bool(not dev <= SPEC_BAND),
+        "spec_violation": violation,
+        "spec_leakage": None if found is None else found.leakage,
+        "spec_interference": found.interference if found is not None and violation else None,
     } | ({} if to_obs is None else response_criteria(rec, to_obs, error_index))
 
 
@@ -211,6 +238,9 @@ damping limits (:mod:`controllers.compare.handling`)."""
 CRITERIA_KEYS: tuple[str, ...] = ("half_time_s", "overshoot", *HQ_KEYS)
 """The designer-neutral criteria (:func:`response_criteria` and :data:`HQ_KEYS`); a cached
 episode without them predates them and is flown again (not corrupt)."""
+SPEC_KEYS: tuple[str, ...] = ("spec_leakage", "spec_interference")
+"""The specification check's leakage fields (:class:`SpecOutcome`); a cached episode without
+them predates them and is flown again (not corrupt)."""
 
 
 def _is_number(v: Any) -> bool:
@@ -248,6 +278,11 @@ def episode_problem(m: Any) -> str | None:
     for key in CRITERIA_KEYS:
         if m.get(key) is not None and not _is_number(m[key]):
             return f"{key} = {m[key]!r} is neither a number nor null"
+    if m.get("spec_leakage") is not None and not _is_number(m["spec_leakage"]):
+        return f"spec_leakage = {m['spec_leakage']!r} is neither a number nor null"
+    if m.get("spec_interference") is not None and not isinstance(m["spec_interference"], bool):
+        return (f"spec_interference = {m['spec_interference']!r} is neither true, false nor "
+                "null")
     return None
 
 
@@ -291,4 +326,8 @@ def aggregate(per_seed: dict[int, dict[str, Any]], lqr: dict[int, dict[str, Any]
     out["divergences"] = int(sum(per_seed[s]["diverged"] for s in seeds))
     flags = [per_seed[s]["spec_violation"] for s in seeds]
     out["spec_violations"] = None if any(f is None for f in flags) else int(sum(flags))
+    # of those, the violations the other pair's first-order forcing can cause on its own
+    out["spec_interference"] = (None if out["spec_violations"] is None else
+                                int(sum(per_seed[s].get("spec_interference") is True
+                                        for s in seeds)))
     return out

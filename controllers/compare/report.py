@@ -176,7 +176,9 @@ def _ratio_cell(a: dict[str, Any]) -> str:
 
 
 def _viol_cell(a: dict[str, Any]) -> str:
-    return _count(a["spec_violations"], a["episodes"])
+    cell = _count(a["spec_violations"], a["episodes"])
+    k = a.get("spec_interference")
+    return cell + (f" ({k} interference)" if k else "")
 
 
 def sweep_groups(results: dict[str, Any], sweep: list[str]
@@ -338,7 +340,12 @@ def write_report(results: dict[str, Any], out: str | Path, main: list[str],
     ]
     if clean:
         lines += ["## Specification violations (clean scenarios)", "",
-                  *_matrix(results, clean, _viol_cell), ""]
+                  *_matrix(results, clean, _viol_cell), "",
+                  "\"(k interference)\": k of the violations are within what the other modal "
+                  "pair's first-order forcing can cause on its own "
+                  "(`controllers.design.spec_deviation`, `SpecDeviation.interference`): there "
+                  "the check cannot tell the pair's own decay, and those violations are not "
+                  "the design's.", ""]
     lines += ["## Designer-neutral criteria", "",
               "Beside the envelope specification, which the GMS design is built to meet: the "
               "time after which the state (in the env's observation units: deg, deg/s, m/s) "

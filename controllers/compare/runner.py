@@ -25,9 +25,10 @@ Crash safety: every file (episode, ``results.json``) is written atomically
 cache entry that is unreadable anyway (truncated by something else, empty, ``{}``, a metric of
 the wrong kind) is named in a :class:`CorruptEpisodeWarning` and in
 ``results["meta"]["recovered"]``, and the episode is flown again; one written before the
-response criteria existed (:data:`~controllers.compare.metrics.CRITERIA_KEYS`) is flown again
-without a warning. An ``out`` that is a file or cannot be written is refused before any episode
-is flown.
+response criteria or the specification check's leakage existed
+(:data:`~controllers.compare.metrics.CRITERIA_KEYS`,
+:data:`~controllers.compare.metrics.SPEC_KEYS`) is flown again without a warning. An ``out``
+that is a file or cannot be written is refused before any episode is flown.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.compare.batch import fly_episode
-from controllers.compare.metrics import CRITERIA_KEYS, aggregate, episode_problem
+from controllers.compare.metrics import CRITERIA_KEYS, SPEC_KEYS, aggregate, episode_problem
 from controllers.compare.registry import REGISTRY
 from controllers.compare.scenarios import CONTROLLERS, DEFAULT_SPEC, POLICY_DIR, Scenario
 from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_units
@@ -109,7 +110,7 @@ def _cached(path: Path, recovered: list[str]) -> dict[str, Any] | None:
         warnings.warn(f"{exc.path} is corrupt ({exc.reason}); flying that episode again",
                       CorruptEpisodeWarning, stacklevel=4)
         return None
-    if any(k not in m for k in CRITERIA_KEYS):  # written before the response criteria
+    if any(k not in m for k in (*CRITERIA_KEYS, *SPEC_KEYS)):  # written before those existed
         return None
     return m
 

@@ -15,7 +15,13 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from controllers.compare.metrics import SpecCheck, pitch_spec_check
+from controllers.compare.metrics import (
+    SPEC_BAND,
+    EpisodeRecord,
+    SpecCheck,
+    SpecOutcome,
+    pitch_spec_check,
+)
 from controllers.compare.registry import REGISTRY, BuildContext, Entry, Factory, register
 from controllers.design.mode_spec import ModeSpec
 from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
@@ -572,7 +578,8 @@ def spec_function(scenario: Scenario) -> SpecCheck:
     Re-entry: the angle-of-attack envelope of :data:`DEFAULT_SPEC`
     (:func:`~controllers.compare.metrics.pitch_spec_check`). Minor circle: the modal envelopes
     of the specified pairs of :data:`MC_SPEC`, in the basis of the specified (order-0) closed
-    loop (:func:`controllers.design.spec_deviation.spec_deviation`).
+    loop (:func:`controllers.design.spec_deviation.spec_deviation`), with the most deviating
+    pair's leakage and whether the other pair's forcing can cause the violation.
     """
     if scenario.loop is None:
         return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
@@ -580,7 +587,15 @@ def spec_function(scenario: Scenario) -> SpecCheck:
 
     meter = SpecMeter(schedule_of(scenario, "gms-order0"),
                       floor=MC_SPEC_FLOOR)
-    return lambda rec: float(meter(rec.t, rec.x).deviation)
+
+    def check(rec: EpisodeRecord) -> SpecOutcome:
+        found = meter(rec.t, rec.x)
+        worst = [n for n, v in found.per_pair.items() if v == found.deviation]
+        return SpecOutcome(float(found.deviation),
+                           float(found.leakage[worst[0]]) if worst else None,
+                           found.interference(SPEC_BAND))
+
+    return check
 
 
 def _register_builtin() -> None:

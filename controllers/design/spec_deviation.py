@@ -19,9 +19,10 @@ comparable with it or larger, the other pair's. ``benchmarks/spec_leakage.py`` m
 on the comparison's episodes: on the lateral eigenstructure circles, which hold their
 specification, at most 0.16 (Dutch roll) and 0.02 (roll/spiral); every short-period
 violation of the thrust-and-elevon design (8 and 10 in 20 on r_bar = 1 and 0.5 at
-eps = 1e-3) has a leakage of 0.28 to 2.2, none below; its phugoid violations (20 in 20)
-have at most 0.11 and are the phugoid's own; on the generic entry's lateral loop the Dutch
-roll's is 0.23 to 0.76 in every episode.
+eps = 1e-3) has a leakage of 0.28 to 2.2, none below, and 6 and 8 of them are within
+:func:`interference_bound`; its phugoid violations (20 in 20) have at most 0.11 and are the
+phugoid's own; on the generic entry's lateral loop the Dutch roll's is 0.23 to 0.76 in every
+episode (11 of its 19 violations within the bound).
 """
 
 from __future__ import annotations
@@ -40,7 +41,8 @@ from controllers.design.schedule import GainSchedule
 from controllers.gms.clock import FloatArray
 from controllers.gms.modal import modal_family
 
-__all__ = ["SpecDeviation", "SpecMeter", "other_pair_forcing", "spec_deviation"]
+__all__ = ["SpecDeviation", "SpecMeter", "interference_bound", "other_pair_forcing",
+           "spec_deviation"]
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,9 @@ class SpecDeviation:
         the other pair to the specified amplitude (-; module notes: well below the band, the
         deviation is the pair's own; comparable or larger, the other pair's). NaN where
         ``per_pair`` is.
+    signed : dict of str to float
+        Per pair, ``ln(achieved/specified)`` where its magnitude is largest (``per_pair``
+        with its sign: negative for a dip below the envelope). NaN where ``per_pair`` is.
     """
 
     deviation: float
@@ -71,6 +76,28 @@ class SpecDeviation:
     specified: FloatArray
     initial_size: FloatArray
     leakage: dict[str, float] = field(default_factory=dict)
+    signed: dict[str, float] = field(default_factory=dict)
+
+    def interference(self, band: float) -> bool | None:
+        """Whether every pair outside ``band`` is within :func:`interference_bound`.
+
+        Parameters
+        ----------
+        band : float
+            The tolerance on :attr:`per_pair` (-), e.g. ``ln 1.25``.
+
+        Returns
+        -------
+        bool or None
+            None if no pair is outside the band (nothing to explain); True if the other
+            pair's first-order forcing can cause every deviation outside it (the violation
+            is not the pair's own decay); False if some deviation goes beyond that.
+        """
+        out = [name for name, v in self.per_pair.items() if np.isfinite(v) and v > band]
+        if not out:
+            return None
+        return all(self.per_pair[n] <= interference_bound(self.leakage[n], self.signed[n])
+                   for n in out)
 
 
 class SpecMeter:
@@ -142,17 +169,50 @@ class SpecMeter:
             ach = np.abs(z) / np.abs(z[0])
         per: dict[str, float] = {}
         leak: dict[str, float] = {}
+        signed: dict[str, float] = {}
         for j, name in enumerate(PAIRS[d.loop]):
             if (j not in d.specified or size[j] < self.min_fraction * size[1 - j]
                     or size[j] == 0):
-                per[name] = leak[name] = float("nan")
+                per[name] = leak[name] = signed[name] = float("nan")
                 continue
             w = spec[:, j] > self.floor
-            per[name] = float(np.max(np.abs(np.log(ach[w, j] / spec[w, j]))))
+            r = np.log(ach[w, j] / spec[w, j])
+            k = int(np.argmax(np.abs(r)))  # the first of the largest, as max would give
+            per[name] = float(np.abs(r[k]))
+            signed[name] = float(r[k])
             leak[name] = _leakage(fam, z_all, 2 * j, w, spec[:, j])
         vals = [v for v in per.values() if np.isfinite(v)]
         return SpecDeviation(max(vals) if vals else float("nan"), per, np.asarray(ach),
-                             spec.copy(), np.asarray(size), leak)
+                             spec.copy(), np.asarray(size), leak, signed)
+
+
+def interference_bound(leakage: float, sign: float) -> float:
+    """The largest deviation the other pair's first-order forcing can cause on its own (-).
+
+    A pair whose own part follows the specification, ``A e^{-int sigma}``, plus a forced part
+    up to ``leakage`` times that, has ``ln(achieved/specified)`` within
+    ``[ln(1 - leakage), ln(1 + leakage)]``: the bound is ``ln(1 + leakage)`` for a rise above
+    the envelope (``sign > 0``) and ``-ln(1 - leakage)`` for a dip below it (infinite from
+    ``leakage = 1``: the two parts can cancel).
+
+    Parameters
+    ----------
+    leakage : float
+        :attr:`SpecDeviation.leakage` of the pair (-).
+    sign : float
+        The sign of the pair's largest ``ln(achieved/specified)``
+        (:attr:`SpecDeviation.signed`).
+
+    Returns
+    -------
+    float
+        The bound (-); NaN where ``leakage`` or ``sign`` is.
+    """
+    if not (np.isfinite(leakage) and np.isfinite(sign)):
+        return float("nan")
+    if sign > 0:
+        return float(np.log1p(leakage))
+    return float(-np.log1p(-leakage)) if leakage < 1.0 else float("inf")
 
 
 def other_pair_forcing(fam: Any, z: Any, i: int) -> FloatArray:
