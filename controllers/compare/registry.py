@@ -1,6 +1,6 @@
 """The controllers of the comparison: a table from name to factory.
 
-``hypergym compare --controllers``, :func:`~controllers.compare.scenarios.build_controllers`
+``hypergym compare --controllers``, :func:`~controllers.compare.builtin.build_controllers`
 and the report all read :data:`REGISTRY`; a controller the table does not hold does not exist
 for them.
 

@@ -3,8 +3,10 @@
 A :class:`Scenario` is a nominal and the environment's make-kwargs: a re-entry profile
 (possibly time-compressed) flown in ``hypergym/ReentryPitch-v0``, or a minor circle
 ``(r_bar, eps)`` flown in ``hypergym/MinorCircleLongitudinal-v0`` or
-``hypergym/MinorCircleLateral-v0``. :func:`build_controllers` designs every controller on that
-scenario's nominal, and :func:`spec_function` gives its specification check.
+``hypergym/MinorCircleLateral-v0``. :func:`scenarios` lists those of a run. The designs of a
+scenario (specifications, gain schedules, the specification check) live in
+:mod:`controllers.compare.designs`, the built-in controllers and :func:`build_controllers` in
+:mod:`controllers.compare.builtin`; this module re-exports them.
 """
 
 from __future__ import annotations
@@ -12,33 +14,36 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cache
-from pathlib import Path
 from typing import Any
 
-from controllers.compare.metrics import (
-    SPEC_BAND,
-    EpisodeRecord,
-    SpecCheck,
-    SpecOutcome,
-    pitch_spec_check,
+from controllers.compare.builtin import CONTROLLERS, POLICY_DIR, build_controllers
+from controllers.compare.designs import (
+    DEFAULT_SPEC,
+    ENTRY_LATERAL,
+    MC_SPEC,
+    MC_SPEC_FLOOR,
+    MC_SPEC_THRUST,
+    entry_lateral_nominal,
+    entry_lateral_schedule,
+    hold_of,
+    mc_schedule,
+    schedule_of,
+    spec_function,
+    thrust_input_scale,
 )
-from controllers.compare.registry import REGISTRY, BuildContext, Entry, Factory, register
-from controllers.design.mode_spec import ModeSpec
-from controllers.design.pitch import PitchSpec, frozen_schedule, gms_schedule
-from controllers.policies import TVLQR, ScheduledFeedback, ZeroControl
-from controllers.protocol import Controller, bound
-from hypergym.models import reentry_pitch
 from hypergym.trajectories import EntryProfile
 
 __all__ = [
     "CONTROLLERS",
     "DEFAULT_SPEC",
     "DISTURBED",
+    "ENTRY_LATERAL",
     "MC_CIRCLES",
     "MC_DISTURBED",
     "MC_EPS_SWEEP",
     "MC_SPEC",
     "MC_SPEC_FLOOR",
+    "MC_SPEC_THRUST",
     "MISMATCH_TWINS",
     "NONLINEAR",
     "POLICY_DIR",
@@ -46,76 +51,27 @@ __all__ = [
     "build_controllers",
     "entry_lateral_nominal",
     "entry_lateral_schedule",
+    "hold_of",
     "is_disturbed",
     "mc_schedule",
     "mismatch_scenarios",
     "profile_by_name",
     "scenarios",
+    "schedule_of",
     "spec_function",
+    "thrust_input_scale",
 ]
-
-DEFAULT_SPEC = PitchSpec(zeta=0.7, kappa=2.0, omega_min=1e-3)
-"""The pitch-loop specification of the GMS and frozen designs: damping ratio 0.7, natural
-frequency twice the open-loop short-period frequency, envelope decay ``0.7 omega_n``.
-(Chosen as the cheapest of the pairs (kappa, zeta) = (1.5, 0.7), (2, 0.7), (3, 0.7), (2, 0.5),
-(3, 0.5), (4, 0.6) tried on four clean Shuttle episodes: 1.008 x the LQR cost, against 1.08
-to 1.72 for the others.)"""
 
 DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
                              "sensor_noise": (1.745e-4, 1.745e-4)}
 """Disturbed runs: severe Dryden turbulence, randomised aerodynamics, inertia and density,
 and 0.01 deg / 0.01 deg/s sensor noise."""
 
-MC_SPEC = ModeSpec(zeta=0.7, kappa=2.0, slow_floor=1.0)
-"""The minor-circle specification of the GMS and frozen designs: the fast pair (short period,
-Dutch roll) at damping 0.7 and twice its open-loop frequency. The longitudinal phugoid is left
-open loop (``slow="auto"``: the elevon cannot move the pitch attitude where the bank passes
-90 deg). The lateral roll/spiral pair is placed at damping 0.7 and about the open-loop
-Dutch-roll frequency (``slow_floor=1.0``): a roll-mode time constant ``1/(0.7 omega)`` of
-1.8 s at the start of the program and 0.4 s at its end, inside the usual handling-quality limit
-of 1.4 s for most of it. The default floor of the design module, a quarter of that frequency,
-lets the bank drift to 7 deg from a 1 deg/s roll-rate upset (1 deg with the LQR) and costs 62x
-the LQR at eps = 1e-3 and 21x at 1e-4, against 4.3x and 2.9x here (four clean episodes,
-r_bar = 0.5)."""
-
-MC_SPEC_THRUST = ModeSpec(zeta=0.95, kappa=2.0, slow_floor=0.0, slow_kappa=0.0,
-                          slow_omega=0.025, slow_taper=True)
-"""The specification of the longitudinal designs with thrust (``mc-long-thrust-*``): both pairs
-placed by thrust and elevon together (eigenstructure assignment), at damping 0.95, the short
-period at twice its open-loop frequency and the phugoid at a constant 0.025 rad/s, tapered
-toward its open-loop frequency where moving it needs more gain than the rest of the placement
-(``slow_taper``: the pitch attitude where the bank passes 90 deg), and its share of the gain
-capped at the rest where even that does not suffice (just past the open-loop phugoid's
-turning point on r_bar = 0.1, :mod:`controllers.design.slow_taper`).
-
-Why: the frozen LQR of the env's cost has an overdamped short period (damping 1.2 to 7) and its
-phugoid at a nearly constant frequency with damping 1.0 (0.023 to 0.039 rad/s along r_bar = 1,
-0.028 on r_bar = 0.5 but 0.010 where the bank passes 90 deg), while the open-loop phugoid slows
-six-fold (0.008 to 0.0013 rad/s on r_bar = 1). The first thrust specification (damping 0.7,
-phugoid at five times its open-loop frequency) cost 5.0x the LQR in the frozen loop at the start
-of r_bar = 1 (steady-state cost over the initial-state distribution), which at eps = 1e-4, whose
-cost is spent in the first tenth of a 564 s episode, flew as 4.45x (2.28x at 3e-4); this one
-costs 1.16x there. Without the taper the faster phugoid made r_bar = 0.5 cost 177x (five clean
-episodes, eps = 1e-3): the gain moving the phugoid peaked at 3.5e3 (input units per SI state)
-at t = 45.2 s against 18 for the rest of the placement."""
-
-MC_SPEC_FLOOR = 1e-2
-"""Decay over which the minor-circle specification is checked (two decades of each pair).
-Both pairs are excited at once, and each pair's modal amplitude is fed by the other through
-the first-order cross-coupling ``w_i^T v_j'``, a fraction of order ``eps`` of the other pair's
-amplitude that no design of the pair removes; past about two decades of decay of the fast pair
-the measured amplitude is this leakage, not the pair's own envelope (the re-entry check, one
-mode, uses three decades)."""
-
 MC_DISTURBED: dict[str, Any] = {"turbulence": "severe", "randomize": True,
                                 "sensor_noise": 1.745e-4}
 """Disturbed minor-circle runs: severe Dryden turbulence (the only non-zero level at 33 km),
 randomised density, aerodynamic coefficients, inertia and control effectiveness, and
 0.01 deg (0.01 deg/s) sensor noise on the angles and rates (1.7e-4 m/s on the speed)."""
-
-POLICY_DIR = Path(__file__).resolve().parents[2] / "policies"
-"""Where the committed learned policies live: ``<algo>_<family>/`` folders, seed 0 of the RL
-protocol's sweep (:mod:`controllers.rl.protocol`, ``benchmarks/rl_protocol.py``)."""
 
 
 def is_disturbed(env_kwargs: dict[str, Any]) -> bool:
@@ -260,8 +216,6 @@ class Scenario:
                             **self.env_kwargs)
 
 
-ENTRY_LATERAL = "generic-entry"
-"""``Scenario.profile`` of the generic vehicle's entry, flown laterally."""
 MC_CIRCLES = (1.0, 0.5, 0.1)
 """Normalised radii of the minor-circle scenarios."""
 MC_EPS_SWEEP = (1e-4, 3e-4, 1e-3, 3e-3, 1e-2)
@@ -373,272 +327,3 @@ def mismatch_scenarios(main: list[Scenario], twins: tuple[str, ...] = MISMATCH_T
             out.append(replace(sc, name=name + suffix, env_kwargs={**sc.env_kwargs, **NONLINEAR},
                                twin=name))
     return out
-
-
-def build_controllers(scenario: Scenario, env: Any, names: tuple[str, ...] = (),
-                      policy_dir: Path = POLICY_DIR) -> tuple[list[Controller], list[str]]:
-    """Design the requested controllers (default: every registered one) on a nominal.
-
-    Each is built on the scenario's nominal by its
-    :data:`~controllers.compare.registry.REGISTRY` factory.
-
-    Returns
-    -------
-    controllers : list of Controller
-    skipped : list of str
-        Human-readable reasons for controllers that could not be built: a learned policy
-        whose files are missing or corrupt, a controller with no design for the family.
-
-    Raises
-    ------
-    ValueError
-        For a name the registry does not hold.
-    """
-    names = names or tuple(REGISTRY)
-    unknown = sorted(set(names) - set(REGISTRY))
-    if unknown:
-        raise ValueError(f"unknown controller(s) {unknown}; known: {list(REGISTRY)}")
-    from controllers.files import CorruptFileError
-
-    ctx = BuildContext(scenario, env, Path(policy_dir))
-    out: list[Controller] = []
-    skipped: list[str] = []
-    for name in names:
-        entry = REGISTRY[name]
-        factory = entry.factory(ctx)
-        if factory is None:
-            skipped.append(f"{name}: no design for the {ctx.family} scenarios")
-            continue
-        try:
-            out.append(factory(ctx))
-        except FileNotFoundError as exc:
-            if not entry.learned:
-                raise
-            skipped.append(f"{name}: no committed policy ({exc.filename or exc} is missing); "
-                           "only runs that pass the quality floor of "
-                           "tests/test_rl_policies.py are published "
-                           "(benchmarks/results/rl/results.md has every run)")
-        except CorruptFileError as exc:
-            if not entry.learned:
-                raise
-            skipped.append(f"{name}: {exc}")
-    return out, skipped
-
-
-def _learned(name: str, on_design: bool = False) -> Factory:
-    """The factory of the policy ``<policy_dir>/<name>_<family>/``, bound to the scenario.
-
-    A residual policy (``on_design``) is bound to the scenario's design and found by its
-    :attr:`~controllers.compare.registry.BuildContext.family`; the others by the env's alone
-    (:attr:`~controllers.compare.registry.BuildContext.env_family`).
-    """
-
-    def build(ctx: BuildContext) -> Controller:
-        from controllers.rl.protocol import load_actor
-
-        fam = ctx.family if on_design else ctx.env_family
-        actor = load_actor(ctx.policy_dir / f"{name}_{fam}", name=name)
-        return bound(actor, ctx.scenario, ctx.env)
-
-    return build
-
-
-def _pitch(name: str, make: Callable[[Any, tuple[float, float]], Any]) -> Factory:
-    """A re-entry factory: the schedule ``make(model, t_range)`` flown with elevon limits."""
-
-    def build(ctx: BuildContext) -> Controller:
-        config = ctx.env.unwrapped.config
-        t_range = (float(config.t0), float(ctx.pitch_model.t[-1]))
-        return ScheduledFeedback(make(ctx.pitch_model, t_range), ctx.env, name=name)
-
-    return build
-
-
-def _circle(name: str) -> Factory:
-    """A minor-circle or entry-lateral factory: the cached schedule of kind ``name``.
-
-    On the surfaces only.
-    """
-
-    def build(ctx: BuildContext) -> Controller:
-        return ScheduledFeedback(schedule_of(ctx.scenario, name), ctx.env, name=name)
-
-    return build
-
-
-@cache
-def _mc_model(r_bar: float, eps: float, vehicle: str = "generic-delta") -> Any:
-    from hypergym.models.minor_circle import minor_circle_ltv
-    from hypergym.trajectories import cached_profile
-
-    return minor_circle_ltv(cached_profile(r_bar, eps, None, vehicle))
-
-
-@cache
-def mc_schedule(loop: str, r_bar: float, eps: float, kind: str, thrust: bool = False,
-                method: str | None = None, vehicle: str = "generic-delta",
-                hold: float | None = None) -> Any:
-    """A minor-circle gain schedule of :mod:`controllers.design.minor_circle` (cached).
-
-    ``kind``: ``"gms"``, ``"gms-order0"``, ``"frozen-8"`` or ``"frozen-4-nearest"``, all with
-    the specification :data:`MC_SPEC`, placed by ``method`` (default loop at a time); with
-    ``thrust`` (``"long"`` only) on thrust and elevon by eigenstructure assignment, with
-    :data:`MC_SPEC_THRUST`; on ``vehicle``'s circle; with ``hold`` (s) the gains compensated
-    for the env's zero-order hold of that step (:func:`controllers.design.hold.
-    hold_compensation`).
-    """
-    how = method or ("eigenstructure" if thrust else "loop_at_a_time")
-    return _vector_schedule(_mc_model(r_bar, eps, vehicle), loop, kind, thrust, how, hold)
-
-
-@cache
-def entry_lateral_nominal(compression: float = 1.0) -> Any:
-    """The generic entry's 6-DoF nominal, time-compressed by ``compression`` (cached)."""
-    from hypergym.models.entry_plant import generic_entry_nominal
-
-    return generic_entry_nominal().time_compressed(float(compression))
-
-
-@cache
-def entry_lateral_schedule(kind: str, compression: float = 1.0) -> Any:
-    """The generic entry's lateral gain schedule of kind ``kind`` (cached).
-
-    As :func:`mc_schedule`, on :func:`hypergym.models.entry_6dof.entry_ltv` of the env's
-    nominal (:func:`entry_lateral_nominal`).
-    """
-    from hypergym.models.entry_6dof import entry_ltv
-
-    return _vector_schedule(entry_ltv(entry_lateral_nominal(compression)), "lat", kind)
-
-
-def schedule_of(scenario: Scenario, kind: str) -> Any:
-    """The gain schedule of kind ``kind`` for a minor-circle or entry-lateral scenario.
-
-    The two-input (eigenstructure) designs of the minor circle are compensated for the env's
-    zero-order hold (:func:`hold_of`); the one-input designs fly their continuous gains.
-    """
-    if scenario.profile == ENTRY_LATERAL:
-        return entry_lateral_schedule(kind, float(scenario.compression))
-    return mc_schedule(str(scenario.loop), scenario.r_bar, scenario.eps, kind, scenario.thrust,
-                       scenario.method, scenario.vehicle, hold_of(scenario))
-
-
-def hold_of(scenario: Scenario) -> float | None:
-    """The control step (s) a minor-circle scenario's designs are compensated for, or None.
-
-    The env's ``dt`` for the two-input designs (``mc-long-thrust-*`` and ``mc-lat-es-*``): the
-    50 ms hold, uncompensated, broke the lateral specification in 4 of 20 episodes at
-    eps = 1e-3 (:mod:`controllers.design.minor_circle`, notes on ``hold``). None for the
-    one-input designs, whose published tables were measured with their continuous gains.
-    """
-    if scenario.loop is None or scenario.profile == ENTRY_LATERAL:
-        return None
-    if not (scenario.thrust or scenario.method == "eigenstructure"):
-        return None
-    from hypergym.envs.minor_circle import DEFAULT_DT
-
-    return float(scenario.env_kwargs.get("dt", DEFAULT_DT))
-
-
-def _vector_schedule(ltv: Any, loop: str, kind: str, thrust: bool = False,
-                     method: str = "loop_at_a_time", hold: float | None = None) -> Any:
-    from controllers.design import minor_circle as mc
-
-    if thrust and method != "eigenstructure":
-        # a one-input gain on a two-action env would land on the thrust action
-        raise ValueError(f"method={method!r}: a design with thrust is two-input, use "
-                         "'eigenstructure'")
-    spec = MC_SPEC_THRUST if thrust else MC_SPEC
-    scale = thrust_input_scale(ltv) if thrust else None
-    if kind in ("gms", "gms-order0"):
-        return mc.gms_schedule(ltv, loop, spec, 1 if kind == "gms" else 0,  # type: ignore[arg-type]
-                               method=method, input_scale=scale,  # type: ignore[arg-type]
-                               hold=hold)
-    n, interp = {"frozen-8": (8, "linear"), "frozen-4-nearest": (4, "nearest")}[kind]
-    return mc.frozen_schedule(ltv, loop, spec, n, interp,  # type: ignore[arg-type]
-                              method=method, input_scale=scale,  # type: ignore[arg-type]
-                              hold=hold)
-
-
-def thrust_input_scale(ltv: Any) -> tuple[float, float]:
-    """The thrust design's input units: the env's cost scales of thrust (N) and elevon (rad).
-
-    5 % of the vehicle's weight and 5 deg (:mod:`hypergym.envs.minor_circle`), so that the
-    least-input eigenvectors are the ones cheapest in the env's cost.
-    """
-    from hypergym.envs.minor_circle import INPUT_SCALES
-
-    weight = float(ltv.profile.vehicle.weight)
-    return INPUT_SCALES["thrust_weights"] * weight, INPUT_SCALES["surface"]
-
-
-def spec_function(scenario: Scenario) -> SpecCheck:
-    """The scenario's specification check (for its clean runs).
-
-    Re-entry: the angle-of-attack envelope of :data:`DEFAULT_SPEC`
-    (:func:`~controllers.compare.metrics.pitch_spec_check`). Minor circle: the modal envelopes
-    of the specified pairs of :data:`MC_SPEC`, in the basis of the specified (order-0) closed
-    loop (:func:`controllers.design.spec_deviation.spec_deviation`), with the most deviating
-    pair's leakage and whether the other pair's forcing can cause the violation.
-    """
-    if scenario.loop is None:
-        return pitch_spec_check(reentry_pitch(scenario.nominal()), DEFAULT_SPEC)
-    from controllers.design.spec_deviation import SpecMeter
-
-    meter = SpecMeter(schedule_of(scenario, "gms-order0"),
-                      floor=MC_SPEC_FLOOR)
-
-    def check(rec: EpisodeRecord) -> SpecOutcome:
-        found = meter(rec.t, rec.x)
-        worst = [n for n, v in found.per_pair.items() if v == found.deviation]
-        return SpecOutcome(float(found.deviation),
-                           float(found.leakage[worst[0]]) if worst else None,
-                           found.interference(SPEC_BAND))
-
-    return check
-
-
-def _register_builtin() -> None:
-    """The comparison's own controllers (README, "Controller comparison")."""
-    where = ("`controllers.design.pitch` for re-entry; `controllers.design.minor_circle`, "
-             "vector route, for the minor circle")
-    register("tv-lqr", Entry("backward Riccati recursion over the episode "
-                             "(`controllers.design.lqr`); knows each episode's randomised "
-                             "parameters (oracle)", lambda ctx: TVLQR(ctx.env),
-                             lambda ctx: TVLQR(ctx.env)))
-    register("gms", Entry(
-        "GMS-scheduled state feedback, first-order design: the modal envelopes decay at the "
-        f"specified rate ({where})",
-        _pitch("gms", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 1)), _circle("gms"),
-        scheduled=True))
-    register("gms-order0", Entry(
-        "the same, zeroth order (frozen targets placed continuously)",
-        _pitch("gms-order0", lambda m, _: gms_schedule(m, DEFAULT_SPEC, 0)),
-        _circle("gms-order0"), scheduled=True))
-    register("frozen-8", Entry(
-        "frozen-point pole placement at 8 points, gains interpolated linearly",
-        _pitch("frozen-8", lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 8, "linear", tr)),
-        _circle("frozen-8"), scheduled=True))
-    register("frozen-4-nearest", Entry(
-        "frozen-point pole placement at 4 points, nearest-point gains",
-        _pitch("frozen-4-nearest",
-               lambda m, tr: frozen_schedule(m, DEFAULT_SPEC, 4, "nearest", tr)),
-        _circle("frozen-4-nearest"), scheduled=True))
-    for algo in ("ppo", "sac", "td3"):
-        register(algo, Entry(
-            f"stable-baselines3 {algo.upper()} policy of the RL benchmark (seed 0 of its "
-            "sweep, `policies/<algo>_<family>/`)", _learned(algo), _learned(algo),
-            learned=True))
-    register("ppo-residual", Entry(
-        "`gms` plus a learned zero-offset PPO correction of its command "
-        "(`controllers.rl.residual`, seed 0 of the RL benchmark)",
-        _learned("ppo-residual", on_design=True), _learned("ppo-residual", on_design=True),
-        learned=True))
-    register("open-loop", Entry(
-        "zero deflection", lambda ctx: ZeroControl(),
-        lambda ctx: ZeroControl(int(ctx.env.unwrapped.config.n_actions))))
-
-
-_register_builtin()
-CONTROLLERS: tuple[str, ...] = tuple(REGISTRY)
-"""Every controller name :func:`build_controllers` knows (the registry's, at import)."""
