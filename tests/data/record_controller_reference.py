@@ -26,6 +26,10 @@ Re-recorded on 2026-12-18, on the AVX2 machine that made it, when the minor-circ
 Newton solve was pinned to one BLAS thread (``record_reference_rollouts.py``): the file replayed
 bit for bit before that change; only its minor-circle episodes moved, by 9e-9 at most
 (relative).
+
+Extended on 2026-12-22 (issue 16) by the two-input designs (thrust and elevon; aileron and
+rudder by eigenstructure assignment, also on the winged cone): every earlier array was
+recorded again unchanged, bit for bit, and the new ones added.
 """
 
 from __future__ import annotations
@@ -60,6 +64,11 @@ SCENARIOS = [
       for loop in ("long", "lat") for r in (1.0, 0.5, 0.1) for eps in (1e-3,)],
     *[Scenario(f"mc-{loop}-r0.5-eps0.01", "minor_circle", loop=loop, r_bar=0.5, eps=1e-2)
       for loop in ("long", "lat")],
+    # the two-input designs, compensated for the env's hold (added 2026-12-22, issue 16)
+    Scenario("mc-long-thrust-r0.5", "minor-circle", env_kwargs={"thrust": True}, loop="long",
+             r_bar=0.5),
+    *[Scenario(f"mc-lat-es-r{r:g}", "minor-circle", loop="lat", r_bar=r,
+               method="eigenstructure") for r in (1.0, 0.1)],
 ]
 EPISODES = [
     Scenario("shuttle-x100", "shuttle", compression=100.0),
@@ -68,6 +77,14 @@ EPISODES = [
       for loop in ("long", "lat")],
     *[Scenario(f"mc-{loop}-r0.5-eps0.01-disturbed", "minor_circle", loop=loop, r_bar=0.5,
                eps=1e-2, env_kwargs=MC_DISTURBED) for loop in ("long", "lat")],
+    Scenario("mc-long-thrust-r0.5-eps0.01", "minor-circle", env_kwargs={"thrust": True},
+             loop="long", r_bar=0.5, eps=1e-2),
+    Scenario("mc-lat-es-r0.5-eps0.01", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
+             method="eigenstructure"),
+    # the cone's designs saturate at the action points' upsets: pinned by their episodes
+    # (eps = 1e-3: the cone has no trim along the faster program)
+    Scenario("mc-lat-es-cone-r0.5", "minor-circle", env_kwargs={"dt": 0.02}, loop="lat",
+             r_bar=0.5, method="eigenstructure", vehicle="winged-cone"),
 ]
 EPISODE_SEEDS = (0, 1)
 
