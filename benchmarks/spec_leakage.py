@@ -27,13 +27,13 @@ from typing import Any
 from _timing import write_results
 from tqdm import tqdm
 
+from controllers.compare.metrics import SPEC_BAND as BAND
+
 DEFAULT = ("mc-lat-es-r0.5", "mc-lat-es-r1", "mc-long-thrust-r1", "mc-long-thrust-r0.5",
            "mc-long-r0.5", "entry-lat")
 """The scenarios measured by default: two-input designs that hold or break their
 specification, the elevon-only longitudinal loop, and the generic entry's lateral loop."""
 
-BAND = math.log(1.25)
-"""The comparison's tolerance on the deviation (:data:`controllers.compare.metrics.SPEC_BAND`)."""
 
 
 def measure(name: str, episodes: int) -> dict[str, Any]:

@@ -84,8 +84,8 @@ def test_no_leakage_in_the_lti_limit():
     rng = np.random.default_rng(3)
     x = rng.normal(size=(t.size, 4))
     dev = SpecMeter(schedule)(t, x)
-    assert all(v == 0.0 for v in dev.leakage.values() if np.isfinite(v))
-    assert set(dev.leakage) == set(dev.per_pair)
+    assert set(dev.leakage) == set(dev.per_pair) == {"dutch_roll", "roll_spiral"}
+    assert all(np.isfinite(dev.per_pair[n]) and dev.leakage[n] == 0.0 for n in dev.per_pair)
 
 
 def test_leakage_is_undefined_where_the_deviation_is(lateral):
