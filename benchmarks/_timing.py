@@ -76,8 +76,13 @@ def time_call(fn: Callable[[], T], repeats: int = 7, *, slow: float = 0.5,
 
 
 def write_results(path: Path, results: dict[str, Any]) -> dict[str, Any]:
-    """Write ``results`` as indented JSON to ``path`` (folders made), say so, return them."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(results, indent=2) + "\n")
+    """Write ``results`` as indented JSON to ``path`` atomically (folders made), say so.
+
+    Through :func:`controllers.files.atomic_write_bytes`: a benchmark killed mid-write leaves
+    the previous results whole. Returns ``results``.
+    """
+    from controllers.files import atomic_write_bytes
+
+    atomic_write_bytes(path, (json.dumps(results, indent=2) + "\n").encode())
     print(f"written {path}")
     return results

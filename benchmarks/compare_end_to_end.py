@@ -17,9 +17,12 @@ user's run pays it:
 The serial paths share this process's nominals and imports, so both are done first and timed
 apart: the nominals of the scenarios, and the imports of torch, stable-baselines3 and
 ``torch._dynamo`` (which the first policy load imports, through the optimizer that SB3's
-``load`` builds): the first learned run would otherwise pay them alone. Checks that every
-path gives the same ``results.json`` (wall times apart) and writes
-``benchmarks/results/compare_end_to_end.json``.
+``load`` builds): the first learned run would otherwise pay them alone. The ratios are given
+both ways: ``speedup`` of the flights alone (the serial paths' times without the nominals)
+and ``speedup_cold``, every path with the nominals as a fresh ``hypergym compare`` pays
+them (a serial path's time plus the nominals' ``nominal_s``; the pool computes its own, each
+one once: :mod:`controllers.compare.nominals`). Checks that every path gives the same
+``results.json`` (wall times apart) and writes ``benchmarks/results/compare_end_to_end.json``.
 """
 
 from __future__ import annotations
@@ -81,10 +84,13 @@ def main() -> None:
                                              controllers=names, progress=True, **kwargs)
                 timing[path] = time.perf_counter() - t
         base = timing["per_episode"]
+        cold = base + nominal_s
         groups.append({"group": label, "controllers": list(names),
                        "batched_s": timing["batched"], "processes_s": timing["processes"],
                        "per_episode_s": base, "speedup": base / timing["batched"],
                        "speedup_processes": base / timing["processes"],
+                       "speedup_cold": cold / (timing["batched"] + nominal_s),
+                       "speedup_processes_cold": cold / timing["processes"],
                        "equal": all(_strip(found[p]) == _strip(found["per_episode"])
                                     for p in ("batched", "processes"))})
     print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s, imports of torch, "
@@ -93,7 +99,9 @@ def main() -> None:
         print(f"{g['group']} ({', '.join(g['controllers'])}): per-episode "
               f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s "
               f"({g['speedup']:.2f}x), {args.workers} processes {g['processes_s']:.1f} s "
-              f"({g['speedup_processes']:.2f}x), equal {g['equal']}")
+              f"({g['speedup_processes']:.2f}x), equal {g['equal']}; with the nominals: "
+              f"batched {g['speedup_cold']:.2f}x, {args.workers} processes "
+              f"{g['speedup_processes_cold']:.2f}x")
     write_results(Path(__file__).parent / "results" / "compare_end_to_end.json",
                   {"episodes": args.episodes, "scenarios": list(SCENARIOS),
                    "workers": args.workers, "nominal_s": nominal_s, "import_s": import_s,

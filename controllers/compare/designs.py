@@ -20,6 +20,7 @@ from controllers.compare.metrics import (
 )
 from controllers.design.mode_spec import ModeSpec
 from controllers.design.pitch import PitchSpec
+from hypergym.memo import SeededMemo
 from hypergym.models import reentry_pitch
 
 if TYPE_CHECKING:
@@ -116,12 +117,22 @@ def mc_schedule(loop: str, r_bar: float, eps: float, kind: str, thrust: bool = F
     return _vector_schedule(_mc_model(r_bar, eps, vehicle), loop, kind, thrust, how, hold)
 
 
-@cache
 def entry_lateral_nominal(compression: float = 1.0) -> Any:
-    """The generic entry's 6-DoF nominal, time-compressed by ``compression`` (cached)."""
+    """The generic entry's 6-DoF nominal, time-compressed by ``compression`` (cached).
+
+    Held by :data:`ENTRY_LATERAL_NOMINALS`, keyed ``(compression,)``.
+    """
+    return ENTRY_LATERAL_NOMINALS(float(compression))
+
+
+def _build_entry_lateral(compression: float) -> Any:
     from hypergym.models.entry_plant import generic_entry_nominal
 
-    return generic_entry_nominal().time_compressed(float(compression))
+    return generic_entry_nominal().time_compressed(compression)
+
+
+ENTRY_LATERAL_NOMINALS: SeededMemo[Any] = SeededMemo(_build_entry_lateral, maxsize=8)
+"""The generic entry's lateral nominals of this process (:func:`entry_lateral_nominal`)."""
 
 
 @cache

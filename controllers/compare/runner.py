@@ -10,7 +10,9 @@ results are the same bit for bit). The jobs run where the ``executor`` says
 (:mod:`controllers.engine`): in this process one after another (the default: no service, no
 extra process), in a pool of local processes, or on a Dask cluster, local or joined by
 address; the results, ``results.json`` and the episode files are the same wherever they ran,
-apart from the wall time.
+apart from the wall time. On a pool or a cluster every distinct nominal is built first, once,
+by one job of its own, and shipped with the flight jobs that need it
+(:mod:`controllers.compare.nominals`), which then go longest first.
 
 This process owns the cache: each episode's metrics are written to
 ``DIR/episodes/<scenario>/<controller>/<seed>.json`` as soon as its job comes back, and a
@@ -42,9 +44,10 @@ from typing import Any
 
 from controllers.compare.batch import fly_episode
 from controllers.compare.metrics import CRITERIA_KEYS, SPEC_KEYS, aggregate, episode_problem
+from controllers.compare.nominals import Nominal, build_nominals, nominal_key
 from controllers.compare.registry import REGISTRY
 from controllers.compare.scenarios import CONTROLLERS, DEFAULT_SPEC, POLICY_DIR, Scenario
-from controllers.compare.units import UnitResult, WorkUnit, design_notes, fly_units
+from controllers.compare.units import Job, UnitResult, WorkUnit, design_notes, fly_job
 from controllers.engine import check_executor, open_executor, run_units
 from controllers.files import CorruptFileError, atomic_write_json, read_json
 from hypergym.envs.validate import positive_int
@@ -199,7 +202,7 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             "zeta": DEFAULT_SPEC.zeta, "kappa": DEFAULT_SPEC.kappa,
             "omega_min": DEFAULT_SPEC.omega_min}}}
     cache: dict[tuple[str, str, int], dict[str, Any] | None] = {}
-    jobs: list[tuple[WorkUnit, ...]] = []
+    jobs: list[Job] = []
     for sc in scenarios:
         for part in _chunks(seeds, chunk):
             units = []
@@ -211,13 +214,16 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
                     if m is not None:
                         have[s] = m.get("fingerprint")
                 units.append(WorkUnit(sc, name, part, have, batch, Path(policy_dir)))
-            jobs += [tuple(units)] if group and batch else [(u,) for u in units]
+            jobs += [Job(tuple(units))] if group and batch else [Job((u,)) for u in units]
     done: dict[tuple[str, str], list[UnitResult]] = {}
     t_start = time.perf_counter()
     with tqdm(total=len(scenarios) * len(controllers) * len(seeds), unit="ep",
               disable=not progress) as bar, \
             open_executor(executor, workers=workers, address=address) as ex:
-        for job in run_units(ex, fly_units, jobs):
+        if executor != "serial":  # each nominal built once, anywhere, and shipped
+            bar.set_postfix_str("nominals")
+            jobs = _with_nominals(ex, jobs)
+        for job in run_units(ex, fly_job, jobs):
             for res in job:
                 u = res.unit
                 for s, m in res.metrics.items():  # written as each job comes back: resumable
@@ -251,6 +257,29 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
         results["meta"]["recovered"] = recovered
     atomic_write_json(out / "results.json", results)
     return results
+
+
+def _with_nominals(ex: Any, jobs: list[Job]) -> list[Job]:
+    """The jobs with their nominals, built first, one job per distinct nominal, on ``ex``.
+
+    Ordered longest first (episode steps times rows), so that the last jobs to start are
+    short ones and the workers finish together; the results do not depend on the order.
+    """
+    by_key: dict[tuple[str, tuple[Any, ...]], dict[str, Scenario]] = {}
+    for job in jobs:
+        sc = job.units[0].scenario
+        by_key.setdefault(nominal_key(sc), {}).setdefault(sc.name, sc)
+    built: dict[tuple[str, tuple[Any, ...]], Nominal] = {
+        (nom.memo, nom.key): nom
+        for nom in run_units(ex, build_nominals, [list(g.values()) for g in by_key.values()])}
+
+    def rows_steps(job: Job) -> int:
+        sc = job.units[0].scenario
+        nom = built[nominal_key(sc)]
+        return nom.steps[sc.name] * len(job.units) * len(job.units[0].seeds)
+
+    shipped = [Job(job.units, (built[nominal_key(job.units[0].scenario)],)) for job in jobs]
+    return sorted(shipped, key=rows_steps, reverse=True)
 
 
 def _entry(cache: dict[tuple[str, str, int], dict[str, Any] | None], scenario: str,

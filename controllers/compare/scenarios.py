@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from functools import cache
 from typing import Any
 
 from controllers.compare.builtin import CONTROLLERS, POLICY_DIR, build_controllers
@@ -31,6 +30,7 @@ from controllers.compare.designs import (
     spec_function,
     thrust_input_scale,
 )
+from hypergym.memo import SeededMemo
 from hypergym.trajectories import EntryProfile
 
 __all__ = [
@@ -80,16 +80,33 @@ def is_disturbed(env_kwargs: dict[str, Any]) -> bool:
                 or env_kwargs.get("sensor_noise"))
 
 
-@cache
 def profile_by_name(name: str) -> EntryProfile:
-    """The nominal profiles of the comparison, computed once per process."""
-    from hypergym.trajectories import betts_max_crossrange, shuttle_entry
+    """The nominal entry profiles of the comparison, computed once per process.
 
-    makers: dict[str, Callable[[], EntryProfile]] = {
-        "shuttle": shuttle_entry, "betts70": lambda: betts_max_crossrange(70.0)}
-    if name not in makers:
-        raise ValueError(f"unknown profile {name!r}; known: {sorted(makers)}")
-    return makers[name]()
+    Held by :data:`ENTRY_PROFILES`, keyed ``(name,)``.
+    """
+    if name not in _ENTRY_MAKERS:
+        raise ValueError(f"unknown profile {name!r}; known: {sorted(_ENTRY_MAKERS)}")
+    return ENTRY_PROFILES(name)
+
+
+def _shuttle() -> EntryProfile:
+    from hypergym.trajectories import shuttle_entry
+
+    return shuttle_entry()
+
+
+def _betts70() -> EntryProfile:
+    from hypergym.trajectories import betts_max_crossrange
+
+    return betts_max_crossrange(70.0)
+
+
+_ENTRY_MAKERS: dict[str, Callable[[], EntryProfile]] = {"shuttle": _shuttle,
+                                                        "betts70": _betts70}
+
+ENTRY_PROFILES: SeededMemo[EntryProfile] = SeededMemo(lambda name: _ENTRY_MAKERS[name]())
+"""The entry profiles of this process (:func:`profile_by_name`)."""
 
 
 @dataclass(frozen=True)

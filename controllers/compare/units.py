@@ -29,12 +29,13 @@ import numpy as np
 from controllers.compare import batch as flights
 from controllers.compare.handling import episode_gains, group_gains, handling_metrics
 from controllers.compare.metrics import EpisodeRecord, episode_metrics
+from controllers.compare.nominals import Nominal, seed_nominals
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
 from controllers.joint_feedback import feedback_groups
 from controllers.protocol import Controller
 from hypergym.envs.row_block import RowBlock
 
-__all__ = ["UnitResult", "WorkUnit", "design_notes", "fly_unit", "fly_units"]
+__all__ = ["Job", "UnitResult", "WorkUnit", "design_notes", "fly_job", "fly_unit", "fly_units"]
 
 
 @dataclass(frozen=True)
@@ -94,6 +95,29 @@ class UnitResult:
     fingerprint: str | None
     metrics: dict[int, dict[str, Any]]
     wall_time_s: float
+
+
+@dataclass(frozen=True)
+class Job:
+    """What the driver sends a worker: the units of one scenario and seed batch.
+
+    Attributes
+    ----------
+    units : tuple of WorkUnit
+        Flown together (:func:`fly_units`).
+    nominals : tuple of Nominal
+        Nominals built elsewhere for the worker to take instead of building them
+        (:mod:`controllers.compare.nominals`); empty in the driver's own process.
+    """
+
+    units: tuple[WorkUnit, ...]
+    nominals: tuple[Nominal, ...] = ()
+
+
+def fly_job(job: Job) -> list[UnitResult]:
+    """:func:`fly_units` of the job's units, after handing this process the job's nominals."""
+    seed_nominals(job.nominals)
+    return fly_units(job.units)
 
 
 def design_notes(controller: Controller) -> dict[str, list[str]]:

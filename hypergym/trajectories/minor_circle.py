@@ -94,7 +94,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -112,11 +112,12 @@ from hypergym.flight.trim import (
     trim_minor_circle,
     trim_residuals,
 )
+from hypergym.memo import SeededMemo
 from hypergym.threads import one_blas_thread
 from hypergym.vehicles.registry import DEFAULT_VEHICLE, six_dof_vehicle
 from hypergym.vehicles.six_dof import SixDoFVehicle
 
-__all__ = ["MINOR_CIRCLE_ALTITUDE", "MinorCircleProfile", "cached_profile",
+__all__ = ["MINOR_CIRCLE_ALTITUDE", "PROFILES", "MinorCircleProfile", "cached_profile",
            "minor_circle_profile"]
 
 FloatArray = NDArray[np.float64]
@@ -371,15 +372,20 @@ def cached_profile(r_bar: float, eps: float, altitude: float | None,
     """The trimmed minor-circle nominal, built once per process and argument set.
 
     ``vehicle`` is a name (:data:`hypergym.vehicles.VEHICLE_NAMES`); given or left to its
-    default, the same arguments give the same object.
+    default, the same arguments give the same object. :data:`PROFILES` holds them (keyed
+    ``(r_bar, eps, altitude, vehicle)``); a process may be handed one built elsewhere
+    (:meth:`hypergym.memo.SeededMemo.seed`).
     """
-    return _cached_profile(r_bar, eps, altitude, vehicle)
+    return PROFILES(r_bar, eps, altitude, vehicle)
 
 
-@lru_cache(maxsize=16)
-def _cached_profile(r_bar: float, eps: float, altitude: float | None,
-                    vehicle: str) -> MinorCircleProfile:
+def _build_profile(r_bar: float, eps: float, altitude: float | None,
+                   vehicle: str) -> MinorCircleProfile:
     return minor_circle_profile(r_bar, eps, altitude, vehicle=vehicle)
+
+
+PROFILES: SeededMemo[MinorCircleProfile] = SeededMemo(_build_profile, maxsize=16)
+"""The nominals of :func:`cached_profile` in this process."""
 
 
 def _global_jacobian(residuals: Callable[..., FloatArray], zs: FloatArray, D1: FloatArray,
