@@ -63,8 +63,8 @@ def main() -> None:
     """Time the serial run and each cluster size; print, write JSON and the figure."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--episodes", type=int, default=8)
-    ap.add_argument("--chunk", type=int, default=4, help="seeds per work unit")
+    ap.add_argument("--episodes", type=int, default=40)
+    ap.add_argument("--chunk", type=int, default=10, help="seeds per work unit")
     args = ap.parse_args()
     episodes_total = len(SCENARIOS) * len(CONTROLLERS) * args.episodes
     rows: list[dict[str, Any]] = []

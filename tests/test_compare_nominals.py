@@ -12,7 +12,7 @@ import pytest
 from controllers.compare import Scenario
 from controllers.compare.designs import ENTRY_LATERAL
 from controllers.compare.nominals import build_nominals, nominal_key, seed_nominals
-from controllers.compare.runner import _with_nominals
+from controllers.compare.runner import _shipped
 from controllers.compare.scenarios import MC_DISTURBED
 from controllers.compare.units import Job, WorkUnit, fly_job, fly_units
 from controllers.engine import SerialExecutor
@@ -63,25 +63,38 @@ def test_a_shipped_nominal_is_taken_and_flies_the_same_bits():
         assert json.dumps(g.metrics, sort_keys=True) == json.dumps(e.metrics, sort_keys=True)
 
 
-def test_jobs_get_their_nominal_built_once_and_go_longest_first():
-    jobs = [Job((WorkUnit(sc, "open-loop", seeds),)) for sc, seeds in
-            ((LONG, (0,)), (ENTRY, (0, 1)), (LAT, (0, 1, 2)))]
-    built = []
+def test_each_nominal_is_built_once_then_its_jobs_fly_longest_first():
+    circle = [Job((WorkUnit(sc, "open-loop", seeds),)) for sc, seeds in
+              ((LONG, (0,)), (LAT, (0, 1, 2)), (LONG, (1, 2)))]
+    entry = [Job((WorkUnit(ENTRY, "open-loop", (0, 1)),))]
+    submitted = []
 
-    def counting_submit(fn, *args):
-        built.append(args[0])
+    def recording_submit(fn, *args):
+        submitted.append((fn.__name__, args[0]))
         return SerialExecutor.submit(ex, fn, *args)
 
     ex = SerialExecutor()
-    ex.submit = counting_submit  # type: ignore[method-assign]
-    out = _with_nominals(ex, jobs)
-    assert sorted(len(g) for g in built) == [1, 2]  # one job per nominal: the circle's two
-    # episode steps times rows: 112 x 3 (the circle's 3 seeds), 111 x 2, 112 x 1
-    assert [(j.units[0].scenario.name, j.nominals[0].steps[j.units[0].scenario.name])
-            for j in out] == [(LAT.name, 112), (ENTRY.name, 111), (LONG.name, 112)]
-    for job in out:
-        (nom,) = job.nominals
-        assert (nom.memo, nom.key) == nominal_key(job.units[0].scenario)
+    ex.submit = recording_submit  # type: ignore[method-assign]
+    results = list(_shipped(ex, circle + entry))
+    builds = [arg for name, arg in submitted if name == "build_nominals"]
+    assert [[sc.name for sc in b] for b in builds] == [[LONG.name, LAT.name], [ENTRY.name]]
+    flights = [arg for name, arg in submitted if name == "fly_job"]
+    # the circle's jobs as its nominal came back, longest first (steps times rows); the two
+    # nominals come back in either order
+    assert [(j.units[0].scenario.name, j.units[0].seeds) for j in flights
+            if j.units[0].scenario is not ENTRY] == [
+        (LAT.name, (0, 1, 2)), (LONG.name, (1, 2)), (LONG.name, (0,))]
+    assert len(flights) == 4
+    assert all(len(j.nominals) == 1 and (j.nominals[0].memo, j.nominals[0].key) ==
+               nominal_key(j.units[0].scenario) for j in flights)
+    assert sorted((r[0].unit.scenario.name, r[0].unit.seeds) for r in results) == sorted(
+        (j.units[0].scenario.name, j.units[0].seeds) for j in circle + entry)
+
+
+def test_a_failed_nominal_stops_the_run_with_its_error():
+    bad = Scenario("no-such-entry", "no-such-profile")
+    with pytest.raises(ValueError, match="unknown profile 'no-such-profile'"):
+        list(_shipped(SerialExecutor(), [Job((WorkUnit(bad, "open-loop", (0,)),))]))
 
 
 def test_an_unknown_memo_is_refused_by_name():

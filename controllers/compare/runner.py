@@ -35,6 +35,7 @@ that is a file or cannot be written is refused before any episode is flown.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import tempfile
 import time
 import warnings
@@ -220,10 +221,9 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
     with tqdm(total=len(scenarios) * len(controllers) * len(seeds), unit="ep",
               disable=not progress) as bar, \
             open_executor(executor, workers=workers, address=address) as ex:
-        if executor != "serial":  # each nominal built once, anywhere, and shipped
-            bar.set_postfix_str("nominals")
-            jobs = _with_nominals(ex, jobs)
-        for job in run_units(ex, fly_job, jobs):
+        # on a pool or a cluster each nominal is built once, anywhere, and shipped
+        flown = run_units(ex, fly_job, jobs) if executor == "serial" else _shipped(ex, jobs)
+        for job in flown:
             for res in job:
                 u = res.unit
                 for s, m in res.metrics.items():  # written as each job comes back: resumable
@@ -259,27 +259,47 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
     return results
 
 
-def _with_nominals(ex: Any, jobs: list[Job]) -> list[Job]:
-    """The jobs with their nominals, built first, one job per distinct nominal, on ``ex``.
+def _shipped(ex: cf.Executor, jobs: list[Job]) -> Iterator[list[UnitResult]]:
+    """Fly the jobs on ``ex`` with their nominals built there first, each one once.
 
-    Ordered longest first (episode steps times rows), so that the last jobs to start are
-    short ones and the workers finish together; the results do not depend on the order.
+    One :func:`~controllers.compare.nominals.build_nominals` job per distinct nominal is
+    submitted at once; as each comes back, the flight jobs on it are submitted with it,
+    longest first (episode steps times rows), so that the workers start flying while other
+    nominals are still being built, and the short jobs come last. Yields each flight job's
+    results as it finishes (the results do not depend on the order).
+
+    Raises
+    ------
+    Exception
+        The first failed job's exception; the jobs not yet started are cancelled.
     """
-    by_key: dict[tuple[str, tuple[Any, ...]], dict[str, Scenario]] = {}
+    waiting: dict[tuple[str, tuple[Any, ...]], list[Job]] = {}
     for job in jobs:
-        sc = job.units[0].scenario
-        by_key.setdefault(nominal_key(sc), {}).setdefault(sc.name, sc)
-    built: dict[tuple[str, tuple[Any, ...]], Nominal] = {
-        (nom.memo, nom.key): nom
-        for nom in run_units(ex, build_nominals, [list(g.values()) for g in by_key.values()])}
+        waiting.setdefault(nominal_key(job.units[0].scenario), []).append(job)
+    pending: dict[cf.Future[Any], bool] = {}  # future -> whether it is a flight job
+    try:
+        for group in waiting.values():
+            scenarios = list({j.units[0].scenario.name: j.units[0].scenario
+                              for j in group}.values())
+            pending[ex.submit(build_nominals, scenarios)] = False
+        while pending:
+            finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+            for future in finished:
+                if pending.pop(future):
+                    yield future.result()
+                    continue
+                nom: Nominal = future.result()
 
-    def rows_steps(job: Job) -> int:
-        sc = job.units[0].scenario
-        nom = built[nominal_key(sc)]
-        return nom.steps[sc.name] * len(job.units) * len(job.units[0].seeds)
+                def rows_steps(job: Job, nom: Nominal = nom) -> int:
+                    return (nom.steps[job.units[0].scenario.name] * len(job.units)
+                            * len(job.units[0].seeds))
 
-    shipped = [Job(job.units, (built[nominal_key(job.units[0].scenario)],)) for job in jobs]
-    return sorted(shipped, key=rows_steps, reverse=True)
+                for job in sorted(waiting.pop((nom.memo, nom.key)), key=rows_steps,
+                                  reverse=True):
+                    pending[ex.submit(fly_job, Job(job.units, (nom,)))] = True
+    finally:
+        for future in pending:
+            future.cancel()
 
 
 def _entry(cache: dict[tuple[str, str, int], dict[str, Any] | None], scenario: str,
