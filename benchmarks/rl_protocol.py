@@ -36,13 +36,14 @@ def main(argv: list[str] | None = None) -> None:
     from controllers.engine import EXECUTORS
     from controllers.rl.protocol import SEEDS, plan, report, report_ood
     from controllers.rl.sweep import jobs_for, run_sweep
-    from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES
+    from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES, RESIDUAL_FAMILIES
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--families", nargs="+", default=list(FAMILIES),
-                    choices=FAMILIES + HOLDOUT_FAMILIES,
-                    help="default: the three families (the held-out-circle splits on request)")
+                    choices=FAMILIES + HOLDOUT_FAMILIES + RESIDUAL_FAMILIES,
+                    help="default: the benchmark's families (the held-out-circle splits and "
+                         "the residual-only families on request)")
     ap.add_argument("--algos", nargs="+", default=list(SEEDS), choices=list(SEEDS))
     ap.add_argument("--seeds", type=int, default=None,
                     help="training seeds per algorithm (default: 5 PPO, 2 SAC, 2 TD3)")

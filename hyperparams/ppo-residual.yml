@@ -50,3 +50,10 @@ minor_circle_long_thrust:
   <<: *residual
   n_envs: 6
   n_timesteps: 500000
+
+# the lateral circles' eigenstructure design (controllers.rl.tasks.ES_FAMILY): the lateral
+# block, the same env and tasks
+minor_circle_lat_es:
+  <<: *residual
+  n_envs: 6
+  n_timesteps: 1000000

@@ -21,6 +21,13 @@ def test_plan_puts_two_seeds_of_everything_first():
     assert sorted({s for f, a, s in runs if a == "ppo"}) == [0, 1, 2, 3, 4]
 
 
+def test_only_the_residual_trains_on_a_residual_family():
+    runs = plan(["minor_circle_lat_es", "minor_circle_lat"])
+    assert sorted(r for r in runs if r[0] == "minor_circle_lat_es") == [
+        ("minor_circle_lat_es", "ppo-residual", s) for s in range(3)]
+    assert len([r for r in runs if r[0] == "minor_circle_lat"]) == 5 + 2 + 2 + 3
+
+
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("rl")

@@ -73,6 +73,24 @@ def test_the_training_scenarios_follow_the_make_kwargs():
     assert train_scenario(reentry, reentry.train_kwargs[0]).profile == "shuttle"
 
 
+def test_the_eigenstructure_family_corrects_the_eigenstructure_design():
+    """Its training scenarios carry the method, so the base is the design of the
+    ``mc-lat-es-*`` scenarios it is evaluated on: at a zero correction, the same commands."""
+    es, lat = family("minor_circle_lat_es"), family("minor_circle_lat")
+    assert (es.env_id, es.train_kwargs) == (lat.env_id, lat.train_kwargs)
+    assert {train_scenario(es, kw).method for kw in es.train_kwargs} == {"eigenstructure"}
+    assert {train_scenario(lat, kw).method for kw in lat.train_kwargs} == {None}
+    kw = next(k for k in es.train_kwargs if k["r_bar"] == 0.5 and "turbulence" not in k)
+    env = es.make_train_env(es.train_kwargs.index(kw))
+    obs, info = env.reset(seed=2)
+    trained_on = base_controller(train_scenario(es, kw), env).act(obs, info["t"])
+    evaluated_on = base_controller(_scenario("mc-lat-es-r0.5"), env).act(obs, info["t"])
+    loop_at_a_time = base_controller(_scenario("mc-lat-r0.5"), env).act(obs, info["t"])
+    np.testing.assert_array_equal(trained_on, evaluated_on)
+    assert not np.array_equal(trained_on, loop_at_a_time)
+    env.close()
+
+
 def test_an_unbound_residual_actor_refuses_to_fly():
     with pytest.raises(RuntimeError, match="bind"):
         ResidualActor(_Zero()).act(np.zeros(9), 0.0)

@@ -72,6 +72,13 @@ def test_evaluation_is_on_the_comparison_scenarios(reentry):
     assert [s.name for s in lat.scenarios("clean")] == ["mc-lat-r1", "mc-lat-r0.5", "mc-lat-r0.1"]
     with pytest.raises(ValueError, match="condition"):
         lat.scenarios("noisy")
+    es = family("minor_circle_lat_es")  # the eigenstructure scenarios, as the comparison flies
+    assert [s.name for s in es.scenarios("clean")] == [
+        "mc-lat-es-r1", "mc-lat-es-r0.5", "mc-lat-es-r0.1"]
+    assert [s.name for s in es.scenarios("disturbed")] == ["mc-lat-es-r0.5-disturbed"]
+    assert {s.method for s in es.scenarios("clean") + es.scenarios("disturbed")} == {
+        "eigenstructure"}
+    assert es.normalizer() == lat.normalizer()  # the same env and tasks
 
 
 def test_normalizer_json_roundtrip_and_bad_input(reentry):

@@ -27,7 +27,13 @@ import numpy as np
 
 from controllers.files import CorruptFileError, atomic_write_bytes, atomic_write_json, read_json
 from controllers.rl.evaluate import EVAL_SEEDS, Evaluation, evaluate, zero_state_actions
-from controllers.rl.tasks import FAMILIES, HOLDOUT_FAMILIES, Normalizer, family
+from controllers.rl.tasks import (
+    FAMILIES,
+    HOLDOUT_FAMILIES,
+    RESIDUAL_FAMILIES,
+    Normalizer,
+    family,
+)
 
 __all__ = [
     "OOD",
@@ -49,12 +55,17 @@ SEEDS: dict[str, int] = {"ppo": 5, "sac": 2, "td3": 2, "ppo-residual": 3}
 
 def plan(families: Sequence[str] = FAMILIES, seeds: dict[str, int] | None = None
          ) -> list[tuple[str, str, int]]:
-    """The runs, ordered so that a partial sweep is useful: seeds 0 and 1 of every pair first."""
+    """The runs, ordered so that a partial sweep is useful: seeds 0 and 1 of every pair first.
+
+    On a family of :data:`~controllers.rl.tasks.RESIDUAL_FAMILIES` only the residual trains.
+    """
     seeds = dict(SEEDS if seeds is None else seeds)
     runs = []
     for first in (True, False):
         for fam in families:
             for algo, n in seeds.items():
+                if fam in RESIDUAL_FAMILIES and algo != "ppo-residual":
+                    continue
                 for s in range(n):
                     if (s < 2) == first:
                         runs.append((fam, algo, s))
@@ -257,7 +268,7 @@ def report(out: str | Path, n_resamples: int = 2000) -> str:
     out = Path(out)
     rows: list[TableRow] = []
     lines: list[str] = []
-    for fam in FAMILIES + HOLDOUT_FAMILIES:
+    for fam in FAMILIES + HOLDOUT_FAMILIES + RESIDUAL_FAMILIES:
         bands = {}
         for algo in SEEDS:
             evs, curves = [], []

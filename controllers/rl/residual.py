@@ -47,7 +47,8 @@ def train_scenario(fam: Family, kw: dict[str, Any]) -> Scenario:
 
     Re-entry training flies the environment's default profile, the Shuttle entry, and entry
     lateral training the generic entry; minor-circle training flies the circle ``r_bar`` of
-    its make-kwargs at ``eps`` (default 1e-3), with thrust when they turn it on.
+    its make-kwargs at ``eps`` (default 1e-3), with thrust when they turn it on, and with the
+    family's design method (:attr:`~controllers.rl.tasks.Family.method`).
     """
     if fam.env_id == "hypergym/ReentryPitch-v0":
         if "profile" in kw:
@@ -61,7 +62,7 @@ def train_scenario(fam: Family, kw: dict[str, Any]) -> Scenario:
     thrust = {"thrust": True} if kw.get("thrust") else {}
     return Scenario(f"train-mc-{loop}", "minor-circle", loop=loop,
                     r_bar=float(kw.get("r_bar", 0.5)), eps=float(kw.get("eps", 1e-3)),
-                    env_kwargs=thrust)
+                    env_kwargs=thrust, method=fam.method)
 
 
 class ResidualWrapper(gym.Wrapper):

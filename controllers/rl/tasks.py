@@ -39,7 +39,8 @@ from numpy.typing import NDArray
 
 from controllers.compare.scenarios import MC_CIRCLES, Scenario, is_disturbed, scenarios
 
-__all__ = ["FAMILIES", "HOLDOUT_FAMILIES", "THRUST_FAMILY", "Family", "Normalizer", "family"]
+__all__ = ["ES_FAMILY", "FAMILIES", "HOLDOUT_FAMILIES", "RESIDUAL_FAMILIES", "THRUST_FAMILY",
+           "Family", "Normalizer", "family"]
 
 FloatArray = NDArray[np.float64]
 
@@ -145,6 +146,9 @@ class Family:
         a task window. Clean and disturbed halves: the policy is trained on both.
     eval_clean, eval_disturbed : tuple of str
         Names of the comparison scenarios the policy is evaluated on (full episodes).
+    method : str or None
+        The placement of the designs a residual policy corrects (:attr:`controllers.compare.
+        scenarios.Scenario.method`; None: the loop's default).
     """
 
     name: str
@@ -152,6 +156,7 @@ class Family:
     train_kwargs: tuple[dict[str, Any], ...]
     eval_clean: tuple[str, ...]
     eval_disturbed: tuple[str, ...]
+    method: str | None = None
 
     def scenarios(self, condition: str) -> list[Scenario]:
         """The evaluation scenarios of ``condition`` (``"clean"`` or ``"disturbed"``)."""
@@ -220,7 +225,8 @@ def _reentry() -> Family:
                   eval_clean=("shuttle",), eval_disturbed=("shuttle-disturbed",))
 
 
-def _minor_circle(loop: str, holdout: float | None = None, thrust: bool = False) -> Family:
+def _minor_circle(loop: str, holdout: float | None = None, thrust: bool = False,
+                  method: str | None = None) -> Family:
     from controllers.compare.scenarios import MC_DISTURBED
 
     env_id = {"long": "hypergym/MinorCircleLongitudinal-v0",
@@ -235,12 +241,17 @@ def _minor_circle(loop: str, holdout: float | None = None, thrust: bool = False)
         extra = {"thrust": True} if thrust else {}
         kws.append({"r_bar": r, "window": window, **extra})
         kws.append({"r_bar": r, "window": window, **MC_DISTURBED, **extra})
-    tag = f"mc-{loop}" + ("-thrust" if thrust else "")
+    es = method == "eigenstructure"
+    tag = f"mc-{loop}" + ("-thrust" if thrust else "") + ("-es" if es else "")
     judged = MC_CIRCLES if holdout is None else (holdout,)
-    suffix = ("" if holdout is None else "_holdout") + ("_thrust" if thrust else "")
+    suffix = ("" if holdout is None else "_holdout") + ("_thrust" if thrust else "") + (
+        "_es" if es else "")
+    disturbed = tuple(f"{tag}-r{r:g}-disturbed" for r in judged)
+    if es:  # the comparison flies the eigenstructure designs disturbed on r_bar = 0.5 only
+        disturbed = (f"{tag}-r0.5-disturbed",)
     return Family(f"minor_circle_{loop}" + suffix, env_id,
                   tuple(kws), eval_clean=tuple(f"{tag}-r{r:g}" for r in judged),
-                  eval_disturbed=tuple(f"{tag}-r{r:g}-disturbed" for r in judged))
+                  eval_disturbed=disturbed, method=method)
 
 
 def _entry_lateral() -> Family:
@@ -275,10 +286,20 @@ loop, 30 s windows anywhere along it, clean and disturbed; :data:`THRUST_FAMILY`
 HOLDOUT_FAMILIES: tuple[str, ...] = ("minor_circle_long_holdout", "minor_circle_lat_holdout")
 """The held-out-circle splits: trained on r_bar = 1.0 and 0.1 only (the training normaliser
 too), evaluated on r_bar = 0.5 alone, a circle never flown in training."""
+ES_FAMILY = "minor_circle_lat_es"
+"""The lateral circles with the eigenstructure designs (aileron and rudder placed together),
+evaluated on the ``mc-lat-es-*`` scenarios: the env and training tasks of
+``minor_circle_lat``, the designs of ``method="eigenstructure"``."""
+RESIDUAL_FAMILIES: tuple[str, ...] = (ES_FAMILY,)
+"""Families that differ from another only by the design a residual policy corrects: only the
+residual trains on them (a plain policy would be the other family's, whose env it is)."""
 
 
 def family(name: str) -> Family:
-    """The :class:`Family` called ``name`` (one of :data:`FAMILIES`)."""
+    """The :class:`Family` called ``name``.
+
+    One of :data:`FAMILIES`, :data:`HOLDOUT_FAMILIES` or :data:`RESIDUAL_FAMILIES`.
+    """
     if name == "reentry_pitch":
         return _reentry()
     if name == "minor_circle_long":
@@ -291,4 +312,7 @@ def family(name: str) -> Family:
         return _minor_circle("long", thrust=True)
     if name in HOLDOUT_FAMILIES:
         return _minor_circle(name.split("_")[2], holdout=0.5)
-    raise ValueError(f"unknown family {name!r}; known: {list(FAMILIES + HOLDOUT_FAMILIES)}")
+    if name == ES_FAMILY:
+        return _minor_circle("lat", method="eigenstructure")
+    raise ValueError(f"unknown family {name!r}; known: "
+                     f"{list(FAMILIES + HOLDOUT_FAMILIES + RESIDUAL_FAMILIES)}")
