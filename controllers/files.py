@@ -6,6 +6,12 @@ to disk and moved over its name with ``os.replace``: a reader sees the old file 
 one, never part of one.
 A file that is unreadable anyway (written by something else, or damaged) raises
 :class:`CorruptFileError` naming it, so that a resume can set it aside and redo that run.
+
+``durable=False`` skips the ``fsync``: the write stays atomic against a killed process (the
+rename happens after the data are written), but after a power cut the new name may point at
+an empty or partial file. Only for files whose reader detects that and redoes the work: the
+comparison's episode cache entries (each read back through its schema check and flown again
+if damaged), where the ``fsync`` is about half of a write's cost.
 """
 
 from __future__ import annotations
@@ -29,8 +35,12 @@ class CorruptFileError(ValueError):
         self.reason = reason
 
 
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (module notes); the folder is created."""
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *,
+                       durable: bool = True) -> Path:
+    """Write ``data`` to ``path`` atomically (module notes); the folder is created.
+
+    ``durable=False``: no ``fsync`` (module notes).
+    """
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
@@ -38,7 +48,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
-            os.fsync(fh.fileno())
+            if durable:
+                os.fsync(fh.fileno())
         os.chmod(tmp, 0o644)
         os.replace(tmp, out)
     except BaseException:
@@ -48,9 +59,14 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return out
 
 
-def atomic_write_json(path: str | os.PathLike[str], data: Any) -> Path:
-    """Write ``data`` as indented JSON to ``path`` atomically."""
-    return atomic_write_bytes(path, (json.dumps(data, indent=2, default=float) + "\n").encode())
+def atomic_write_json(path: str | os.PathLike[str], data: Any, *, durable: bool = True
+                      ) -> Path:
+    """Write ``data`` as indented JSON to ``path`` atomically.
+
+    ``durable``: as :func:`atomic_write_bytes`.
+    """
+    return atomic_write_bytes(path, (json.dumps(data, indent=2, default=float) + "\n").encode(),
+                              durable=durable)
 
 
 def read_json(path: str | os.PathLike[str], keys: tuple[str, ...] = ()) -> Any:

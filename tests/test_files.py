@@ -26,6 +26,21 @@ def test_a_failed_write_keeps_the_old_file(tmp_path):
     assert [q.name for q in tmp_path.iterdir()] == ["a.json"]
 
 
+@pytest.mark.parametrize("durable", [True, False])
+def test_only_a_durable_write_syncs_and_both_replace_atomically(tmp_path, monkeypatch, durable):
+    import os
+
+    synced = []
+    real = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(fd), real(fd)))
+    p = tmp_path / "a.json"
+    atomic_write_json(p, {"x": 1}, durable=durable)
+    atomic_write_json(p, {"x": 2}, durable=durable)
+    assert read_json(p, ("x",)) == {"x": 2}
+    assert [q.name for q in tmp_path.iterdir()] == ["a.json"]
+    assert len(synced) == (2 if durable else 0)
+
+
 @pytest.mark.parametrize(("text", "reason"), [('{"cost": 1.0, "tv', "not valid JSON"),
                                               ("", "not valid JSON"), ("[1, 2]", "list"),
                                               ("{}", "missing")])

@@ -227,7 +227,10 @@ def run_comparison(scenarios: Sequence[Scenario], out: str | Path, *, episodes: 
             for res in job:
                 u = res.unit
                 for s, m in res.metrics.items():  # written as each job comes back: resumable
-                    atomic_write_json(_cache_path(out, u.scenario.name, u.controller, s), m)
+                    # no fsync: an entry a power cut leaves empty fails its read-back check
+                    # and is flown again (controllers.files)
+                    atomic_write_json(_cache_path(out, u.scenario.name, u.controller, s), m,
+                                      durable=False)
                     cache[u.scenario.name, u.controller, s] = m
                 done.setdefault((u.scenario.name, u.controller), []).append(res)
                 bar.update(len(u.seeds))
