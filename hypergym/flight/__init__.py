@@ -12,6 +12,9 @@ planet
 rigid_body
     The quaternion 6-DoF equations (:func:`rigid_body_rates`) and the local flight-mechanics
     coordinates (:func:`to_local`, :func:`from_local`, :func:`local_dynamics`).
+trim_conditions
+    The state flying a minor circle and the residuals of its (dynamic) trim conditions
+    (:func:`~hypergym.flight.trim_conditions.trim_residuals`).
 trim
     Trim of the 6-DoF vehicle on a minor circle (:func:`trim_minor_circle`).
 rk4

@@ -52,9 +52,10 @@ nominal is built so that the 6-DoF model flown with its control history follows 
    (``T cos(alpha) - D ~ m dV/dt``) and the turning frame's angular acceleration;
 2. solve the trims of all grid points together with the first and second time derivatives
    of alpha and of the bank taken from their cubic splines over the grid (the body rates
-   ``omega_BN`` and angular accelerations they imply, see :mod:`hypergym.flight.trim`), by
-   Newton's method on all ``6 n`` unknowns: each point's derivatives depend on every point's
-   values, so trimming point by point with lagged derivatives diverges at the ends.
+   ``omega_BN`` and angular accelerations they imply, see
+   :mod:`hypergym.flight.trim_conditions`), by Newton's method on all ``6 n`` unknowns: each
+   point's derivatives depend on every point's values, so trimming point by point with lagged
+   derivatives diverges at the ends.
 
 What remains is the spline error of the grid (fourth order in its spacing) and the growth of
 unstable modes. The linearisation check of :mod:`hypergym.models.minor_circle` linearises
@@ -104,14 +105,8 @@ from scipy.interpolate import CubicSpline
 from hypergym.atmosphere import Atmosphere, ussa1976
 from hypergym.flight.planet import Planet, betts_earth
 from hypergym.flight.rigid_body import RigidBodyParams
-from hypergym.flight.trim import (
-    DEFAULT_ALTITUDE,
-    check_limits,
-    circle_state,
-    symmetric_unknowns,
-    trim_minor_circle,
-    trim_residuals,
-)
+from hypergym.flight.trim import DEFAULT_ALTITUDE, check_limits, trim_minor_circle
+from hypergym.flight.trim_conditions import circle_state, symmetric_unknowns, trim_residuals
 from hypergym.memo import SeededMemo
 from hypergym.threads import one_blas_thread
 from hypergym.vehicles.registry import DEFAULT_VEHICLE, six_dof_vehicle
