@@ -1,5 +1,6 @@
 """Nominal trajectories: re-entry profiles, simulated and optimised."""
 
+from hypergym.trajectories.collocation import EntryEndpoints
 from hypergym.trajectories.dynamics import (
     STATE_NAMES,
     Planet,
@@ -26,7 +27,6 @@ from hypergym.trajectories.minor_circle import (
 from hypergym.trajectories.optimal import (
     BETTS_HEAT_LIMITED,
     BETTS_UNCONSTRAINED,
-    EntryEndpoints,
     betts_max_crossrange,
     min_heat_load_entry,
 )
