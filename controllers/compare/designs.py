@@ -94,7 +94,7 @@ ENTRY_LATERAL = "generic-entry"
 
 @cache
 def _mc_model(r_bar: float, eps: float, vehicle: str = "generic-delta") -> Any:
-    from hypergym.models.minor_circle import minor_circle_ltv
+    from hypergym.models.minor_circle_model import minor_circle_ltv
     from hypergym.trajectories import cached_profile
 
     return minor_circle_ltv(cached_profile(r_bar, eps, None, vehicle))

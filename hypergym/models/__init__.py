@@ -18,13 +18,9 @@ from hypergym.flight import (  # re-exported: they lived here before hypergym.fl
     trim_minor_circle,
 )
 from hypergym.models.discretize import EpisodeGrid, LazyTransitions, zoh
-from hypergym.models.minor_circle import (
-    LinearisationCheck,
-    MinorCircleLTV,
-    linearisation_check,
-    local_jacobian,
-    minor_circle_ltv,
-)
+from hypergym.models.local_linearisation import local_jacobian
+from hypergym.models.minor_circle import LinearisationCheck, linearisation_check
+from hypergym.models.minor_circle_model import MinorCircleLTV, minor_circle_ltv
 from hypergym.models.minor_circle_plant import MinorCirclePlant, minor_circle_plant
 from hypergym.models.pitch import PitchModel, reentry_pitch
 from hypergym.models.pitch_plant import PitchPlant, pitch_plant

@@ -60,7 +60,8 @@ from hypergym.flight.rigid_body import (
     rigid_body_rates,
     to_local,
 )
-from hypergym.models.minor_circle import check_times, local_jacobian
+from hypergym.models.local_linearisation import local_jacobian
+from hypergym.models.minor_circle_model import check_times
 from hypergym.trajectories.profile import EntryProfile
 from hypergym.vehicles.generic import GenericVehicle, generic_hypersonic_vehicle
 

@@ -120,7 +120,8 @@ from hypergym.flight.rigid_body import (
     rigid_body_rates,
     to_local,
 )
-from hypergym.models.minor_circle import STEP_SCALE, check_times, local_jacobian
+from hypergym.models.local_linearisation import STEP_SCALE, local_jacobian
+from hypergym.models.minor_circle_model import check_times
 from hypergym.trajectories.minor_circle import MinorCircleProfile
 
 __all__ = [

@@ -58,7 +58,7 @@ from scipy.interpolate import CubicSpline
 from hypergym.flight.rigid_body import RigidBodyParams, from_local, rigid_body_rates, to_local
 from hypergym.flight.rk4 import rk4_step
 from hypergym.models.discretize import EpisodeGrid
-from hypergym.models.minor_circle import wrap_angles
+from hypergym.models.local_linearisation import wrap_angles
 
 __all__ = ["MAX_PHASE", "RigidBodyStepper", "substeps_for"]
 
