@@ -94,8 +94,8 @@ from hypergym.flight.rigid_body import (
     rigid_body_rates,
     to_local,
 )
-from hypergym.vehicles.panel import wind_axis_coefficients
 from hypergym.vehicles.six_dof import SixDoFVehicle
+from hypergym.vehicles.wind_axes import wind_axis_coefficients
 
 __all__ = [
     "DEFAULT_ALTITUDE",

@@ -12,7 +12,8 @@ from hypergym.vehicles.generic import (
     stability_derivatives,
 )
 from hypergym.vehicles.geometry import PanelSurface
-from hypergym.vehicles.panel import ControlSurface, PanelModel, lees_cp_max
+from hypergym.vehicles.newtonian import lees_cp_max
+from hypergym.vehicles.panel import ControlSurface, PanelModel
 from hypergym.vehicles.registry import DEFAULT_VEHICLE, VEHICLE_NAMES, six_dof_vehicle
 from hypergym.vehicles.shuttle import (
     SHUTTLE_ALPHA_SCHEDULE,

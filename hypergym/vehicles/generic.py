@@ -63,15 +63,10 @@ from scipy.interpolate import NdBSpline, RegularGridInterpolator, make_interp_sp
 
 from hypergym import units
 from hypergym.vehicles.geometry import delta_body, wedge_elevon, wedge_fin
-from hypergym.vehicles.panel import (
-    COEFFICIENT_NAMES,
-    VARIABLE_NAMES,
-    ControlSurface,
-    PanelModel,
-    lees_cp_max,
-    wind_axis_coefficients,
-)
+from hypergym.vehicles.newtonian import lees_cp_max
+from hypergym.vehicles.panel import COEFFICIENT_NAMES, VARIABLE_NAMES, ControlSurface, PanelModel
 from hypergym.vehicles.six_dof import AeroModel, ControlLimits, MassProperties
+from hypergym.vehicles.wind_axes import wind_axis_coefficients
 
 __all__ = [
     "AeroModel",

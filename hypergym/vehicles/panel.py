@@ -35,6 +35,11 @@ Coefficients are body-axis: ``C_X, C_Y, C_Z`` (force / (q S)), ``C_l = M_x / (q 
 of flight conditions; :meth:`PanelModel.derivatives` differentiates it analytically (forward
 mode through the same formulas), for ``alpha, beta, p_hat, q_hat, r_hat, delta_e, delta_a,
 delta_r`` and Mach.
+
+The parts live in their own modules, re-exported here: Lees' coefficient
+(:func:`lees_cp_max`, :func:`lees_cp_max_derivative`) in :mod:`hypergym.vehicles.newtonian`,
+the loads of one rigid panel group in :mod:`hypergym.vehicles.panel_set`, and
+:func:`wind_axis_coefficients` in :mod:`hypergym.vehicles.wind_axes`.
 """
 
 from __future__ import annotations
@@ -47,6 +52,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hypergym.vehicles.geometry import PanelSurface
+from hypergym.vehicles.newtonian import lees_cp_max, lees_cp_max_derivative
+from hypergym.vehicles.panel_set import _cross, _PanelSet, _rotation_matrices
+from hypergym.vehicles.wind_axes import wind_axis_coefficients
 
 __all__ = [
     "COEFFICIENT_NAMES",
@@ -66,55 +74,6 @@ VARIABLE_NAMES = ("alpha", "beta", "p_hat", "q_hat", "r_hat", "delta_e", "delta_
 """Order of the variables of :meth:`PanelModel.derivatives`."""
 
 _CHUNK = 64
-
-
-def lees_cp_max(mach: ArrayLike, gamma: float = 1.4) -> FloatArray:
-    r"""Stagnation pressure coefficient behind a normal shock (Lees' modified Newtonian).
-
-    .. math::
-
-        C_{p,max} = \frac{2}{\gamma M^2}\left[
-            \left(\frac{(\gamma+1)^2 M^2}{4\gamma M^2 - 2(\gamma-1)}\right)^{\gamma/(\gamma-1)}
-            \frac{1 - \gamma + 2\gamma M^2}{\gamma + 1} - 1\right]
-
-    (Rayleigh pitot formula; Anderson, *Hypersonic and High-Temperature Gas Dynamics*,
-    eq. 3.15). It tends to 1.839 as ``M -> infinity`` for ``gamma = 1.4``.
-
-    Parameters
-    ----------
-    mach : array_like
-        Freestream Mach number, at least 1.
-    gamma : float
-        Ratio of specific heats (-).
-
-    Returns
-    -------
-    ndarray
-        ``C_p,max`` (-).
-    """
-    m = np.asarray(mach, dtype=float)
-    if np.any(~np.isfinite(m)) or np.any(m < 1.0):
-        raise ValueError(f"Lees' stagnation coefficient needs Mach >= 1, got {m.min()!r}")
-    g = gamma
-    m2 = m * m
-    p02 = ((g + 1) ** 2 * m2 / (4 * g * m2 - 2 * (g - 1))) ** (g / (g - 1)) \
-        * (1 - g + 2 * g * m2) / (g + 1)
-    return np.asarray(2.0 / (g * m2) * (p02 - 1.0))
-
-
-def lees_cp_max_derivative(mach: ArrayLike, gamma: float = 1.4) -> FloatArray:
-    """Derivative of :func:`lees_cp_max` with respect to Mach (analytic), (-)."""
-    m = np.asarray(mach, dtype=float)
-    g = gamma
-    m2 = m * m
-    a = (g + 1) ** 2 * m2 / (4 * g * m2 - 2 * (g - 1))
-    da = (g + 1) ** 2 * (-2 * (g - 1)) * 2 * m / (4 * g * m2 - 2 * (g - 1)) ** 2
-    e = g / (g - 1)
-    b = (1 - g + 2 * g * m2) / (g + 1)
-    db = 4 * g * m / (g + 1)
-    p02 = a**e * b
-    dp02 = e * a ** (e - 1) * da * b + a**e * db
-    return np.asarray(2.0 / g * (dp02 / m2 - 2.0 * (p02 - 1.0) / m**3))
 
 
 @dataclass(frozen=True)
@@ -137,121 +96,6 @@ class ControlSurface:
     hinge_point: tuple[float, float, float]
     hinge_axis: tuple[float, float, float]
     mixing: tuple[float, float, float]
-
-
-def _rotation_matrices(axis: FloatArray, angle: FloatArray) -> FloatArray:
-    """Rodrigues rotation matrices (N, 3, 3) about the unit ``axis`` by ``angle`` (N,)."""
-    c, s = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
-    ax = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
-                   [-axis[1], axis[0], 0.0]])
-    return np.asarray(np.eye(3) * c + ax * s + np.outer(axis, axis) * (1 - c))
-
-
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Cross product over the last axis (explicit components; faster than ``np.cross``)."""
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
-
-
-@dataclass(frozen=True, eq=False)
-class _PanelSet:
-    """Panels of one rigid group in its own frame, with the products the loads need.
-
-    ``r`` is measured from the group's origin (the c.g. for the fixed panels, the hinge point
-    for a control surface); ``a`` is the area over the reference area.
-    """
-
-    r: FloatArray
-    n: FloatArray
-    a: FloatArray
-
-    @classmethod
-    def make(cls, r: FloatArray, n: FloatArray, area: FloatArray, S: float) -> _PanelSet:
-        return cls(np.ascontiguousarray(r), np.ascontiguousarray(n), area / S)
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "rxn", np.ascontiguousarray(_cross(self.r, self.n)))
-        object.__setattr__(self, "r2", np.einsum("ij,ij->i", self.r, self.r))
-        object.__setattr__(self, "rr", (self.r[:, :, None] * self.r[:, None, :]).reshape(-1, 9))
-
-    def loads(self, v: FloatArray, om: FloatArray, K: FloatArray, cf: float,
-              dv: FloatArray | None = None, dom: FloatArray | None = None
-              ) -> tuple[FloatArray, ...]:
-        """Force and moment (about the origin) coefficients and their tangents.
-
-        ``v``, ``om``: (N, 3) velocity and rate over V (1/m); ``dv``, ``dom``: (N, k, 3)
-        tangent directions. Returns F, M, F_pressure, M_pressure (N, 3) and dF, dM (N, k, 3).
-        """
-        rxn, r2, rr = self.rxn, self.r2, self.rr  # type: ignore[attr-defined]
-        n, r, a = self.n, self.r, self.a
-        s = v @ n.T + om @ rxn.T
-        sp = np.maximum(s, 0.0)
-        P = K[:, None] * sp**2 * a
-        Fp, Mp = -(P @ n), -(P @ rxn)
-        F, M = Fp.copy(), Mp.copy()
-        orr = om @ r.T
-        if cf:
-            vxo = _cross(v, om)
-            wsq = (np.einsum("ij,ij->i", v, v)[:, None] + 2 * (vxo @ r.T)
-                   + np.einsum("ij,ij->i", om, om)[:, None] * r2 - orr**2)
-            tn = np.sqrt(np.maximum(wsq - s**2, 0.0))
-            c = cf * a * tn
-            cr, cs = c @ r, c * s
-            F -= v * c.sum(axis=1)[:, None] + _cross(om, cr) - cs @ n
-            crr = (c @ rr).reshape(-1, 3, 3)
-            M -= (_cross(cr, v) + om * (c @ r2)[:, None] - np.einsum("nij,nj->ni", crr, om)
-                  - cs @ rxn)
-        if dv is None or dom is None:
-            return F, M, Fp, Mp
-        ds = dv @ n.T + dom @ rxn.T  # (N, k, m)
-        dP = 2.0 * (K[:, None] * sp * a)[:, None, :] * ds
-        dF, dM = -(dP @ n), -(dP @ rxn)
-        if cf:
-            dwsq = (2 * np.einsum("ni,nki->nk", v, dv)[..., None]
-                    + 2 * ((_cross(dv, om[:, None, :]) + _cross(v[:, None, :], dom)) @ r.T)
-                    + 2 * np.einsum("ni,nki->nk", om, dom)[..., None] * r2
-                    - 2 * orr[:, None, :] * (dom @ r.T))
-            safe = np.where(tn > 0, tn, 1.0)[:, None, :]
-            dtn = np.where(tn[:, None, :] > 0, (0.5 * dwsq - s[:, None, :] * ds) / safe, 0.0)
-            dc = cf * a * dtn
-            dcr = dc @ r
-            dcs = dc * s[:, None, :] + c[:, None, :] * ds
-            dF -= (dv * c.sum(axis=1)[:, None, None] + v[:, None, :] * dc.sum(axis=2)[..., None]
-                   + _cross(dom, cr[:, None, :]) + _cross(om[:, None, :], dcr) - dcs @ n)
-            dcrr = (dc @ rr).reshape(*dc.shape[:2], 3, 3)
-            dM -= (_cross(dcr, v[:, None, :]) + _cross(cr[:, None, :], dv)
-                   + dom * (c @ r2)[:, None, None] + om[:, None, :] * (dc @ r2)[..., None]
-                   - np.einsum("nkij,nj->nki", dcrr, om) - np.einsum("nij,nkj->nki", crr, dom)
-                   - dcs @ rxn)
-        return F, M, Fp, Mp, dF, dM
-
-
-def wind_axis_coefficients(coefficients: ArrayLike, alpha: ArrayLike,
-                           beta: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Lift, drag and side-force coefficients from body-axis ``C_X, C_Y, C_Z``.
-
-    Parameters
-    ----------
-    coefficients : array_like, shape (..., >=3)
-        ``C_X, C_Y, C_Z`` first.
-    alpha, beta : array_like
-        Angle of attack and sideslip (rad).
-
-    Returns
-    -------
-    C_L, C_D, C_Q : ndarray
-        Lift (normal to V in the plane of symmetry, up positive), drag (against V) and
-        side force (wind axes, to the right).
-    """
-    c = np.asarray(coefficients, dtype=float)
-    a, b = np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float)
-    cx, cy, cz = c[..., 0], c[..., 1], c[..., 2]
-    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-    lift = cx * sa - cz * ca
-    drag = -(cx * ca * cb + cy * sb + cz * sa * cb)
-    side = -cx * ca * sb + cy * cb - cz * sa * sb
-    return np.asarray(lift), np.asarray(drag), np.asarray(side)
 
 
 @dataclass(frozen=True, eq=False)

@@ -34,8 +34,8 @@ from scipy.optimize import brentq
 
 from hypergym.vehicles.aero import UncertainParameter
 from hypergym.vehicles.generic import GenericVehicle, generic_hypersonic_vehicle
-from hypergym.vehicles.panel import wind_axis_coefficients
 from hypergym.vehicles.vehicle import Vehicle
+from hypergym.vehicles.wind_axes import wind_axis_coefficients
 
 __all__ = ["ALPHA_GRID", "MACH_GRID", "REFERENCE", "SuttonGraves", "TrimmedCoefficient",
            "generic_point_mass", "trim_elevon", "trimmed_lift_to_drag"]
