@@ -45,8 +45,8 @@ from hypergym.atmosphere import Atmosphere, ussa1976
 from hypergym.flight.planet import Planet, betts_earth
 from hypergym.flight.rigid_body import RigidBodyParams, flight_condition, to_local
 from hypergym.flight.trim_conditions import circle_state, symmetric_unknowns, trim_residuals
-from hypergym.vehicles.panel import wind_axis_coefficients
 from hypergym.vehicles.six_dof import SixDoFVehicle
+from hypergym.vehicles.wind_axes import wind_axis_coefficients
 
 __all__ = [
     "DEFAULT_ALTITUDE",
