@@ -25,9 +25,10 @@ from controllers.gms.clock import (
 )
 from controllers.gms.forced import cumulative_exp_integral, particular_solution, resonance_measure
 from controllers.gms.higher_order import GMSLinearSolution, solve_linear
+from controllers.gms.initial_conditions import cosine_like, sine_like
 from controllers.gms.lean import Differentiable, propagate
 from controllers.gms.modes import TurningPoint, find_turning_points, label_modes
-from controllers.gms.second_order import GMSSolution, cosine_like, sine_like, solve_second_order
+from controllers.gms.second_order import GMSSolution, solve_second_order
 from controllers.gms.sensitivity import (
     GMSSensitivity,
     gms_sensitivity,

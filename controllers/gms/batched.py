@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from controllers.gms.clock import FloatArray
+from controllers.gms.inputs import _real_finite
 from controllers.gms.lean import check_order, grid_rule, lean_rows
-from controllers.gms.second_order import _real_finite
 
 __all__ = ["propagate_batch"]
 

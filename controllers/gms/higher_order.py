@@ -59,6 +59,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controllers.gms.clock import ComplexArray, FloatArray, derivative
+from controllers.gms.inputs import _grid, _positive, _real_finite, _sample
 from controllers.gms.modal import hold_after
 from controllers.gms.modes import (
     System,
@@ -67,7 +68,6 @@ from controllers.gms.modes import (
     label_modes,
     validity_masks,
 )
-from controllers.gms.second_order import _grid, _positive, _real_finite, _sample
 from controllers.gms.tracking import track_branches
 from controllers.gms.turning_points import first_sign_change
 from controllers.gms.vector import (

@@ -46,13 +46,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from controllers.gms.clock import FloatArray, second_derivative
 from controllers.gms.grid_rules import GridRule, is_grid
+from controllers.gms.inputs import Coefficient, _grid, _sample, _scalar
 from controllers.gms.lg_total import Start, lg_total, stack_of_one
 from controllers.gms.reference import (
     LiouvilleDerivatives,
     liouville_derivatives,
     second_order_shift,
 )
-from controllers.gms.second_order import Coefficient, _grid, _sample, _scalar
 
 __all__ = ["Differentiable", "propagate"]
 
@@ -81,7 +81,7 @@ def check_order(order: object) -> int:
 
 
 def checked_grid(x: ArrayLike) -> Array:
-    """``x`` as a float grid after :func:`controllers.gms.second_order._grid`'s checks.
+    """``x`` as a float grid after :func:`controllers.gms.inputs._grid`'s checks.
 
     A float64 1-D array of at least 3 points whose first and last values are finite and whose
     differences are all positive is a valid grid (the differences are NaN or not positive
@@ -108,7 +108,7 @@ def grid_rule(x: ArrayLike) -> tuple[Array, GridRule]:
 
 
 def _coefficient(name: str, value: Coefficient, x: Array) -> Array:
-    """:func:`controllers.gms.second_order._sample`, without its copy for a valid float64 array.
+    """:func:`controllers.gms.inputs._sample`, without its copy for a valid float64 array.
 
     A float64 array of ``x``'s shape whose sum is finite has no NaN or infinite entry (either
     would make the sum NaN or infinite) and is returned as it is; anything else (a callable,

@@ -62,7 +62,6 @@ coefficients and the forcing, not the oscillation of the solution.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,14 +83,13 @@ from controllers.gms.forced import (
     particular_solution,
     resonance_measure,
 )
+from controllers.gms.initial_conditions import cosine_like, sine_like
+from controllers.gms.inputs import Coefficient, _grid, _positive, _sample, _scalar
 from controllers.gms.reference import SLOW_MODES as _SLOW_MODES
 from controllers.gms.reference import SlowMode, reference_invariant
 from controllers.gms.turning_points import first_sign_change, locate_sign_changes
 
 __all__ = ["Coefficient", "GMSSolution", "cosine_like", "sine_like", "solve_second_order"]
-
-Coefficient = ArrayLike | Callable[[FloatArray], ArrayLike]
-"""A coefficient: samples on the grid, or a vectorised callable of ``x``."""
 
 _EPS = float(np.finfo(float).eps)
 
@@ -156,70 +154,6 @@ class GMSSolution:
         for value in vars(self).values():
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False
-
-
-def _real_finite(arr: np.ndarray, name: str, where: Callable[[int], str] | None = None
-                 ) -> FloatArray:
-    """``arr`` as float after checking it is real and finite; errors name the first bad entry.
-
-    ``where(i)`` adds context for the entry's leading index ``i`` (e.g. ``" at x=0.5"``).
-    """
-    if arr.dtype.kind not in "iufm":  # numbers (np.number) other than complex
-        raise ValueError(f"{name} must be real, got dtype {arr.dtype}")
-    out = arr.astype(float)
-    if not np.isfinite(out).all():
-        idx = tuple(int(v) for v in np.argwhere(~np.isfinite(out))[0])
-        extra = where(idx[0]) if where is not None else ""
-        raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {float(out[idx])!r}{extra} "
-                         "is not finite")
-    return out
-
-
-def _grid(x: ArrayLike, name: str = "x", min_points: int = 3) -> FloatArray:
-    """Validate a real, finite, strictly increasing 1-D grid called ``name``."""
-    arr = np.asarray(x)
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array, got shape {arr.shape}")
-    if arr.size < min_points:
-        raise ValueError(f"{name} must have at least {min_points} points, got {arr.size}")
-    arr = _real_finite(arr, name)
-    step = np.diff(arr) <= 0.0
-    if step.any():
-        j = int(step.argmax())
-        raise ValueError(
-            f"{name} must be strictly increasing: {name}[{j}] = {float(arr[j])!r} >= "
-            f"{name}[{j + 1}] = {float(arr[j + 1])!r}"
-        )
-    return arr
-
-
-def _sample(name: str, value: Coefficient, x: FloatArray) -> FloatArray:
-    if callable(value):
-        arr = np.asarray(value(x))
-        if arr.ndim == 0:  # a callable returning a constant
-            arr = np.full(x.shape, arr)
-    else:
-        arr = np.asarray(value)
-    if arr.shape != x.shape:
-        raise ValueError(f"{name} must have the shape of x {x.shape}, got {arr.shape}")
-    return _real_finite(arr, name, lambda i: f" at x={float(x[i])!r}")
-
-
-def _scalar(name: str, value: float) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not np.isfinite(out):
-        raise ValueError(f"{name} = {out!r} is not finite")
-    return out
-
-
-def _positive(name: str, value: float) -> float:
-    out = _scalar(name, value)
-    if out <= 0.0:
-        raise ValueError(f"{name} must be positive, got {out!r}")
-    return out
 
 
 def _frozen(x: FloatArray, w1: float, w0: float, y0: float, dy0: float,
@@ -442,47 +376,3 @@ def solve_second_order(
         turning_points=turning, warnings=tuple(notes), resonant=resonant, slow=slow,
         error_control=control, particular=particular, liouville=om,
     )
-
-
-def _initial_clock(x: ArrayLike, omega1: Coefficient, omega0: Coefficient) -> tuple[float, float]:
-    xg = _grid(x)
-    w1 = _sample("omega1", omega1, xg)
-    w0 = _sample("omega0", omega0, xg)
-    q0 = float(discriminant(w1[:1], w0[:1])[0])
-    return -0.5 * float(w1[0]), float(np.sqrt(abs(q0)))
-
-
-def sine_like(x: ArrayLike, omega1: Coefficient, omega0: Coefficient) -> tuple[float, float]:
-    r"""Initial conditions of the papers' sine-like solution (P eq. 27).
-
-    Parameters
-    ----------
-    x, omega1, omega0
-        As in :func:`solve_second_order`.
-
-    Returns
-    -------
-    tuple of float
-        ``(y0, dy0) = (0, k_i(x0))``; where the clock is real (``q < 0``) ``k_i`` is replaced by
-        half the root separation :math:`\sqrt{-q(x_0)}`, so the fast solution is
-        :math:`e^{\int k_r}\sinh\int\sqrt{-q}`.
-    """
-    _, ki = _initial_clock(x, omega1, omega0)
-    return 0.0, ki
-
-
-def cosine_like(x: ArrayLike, omega1: Coefficient, omega0: Coefficient) -> tuple[float, float]:
-    r"""Initial conditions of the papers' cosine-like solution (P eq. 28).
-
-    Parameters
-    ----------
-    x, omega1, omega0
-        As in :func:`solve_second_order`.
-
-    Returns
-    -------
-    tuple of float
-        ``(y0, dy0) = (1, k_r(x0))`` with :math:`k_r = -\omega_1/2`.
-    """
-    kr, _ = _initial_clock(x, omega1, omega0)
-    return 1.0, kr

@@ -103,15 +103,8 @@ from controllers.gms.clock import (
     discriminant,
     second_derivative,
 )
-from controllers.gms.second_order import (
-    Coefficient,
-    GMSSolution,
-    SlowMode,
-    _grid,
-    _sample,
-    _scalar,
-    solve_second_order,
-)
+from controllers.gms.inputs import Coefficient, _grid, _sample, _scalar
+from controllers.gms.second_order import GMSSolution, SlowMode, solve_second_order
 from controllers.gms.turning_points import first_sign_change
 
 __all__ = [
@@ -316,7 +309,7 @@ def initial_condition_derivatives(
         As in :func:`gms_sensitivity`.
     kind : {"sine", "cosine"}
         Sine-like :math:`(0, \sqrt{|q(x_0)|})` or cosine-like :math:`(1, -\omega_1(x_0)/2)`
-        (:func:`~controllers.gms.second_order.sine_like`, ``cosine_like``).
+        (:func:`~controllers.gms.initial_conditions.sine_like`, ``cosine_like``).
 
     Returns
     -------

@@ -76,7 +76,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline
 
 from controllers.gms.clock import ComplexArray, FloatArray, derivative
-from controllers.gms.second_order import _grid as _checked_grid
+from controllers.gms.inputs import _grid as _checked_grid
 from controllers.gms.transfer_response import (
     Coefficients,
     modal_forced_response,
