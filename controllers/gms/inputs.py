@@ -4,7 +4,7 @@ The second-order solver (:mod:`controllers.gms.second_order`), its lean and batc
 (:mod:`controllers.gms.lean`, :mod:`controllers.gms.batched`), the sensitivities
 (:mod:`controllers.gms.sensitivity`), the n-th order solver
 (:mod:`controllers.gms.higher_order`) and the dominant transfer functions' grid
-(:mod:`controllers.gms.transfer`) check their inputs here, once: a real, finite, strictly
+(:mod:`controllers.gms.transfer_inputs`) check their inputs here, once: a real, finite, strictly
 increasing 1-D grid (units [x], at least 3 points by default), coefficients given as samples
 on the grid or as vectorised callables of ``x`` (:data:`Coefficient`, in the caller's units,
 e.g. 1/[x] for :math:`\omega_1` and 1/[x]^2 for :math:`\omega_0`), and real, finite or
