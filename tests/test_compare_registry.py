@@ -85,18 +85,28 @@ def test_a_design_error_is_not_hidden_as_a_skip(monkeypatch):
     env.close()
 
 
-def test_a_policy_without_a_design_is_found_by_its_env_and_a_residual_by_its_design():
+def test_a_policy_without_a_design_is_found_by_its_env_and_a_residual_by_its_design(tmp_path):
     # The eigenstructure scenarios fly the loop-at-a-time scenarios' env: plain PPO is the
     # same policy on both and flies the same episode, bit for bit; the residual corrects one
-    # design, so the eigenstructure scenarios look for a residual of their own (none is
-    # committed) and say which file is missing.
+    # design, so the eigenstructure scenarios fly a residual of their own
+    # (ppo-residual_minor_circle_lat_es), and say which file is missing where it is not.
+    import shutil
+
     from controllers.compare.batch import fly_episode
+    from controllers.compare.scenarios import POLICY_DIR
 
     es = Scenario("mc-lat-es-fast", "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
                   method="eigenstructure")
     env_es, env = es.make_env(), CIRCLE.make_env()
-    (ppo_es,), skipped = build_controllers(es, env_es, ("ppo", "ppo-residual"))
+    (ppo_es, res_es), skipped = build_controllers(es, env_es, ("ppo", "ppo-residual"))
+    (ppo, res), _ = build_controllers(CIRCLE, env, ("ppo", "ppo-residual"))
+    assert not skipped
+    assert ppo_es.fingerprint == ppo.fingerprint  # one policy: the env's
+    assert res_es.fingerprint != res.fingerprint  # one residual per design
+    only_lat = tmp_path / "policies"
+    for name in ("ppo_minor_circle_lat", "ppo-residual_minor_circle_lat"):
+        shutil.copytree(POLICY_DIR / name, only_lat / name)
+    _, skipped = build_controllers(es, env_es, ("ppo", "ppo-residual"), policy_dir=only_lat)
     assert len(skipped) == 1 and "ppo-residual_minor_circle_lat_es" in skipped[0]
-    (ppo,), _ = build_controllers(CIRCLE, env, ("ppo",))
     a, b = fly_episode(env_es, ppo_es, 3), fly_episode(env, ppo, 3)
     assert a.cost == b.cost and np.array_equal(a.x, b.x)

@@ -18,15 +18,16 @@ from controllers.compare.scenarios import POLICY_DIR
 from controllers.policies import ZeroControl
 from controllers.protocol import bound
 from controllers.rl.protocol import load_actor
-from controllers.rl.tasks import FAMILIES, family
+from controllers.rl.tasks import FAMILIES, RESIDUAL_FAMILIES, family
 from controllers.rl.train import ALGORITHMS, hyperparameters
 
-POLICIES = [(algo, fam) for fam in FAMILIES for algo in ALGORITHMS
+POLICIES = [(algo, fam) for fam in FAMILIES + RESIDUAL_FAMILIES for algo in ALGORITHMS
             if (POLICY_DIR / f"{algo}_{fam}").is_dir()]
 
 
 def test_every_family_has_a_committed_policy():
-    assert {fam for _, fam in POLICIES} == set(FAMILIES)
+    assert {fam for _, fam in POLICIES} == set(FAMILIES + RESIDUAL_FAMILIES)
+    assert {algo for algo, fam in POLICIES if fam in RESIDUAL_FAMILIES} == {"ppo-residual"}
 SEEDS = (0, 1)
 """Two of the comparison's seeds: a floor, so a few episodes suffice."""
 

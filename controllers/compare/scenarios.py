@@ -141,8 +141,8 @@ class Scenario:
         1.41x the TV-LQR's on r_bar = 0.5 (eps = 1e-3, 20 clean episodes, with the hold
         compensation); on the generic entry the same eigenvectors cost 219x (the sideslip
         overshoots to 15 deg, five episodes), so the entry's designs stay loop at a time.
-        They fly the env of ``mc-lat-*``, and so its PPO policy; a residual policy would be
-        ``minor_circle_lat_es`` (none is trained).
+        They fly the env of ``mc-lat-*``, and so its PPO policy; their residual policy is
+        the family ``minor_circle_lat_es``'s (:data:`controllers.rl.tasks.ES_FAMILY`).
 
     vehicle : str
         The minor circle's vehicle (:data:`hypergym.vehicles.VEHICLE_NAMES`); the
