@@ -292,12 +292,9 @@ def _shipped(ex: cf.Executor, jobs: list[Job]) -> Iterator[list[UnitResult]]:
                     yield future.result()
                     continue
                 nom: Nominal = future.result()
-
-                def rows_steps(job: Job, nom: Nominal = nom) -> int:
-                    return (nom.steps[job.units[0].scenario.name] * len(job.units)
-                            * len(job.units[0].seeds))
-
-                for job in sorted(waiting.pop((nom.memo, nom.key)), key=rows_steps,
+                size = {id(j): nom.steps[j.units[0].scenario.name] * len(j.units)
+                        * len(j.units[0].seeds) for j in waiting[nom.memo, nom.key]}
+                for job in sorted(waiting.pop((nom.memo, nom.key)), key=lambda j: size[id(j)],
                                   reverse=True):
                     pending[ex.submit(fly_job, Job(job.units, (nom,)))] = True
     finally:
