@@ -185,6 +185,10 @@ class ScheduledFeedback:
         Name in reports; default the schedule's.
     """
 
+    rowwise = True
+    """Any batch acts row by row: the gains depend on the time only
+    (:class:`~controllers.protocol.Controller`)."""
+
     def __init__(self, schedule: GainSchedule, env: Any, columns: Any = None,
                  resolution: float = 0.01, name: str | None = None) -> None:
         self.schedule = schedule

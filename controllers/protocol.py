@@ -24,6 +24,12 @@ class Controller(Protocol):
     :class:`~hypergym.trajectories.EntryProfile` or another nominal); ``act(obs, t)`` maps an
     environment observation (or a true state, for analysis loops) at time ``t`` (s) to the
     environment's normalised action.
+
+    A controller may also say ``rowwise = True``: then a batch of any number of rows, at any
+    times, acts row by row as the single calls would (no row depends on which block of an
+    environment it was built on), and the comparison linearises it on all its samples at once
+    (:func:`controllers.compare.handling.episode_gains`). Without it, a batch is taken to be
+    the rows the controller was built for.
     """
 
     name: str

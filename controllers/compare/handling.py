@@ -132,6 +132,12 @@ def episode_gains(controller: Controller, records: list[EpisodeRecord], to_obs: 
                 for rec in records]
     steps = np.stack([sample_steps(len(rec.action)) for rec in records])  # (N, SAMPLES)
     rows = np.arange(len(records))
+    if getattr(controller, "rowwise", False):
+        # every row on its own, whatever the rows: all the samples of all the records at once
+        obs = np.concatenate([seen[i][steps[i]] for i in rows])  # type: ignore[index]
+        t = np.concatenate([records[i].t[steps[i]] for i in rows])
+        K = local_gains(controller, obs, t, to_obs)
+        return list(K.reshape(len(records), steps.shape[1], *K.shape[1:]))
     per_slot = [local_gains(controller,
                             np.stack([seen[i][steps[i, j]] for i in rows]),  # type: ignore[index]
                             np.array([records[i].t[steps[i, j]] for i in rows]), to_obs)

@@ -36,8 +36,8 @@ from controllers.design.pitch import PitchSpec
 from hypergym.models import PitchModel
 
 __all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "HQ_KEYS", "SPEC_BAND", "SPEC_KEYS",
-           "EpisodeRecord", "SpecCheck", "SpecOutcome", "aggregate", "episode_metrics",
-           "episode_problem", "pitch_spec_check", "response_criteria"]
+           "EpisodeRecord", "PitchSpecMeter", "SpecCheck", "SpecOutcome", "aggregate",
+           "episode_metrics", "episode_problem", "pitch_spec_check", "response_criteria"]
 
 FloatArray = NDArray[np.float64]
 SPEC_BAND = math.log(1.25)
@@ -83,23 +83,6 @@ class EpisodeRecord:
     scales: FloatArray | None = None
 
 
-def _spec_deviation(rec: EpisodeRecord, model: PitchModel, spec: PitchSpec) -> float:
-    t = rec.t
-    sig = spec.sigma(model, t)
-    wd = spec.omega_n(model, t) * math.sqrt(1 - spec.zeta**2)
-    Z = -model.A(t)[:, 0, 0]
-    a, dq = rec.x[:, 0], rec.x[:, 1]
-    E = np.sqrt(a**2 + ((dq - Z * a + sig * a) / wd) ** 2)
-    spec_env = np.exp(-np.concatenate([[0.0], np.cumsum(0.5 * (sig[1:] + sig[:-1])
-                                                        * np.diff(t))]))
-    window = spec_env >= 1e-3
-    if E[0] == 0 or not window.any():
-        return float("nan")
-    with np.errstate(divide="ignore"):
-        dev = np.abs(np.log(E[window] / E[0] / spec_env[window]))
-    return float(np.max(dev))
-
-
 class SpecOutcome(NamedTuple):
     """What a specification check finds in one episode.
 
@@ -126,9 +109,67 @@ SpecCheck = Callable[[EpisodeRecord], SpecOutcome]
 """A scenario's specification check of an episode."""
 
 
+class PitchSpecMeter:
+    """The re-entry pitch specification's deviation of episodes, the grid's part kept.
+
+    What depends only on an episode's times (the model's ``Z``, the specified ``sigma`` and
+    ``omega_d``, the envelope and its window) is computed once per time grid and kept for the
+    ``keep`` most recent grids: a Monte Carlo batch shares its grid. The deviation is that of a
+    fresh computation, bit for bit (the same operations).
+
+    Parameters
+    ----------
+    model : PitchModel
+        The nominal's pitch model.
+    spec : PitchSpec
+        The specification.
+    keep : int
+        Grids kept.
+    """
+
+    def __init__(self, model: PitchModel, spec: PitchSpec, keep: int = 4) -> None:
+        self.model = model
+        self.spec = spec
+        self.keep = int(keep)
+        self._grids: dict[bytes, tuple[FloatArray, FloatArray, FloatArray, FloatArray,
+                                       NDArray[np.bool_]]] = {}
+
+    def _grid(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray,
+                                             NDArray[np.bool_]]:
+        key = t.tobytes()
+        if key in self._grids:
+            return self._grids[key]
+        model, spec = self.model, self.spec
+        sig = spec.sigma(model, t)
+        wd = spec.omega_n(model, t) * math.sqrt(1 - spec.zeta**2)
+        Z = -model.A(t)[:, 0, 0]
+        spec_env = np.exp(-np.concatenate([[0.0], np.cumsum(0.5 * (sig[1:] + sig[:-1])
+                                                            * np.diff(t))]))
+        window = spec_env >= 1e-3
+        if len(self._grids) >= self.keep:
+            self._grids.pop(next(iter(self._grids)))
+        self._grids[key] = (sig, wd, Z, spec_env, window)
+        return sig, wd, Z, spec_env, window
+
+    def deviation(self, rec: EpisodeRecord) -> float:
+        """``max |ln((E / E_0) / spec)|`` over the window (module notes; NaN if undefined)."""
+        sig, wd, Z, spec_env, window = self._grid(np.asarray(rec.t, dtype=np.float64))
+        a, dq = rec.x[:, 0], rec.x[:, 1]
+        E = np.sqrt(a**2 + ((dq - Z * a + sig * a) / wd) ** 2)
+        if E[0] == 0 or not window.any():
+            return float("nan")
+        with np.errstate(divide="ignore"):
+            dev = np.abs(np.log(E[window] / E[0] / spec_env[window]))
+        return float(np.max(dev))
+
+    def __call__(self, rec: EpisodeRecord) -> SpecOutcome:
+        """The episode's :class:`SpecOutcome` (its deviation alone)."""
+        return SpecOutcome(self.deviation(rec))
+
+
 def pitch_spec_check(model: PitchModel, spec: PitchSpec) -> SpecCheck:
-    """The re-entry pitch specification check (module notes) on ``model``."""
-    return lambda rec: SpecOutcome(_spec_deviation(rec, model, spec))
+    """The re-entry pitch specification check (module notes) on ``model``: a meter."""
+    return PitchSpecMeter(model, spec)
 
 
 HALF = 0.5

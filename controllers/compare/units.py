@@ -28,7 +28,7 @@ import numpy as np
 
 from controllers.compare import batch as flights
 from controllers.compare.handling import episode_gains, group_gains, handling_metrics
-from controllers.compare.metrics import EpisodeRecord, episode_metrics
+from controllers.compare.metrics import EpisodeRecord, SpecCheck, episode_metrics
 from controllers.compare.nominals import Nominal, seed_nominals
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
 from controllers.joint_feedback import feedback_groups
@@ -168,11 +168,19 @@ def _missing(unit: WorkUnit, ctrl: Controller) -> list[int]:
     return [int(s) for s in unit.seeds if s not in unit.cached or unit.cached[s] != mark]
 
 
+def _check(scenario: Scenario) -> SpecCheck | None:
+    """The scenario's specification check, None when disturbed.
+
+    One for all of a job's units: it keeps what depends only on the time grid.
+    """
+    return None if scenario.disturbed else spec_function(scenario)
+
+
 def _metrics(unit: WorkUnit, env: Any, ctrl: Controller, records: dict[int, EpisodeRecord],
-             gains: dict[int, Any], missing: list[int]) -> dict[int, dict[str, Any]]:
+             gains: dict[int, Any], missing: list[int], check: SpecCheck | None
+             ) -> dict[int, dict[str, Any]]:
     """The metrics of the ``missing`` seeds from their records and gains along them."""
     sc = unit.scenario
-    check = None if sc.disturbed else spec_function(sc)
     error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
     to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
     mark = getattr(ctrl, "fingerprint", None)
@@ -188,7 +196,7 @@ def _metrics(unit: WorkUnit, env: Any, ctrl: Controller, records: dict[int, Epis
     return metrics
 
 
-def _fly_alone(unit: WorkUnit) -> UnitResult:
+def _fly_alone(unit: WorkUnit, check: SpecCheck | None) -> UnitResult:
     """The unit's missing seeds one episode at a time through the scalar env."""
     t0 = time.perf_counter()
     env = unit.scenario.make_env()
@@ -202,7 +210,7 @@ def _fly_alone(unit: WorkUnit) -> UnitResult:
         for s in missing:
             records[s] = flights.fly_episode(env, ctrl, s)
             (gains[s],) = episode_gains(ctrl, [records[s]], to_obs, batch=False)
-        metrics = _metrics(unit, env, ctrl, records, gains, missing) if missing else {}
+        metrics = _metrics(unit, env, ctrl, records, gains, missing, check) if missing else {}
         return UnitResult(unit, None, design_notes(ctrl), getattr(ctrl, "fingerprint", None),
                           metrics, time.perf_counter() - t0)
     finally:
@@ -247,8 +255,9 @@ def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
         If the group is empty or its units differ in scenario, seeds or ``batch``.
     """
     _check_group(units)
+    check = _check(units[0].scenario)
     if not units[0].batch:
-        return [_fly_alone(u) for u in units]
+        return [_fly_alone(u, check) for u in units]
     t0 = time.perf_counter()
     sc = units[0].scenario
     seeds = [int(s) for s in units[0].seeds]
@@ -279,7 +288,7 @@ def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
                     metrics[c] = _metrics(units[c], block, ctrl,
                                           dict(zip(seeds, records, strict=True)),
                                           dict(zip(seeds, gains, strict=True)),
-                                          _missing(units[c], ctrl))
+                                          _missing(units[c], ctrl), check)
             finally:
                 if env is not venv:
                     env.close()

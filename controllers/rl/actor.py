@@ -88,6 +88,9 @@ class NumpyActor:
         Its name in comparisons.
     """
 
+    rowwise = True
+    """Any batch acts row by row (:class:`~controllers.protocol.Controller`)."""
+
     def __init__(self, model: Any, normalizer: Normalizer, name: str = "learned") -> None:
         self.name = name
         self.fingerprint: str | None = None  # set by load_actor: the policy file's hash

@@ -131,6 +131,11 @@ class ResidualActor:
         self.name = name
         self.fingerprint: str | None = getattr(residual, "fingerprint", None)
 
+    @property
+    def rowwise(self) -> bool:
+        """Whether any batch acts row by row: the design's say (the correction's does)."""
+        return bool(getattr(self.base, "rowwise", False))
+
     def bind(self, scenario: Scenario, env: Any) -> ResidualActor:
         """The same correction on the design of ``scenario``'s nominal, in ``env``."""
         return ResidualActor(self.residual, base_controller(scenario, env), self.name)
