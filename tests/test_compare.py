@@ -363,9 +363,10 @@ def test_the_entry_lateral_scenario_flies_its_own_env_and_skips_missing_policies
     import hashlib
 
     from controllers.compare.scenarios import POLICY_DIR
+    from controllers.rl.actor import NUMERICS
 
     own = (POLICY_DIR / "ppo_reentry_lateral" / "policy.zip").read_bytes()
-    assert built[0].fingerprint == hashlib.sha256(own).hexdigest()[:16]
+    assert built[0].fingerprint == hashlib.sha256(own + NUMERICS.encode()).hexdigest()[:16]
     assert len(skipped) == 1 and "sac_reentry_lateral" in skipped[0]
 
 

@@ -19,10 +19,45 @@ from numpy.typing import NDArray
 from controllers.protocol import unit_command
 from controllers.rl.tasks import Normalizer
 
-__all__ = ["NumpyActor", "network_layers"]
+__all__ = ["NUMERICS", "NumpyActor", "network_layers", "tanh"]
 
 FloatArray = NDArray[np.float64]
+NUMERICS = "float64, exp-based tanh"
+"""How the actor computes, hashed into a policy's fingerprint with its file
+(:func:`controllers.rl.protocol.load_actor`): episodes that a comparison cached with other
+arithmetic (the C library's tanh before 2026-12-22, which differs in rare last bits) are
+flown again rather than mixed with new ones."""
 Layer = tuple[FloatArray, FloatArray | None, Callable[[FloatArray], FloatArray] | None]
+
+
+def tanh(v: FloatArray) -> FloatArray:
+    """``tanh(v)`` in float64 from numpy's vectorised ``exp``: ``sign(v) (1 - e) / (1 + e)``.
+
+    With ``e = exp(-2 |v|)`` in ``(0, 1]`` nothing overflows, and the result is odd bit for bit
+    (``tanh(-v) = -tanh(v)``, zeros keep their sign). It is within 2.3e-16 of the C library's
+    ``tanh`` (measured over ``[-40, 40]``; at most ``4 * 2^-52`` by its error analysis,
+    ``tests/test_rl_actor.py``) and faster where numpy has no vectorised float64 ``tanh`` (it
+    has one for AVX-512 only): about 14 against 20 us on a hidden layer of 64 units and 22
+    rows, on an AVX2 machine. The float32 command of an MLP hides such differences, but for
+    the rare value on a rounding boundary.
+
+    Parameters
+    ----------
+    v : ndarray
+        Any float64 array.
+
+    Returns
+    -------
+    ndarray
+        A new array of ``v``'s shape.
+    """
+    e = np.abs(v)
+    e *= -2.0
+    np.exp(e, out=e)
+    d = e + 1.0
+    np.subtract(1.0, e, out=e)
+    e /= d
+    return np.copysign(e, v, out=e)
 
 
 def network_layers(module: Any) -> tuple[list[Layer], int | None]:
@@ -46,7 +81,7 @@ def network_layers(module: Any) -> tuple[list[Layer], int | None]:
     from controllers.rl.zero_offset import ZeroStateDifference
 
     acts: dict[type, Callable[[FloatArray], FloatArray]] = {
-        nn.Tanh: np.tanh, nn.ReLU: lambda v: np.maximum(v, 0.0)}
+        nn.Tanh: tanh, nn.ReLU: lambda v: np.maximum(v, 0.0)}
     if isinstance(module, ZeroStateDifference):
         inner, _ = network_layers(module.net)
         return inner, module.n_states
@@ -152,7 +187,7 @@ class NumpyActor:
         h = self._hidden(z)
         a = _run(self._head, h)
         if self._squash:
-            a = np.tanh(a)
+            a = tanh(a)
         return unit_command(a)
 
     def act(self, obs: NDArray[Any], t: Any) -> NDArray[np.float32]:

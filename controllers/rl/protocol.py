@@ -42,6 +42,7 @@ __all__ = [
     "evaluate_run",
     "load_actor",
     "plan",
+    "policy_fingerprint",
     "publish",
     "report",
     "report_ood",
@@ -75,6 +76,17 @@ def plan(families: Sequence[str] = FAMILIES, seeds: dict[str, int] | None = None
 def run_dir(out: Path, fam: str, algo: str, seed: int) -> Path:
     """Folder of one run."""
     return Path(out) / fam / algo / f"seed{seed}"
+
+
+def policy_fingerprint(policy: bytes) -> str:
+    """The fingerprint of a policy file's bytes as the actor evaluates it (16 hex digits).
+
+    A hash of the bytes and of :data:`controllers.rl.actor.NUMERICS`: a republished policy,
+    or the same policy evaluated with other arithmetic, has another one.
+    """
+    from controllers.rl.actor import NUMERICS
+
+    return hashlib.sha256(policy + NUMERICS.encode()).hexdigest()[:16]
 
 
 def load_actor(folder: Path, name: str | None = None) -> Any:
@@ -113,8 +125,8 @@ def load_actor(folder: Path, name: str | None = None) -> Any:
         raise CorruptFileError(folder / "policy.zip", f"{type(exc).__name__}: {exc}") from None
     actor = NumpyActor(model, Normalizer.from_json(meta["normalizer"]),
                        name=name or meta["algo"])
-    # what the comparison's episode cache is keyed on: the policy's bytes
-    actor.fingerprint = hashlib.sha256((folder / "policy.zip").read_bytes()).hexdigest()[:16]
+    # what the comparison's episode cache is keyed on: the policy's bytes and the arithmetic
+    actor.fingerprint = policy_fingerprint((folder / "policy.zip").read_bytes())
     if meta["algo"] == RESIDUAL:
         from controllers.rl.residual import ResidualActor
 
