@@ -334,8 +334,13 @@ def band(A_cl: FloatArray, A: FloatArray, states: tuple[str, ...], V: FloatArray
     return damping & (cap >= 0.085) & (cap <= 3.6), damping
 
 
-def handling_metrics(env: Any, records: list[EpisodeRecord], gains: list[FloatArray]
-                     ) -> list[dict[str, float | None]]:
+Frozen = dict[tuple[Any, ...], tuple[FloatArray, FloatArray, FloatArray]]
+"""The frozen plants at an episode's samples, kept by :func:`handling_metrics` by the
+episode's length, scale factors and sample times."""
+
+
+def handling_metrics(env: Any, records: list[EpisodeRecord], gains: list[FloatArray],
+                     frozen: Frozen | None = None) -> list[dict[str, float | None]]:
     """``hq_share`` and ``hq_damping_share`` of each episode (None where not covered).
 
     Parameters
@@ -346,23 +351,31 @@ def handling_metrics(env: Any, records: list[EpisodeRecord], gains: list[FloatAr
         The episodes, with their observations and scale factors.
     gains : list of ndarray, shape (SAMPLES, m, n)
         Each episode's :func:`local_gains` at its :func:`sample_steps`.
+    frozen : dict, optional
+        The frozen plants already computed for ``env`` (filled in): episodes of one length and
+        scale factors (every clean episode of a scenario, whatever its controller) share them.
     """
     spec = env.unwrapped.config
     plant = spec.plant
     states = tuple(s.name for s in plant.states)
     u_max = np.asarray(spec.u_max, dtype=np.float64)
     out: list[dict[str, float | None]] = []
+    frozen = {} if frozen is None else frozen
     for rec, K in zip(records, gains, strict=True):
         k = sample_steps(len(rec.action))
         if rec.scales is None:
             raise ValueError("the record has no scale factors (fly it with fly_batch or "
                              "fly_episode)")
-        A, B, _ = plant.system(k, tuple(rec.scales.tolist()), False)
+        key = (len(rec.action), tuple(rec.scales.tolist()), rec.t[k].tobytes())
+        if key not in frozen:
+            A, B, _ = plant.system(k, key[1], False)
+            V, _ = plant.flight_condition(rec.t[k])
+            frozen[key] = (A, B, np.asarray(V, dtype=np.float64))
+        A, B, V = frozen[key]
         if B.shape[-1] != len(u_max):
             raise ValueError(f"the plant has {B.shape[-1]} inputs for {len(u_max)} actions")
         A_cl = A + B @ (u_max[:, None] * K)
-        V, _ = plant.flight_condition(rec.t[k])
-        inside = band(A_cl, A, states, np.asarray(V, dtype=np.float64))
+        inside = band(A_cl, A, states, V)
         if inside is None:
             out.append(dict.fromkeys(HQ_KEYS))
             continue

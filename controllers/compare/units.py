@@ -27,7 +27,12 @@ from typing import Any
 import numpy as np
 
 from controllers.compare import batch as flights
-from controllers.compare.handling import episode_gains, group_gains, handling_metrics
+from controllers.compare.handling import (
+    Frozen,
+    episode_gains,
+    group_gains,
+    handling_metrics,
+)
 from controllers.compare.metrics import EpisodeRecord, SpecCheck, episode_metrics
 from controllers.compare.nominals import Nominal, seed_nominals
 from controllers.compare.scenarios import Scenario, build_controllers, spec_function
@@ -177,16 +182,19 @@ def _check(scenario: Scenario) -> SpecCheck | None:
 
 
 def _metrics(unit: WorkUnit, env: Any, ctrl: Controller, records: dict[int, EpisodeRecord],
-             gains: dict[int, Any], missing: list[int], check: SpecCheck | None
-             ) -> dict[int, dict[str, Any]]:
-    """The metrics of the ``missing`` seeds from their records and gains along them."""
+             gains: dict[int, Any], missing: list[int], check: SpecCheck | None,
+             frozen: Frozen) -> dict[int, dict[str, Any]]:
+    """The metrics of the ``missing`` seeds from their records and gains along them.
+
+    ``check`` and ``frozen`` (the frozen plants at the samples) are shared by a job's units.
+    """
     sc = unit.scenario
     error_index = 1 if sc.loop == "long" else 0  # d_alpha, or d_beta laterally
     to_obs = np.asarray(env.unwrapped.config.to_obs, dtype=float)
     mark = getattr(ctrl, "fingerprint", None)
     flown = list(records)
     hq = dict(zip(flown, handling_metrics(env, [records[s] for s in flown],
-                                          [gains[s] for s in flown]), strict=True))
+                                          [gains[s] for s in flown], frozen), strict=True))
     metrics: dict[int, dict[str, Any]] = {}
     for s in missing:
         m = episode_metrics(records[s], check, error_index, to_obs) | hq[s]
@@ -196,7 +204,7 @@ def _metrics(unit: WorkUnit, env: Any, ctrl: Controller, records: dict[int, Epis
     return metrics
 
 
-def _fly_alone(unit: WorkUnit, check: SpecCheck | None) -> UnitResult:
+def _fly_alone(unit: WorkUnit, check: SpecCheck | None, frozen: Frozen) -> UnitResult:
     """The unit's missing seeds one episode at a time through the scalar env."""
     t0 = time.perf_counter()
     env = unit.scenario.make_env()
@@ -210,7 +218,8 @@ def _fly_alone(unit: WorkUnit, check: SpecCheck | None) -> UnitResult:
         for s in missing:
             records[s] = flights.fly_episode(env, ctrl, s)
             (gains[s],) = episode_gains(ctrl, [records[s]], to_obs, batch=False)
-        metrics = _metrics(unit, env, ctrl, records, gains, missing, check) if missing else {}
+        metrics = (_metrics(unit, env, ctrl, records, gains, missing, check, frozen)
+                   if missing else {})
         return UnitResult(unit, None, design_notes(ctrl), getattr(ctrl, "fingerprint", None),
                           metrics, time.perf_counter() - t0)
     finally:
@@ -256,8 +265,9 @@ def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
     """
     _check_group(units)
     check = _check(units[0].scenario)
+    frozen: Frozen = {}
     if not units[0].batch:
-        return [_fly_alone(u, check) for u in units]
+        return [_fly_alone(u, check, frozen) for u in units]
     t0 = time.perf_counter()
     sc = units[0].scenario
     seeds = [int(s) for s in units[0].seeds]
@@ -288,7 +298,7 @@ def fly_units(units: Sequence[WorkUnit]) -> list[UnitResult]:
                     metrics[c] = _metrics(units[c], block, ctrl,
                                           dict(zip(seeds, records, strict=True)),
                                           dict(zip(seeds, gains, strict=True)),
-                                          _missing(units[c], ctrl), check)
+                                          _missing(units[c], ctrl), check, frozen)
             finally:
                 if env is not venv:
                     env.close()
