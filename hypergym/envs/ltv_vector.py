@@ -298,9 +298,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         x = fast.advance(k, u, idx, done if any_done else None)
         k = k + 1
         cost_state, cost_control = fast.costs(x, u)
-        reward = cost_state + cost_control
-        np.negative(reward, out=reward)
-        reward *= spec.dt
+        reward = fast.reward(cost_state, cost_control, spec.dt)
         terminated, any_term = fast.outside(x)
         truncated, any_trunc = fast.truncations(k, terminated)
         core.x, core.k = x, k
@@ -323,7 +321,7 @@ class LTVVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[A
         obs = fast.observe(any_term, terminated)
         mask = self._mask
         info = {"cost_state": cost_state, "cost_control": cost_control,
-                "state": core.x.copy(), "t": fast.time(), "controls": u,
+                "state": fast.state(), "t": fast.time(), "controls": u,
                 "_cost_state": mask, "_cost_control": mask, "_state": mask, "_t": mask,
                 "_controls": mask}
         if self._elevon:

@@ -24,9 +24,12 @@ the same floating-point operations on every element (so the same bits), in fewer
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
+from hypergym.envs import jit
 from hypergym.envs.core import LTVCore
 from hypergym.models.discretize import CHUNK
 
@@ -81,6 +84,28 @@ class BatchStep:
                 # and (r u) u among them, in two multiplications (the others are unused)
                 self.weights = np.array([[q0, q1, 0.0], [0.0, q2, 0.0], [0.0, 0.0, core.r_pair]]
                                         )[:, :, None]
+        # the compiled step (hypergym.envs.jit), for a two-state plant with one input
+        self.jit = jit.ENABLED and self.pair and self.pair_cost and m == 1
+        self.fresh = False
+        """Whether the last :meth:`advance` was compiled: its costs, flags, observation and
+        time are in hand (:attr:`done_step`)."""
+        self.done_step: tuple[Any, ...] = ()
+        if self.jit:
+            spec_noise = spec.sensor_noise if core.sensor is not None else None
+            self.noisy = spec_noise is not None
+            self.s = (np.ascontiguousarray(np.broadcast_to(np.asarray(spec_noise, float), (n,)))
+                      if spec_noise is not None else np.zeros(n))
+            self.no_noise = np.zeros((1, n))
+            self.no_gusts = np.zeros((N, 0))
+            assert core.q_pair is not None and core.r_pair is not None
+            self.q = (*core.q_pair, core.r_pair)
+            self.limits_c = np.ascontiguousarray(spec.limits, dtype=np.float64)
+            self.to_obs_c = np.ascontiguousarray(spec.to_obs, dtype=np.float64)
+            self.M: FloatArray | None = None  # the nominal transitions, at the first step
+            self.slots = core.slots
+            self.div = np.ascontiguousarray(core.divisors, dtype=np.float64)
+            self.cols = (np.ascontiguousarray(core.gust_cols, dtype=np.intp) if core.gusts
+                         is not None else np.zeros(0, dtype=np.intp))
         self.gen = -1
         self.own = np.empty(0, dtype=np.intp)
         self.until_end = 0
@@ -139,6 +164,9 @@ class BatchStep:
         core = self.core
         if self.gen != core.generation:
             self._refresh()
+        self.fresh = False
+        if self.jit and blank is None:
+            return self._compiled(k, u)
         if blank is not None:  # rows moved to steps of their choice: no margin holds
             self.chunk_left = self.interval_left = 0
         w = None
@@ -171,6 +199,47 @@ class BatchStep:
         self.chunk_left -= 1
         self.interval_left -= 1
         return x
+
+    def _compiled(self, k: NDArray[np.intp], u: FloatArray) -> FloatArray:
+        """:meth:`advance` without discarded rows, in one compiled call (:mod:`~hypergym.envs.jit`).
+
+        The gusts' products and every draw stay numpy's, in the numpy path's order: the gusts
+        at ``k``, their driving noise and filter step, then (at the observation) the sensor
+        noise, which nothing in between draws from the same generators.
+        """
+        core = self.core
+        N = core.n_envs
+        gusts = core.gusts
+        g = self.no_gusts
+        if gusts is not None:
+            j0 = self._interval(k)
+            g = gusts.value_at(j0, k)
+            if core.gust_noise is not None:
+                gusts.step_at(j0, k, core.gust_noise.next(core.rngs))
+        z = self.z
+        if core.x is not self.x_view:  # a state of the core's own (before the first step)
+            z[:2] = core.x.T
+        self._chunks(k)  # the own chunks loaded into the slots
+        noise = self.no_noise
+        if self.noisy:
+            assert core.sensor is not None
+            noise = core.sensor.next(core.rngs)
+        spec = core.spec
+        obs = np.empty((N, spec.schedule_rows.shape[1]), dtype=np.float32)
+        cs, cc, rw, t = np.empty(N), np.empty(N), np.empty(N), np.empty(N)
+        state = np.empty((N, 2))
+        q0, q1, q2, r = self.q
+        if self.M is None:
+            self.M = np.ascontiguousarray(core.nominal.array())
+        inside = jit.pair_step(self.M, self.slots, core.is_nominal, k, CHUNK, z, u, g, self.cols,
+                               self.div, q0, q1, q2, r, spec.dt, self.limits_c, self.to_obs_c,
+                               self.noisy, noise, self.s, core._high, core._low,
+                               spec.schedule_rows, self.times, obs, cs, cc, rw, state, t)
+        self.fresh = True
+        self.done_step = (cs, cc, rw, bool(inside), obs, state, t)
+        self.chunk_left -= 1
+        self.interval_left -= 1
+        return self.x_view
 
     def _pair(self, k: NDArray[np.intp], u: FloatArray, w: FloatArray | None,
               blank: NDArray[np.intp] | None) -> FloatArray:
@@ -208,6 +277,8 @@ class BatchStep:
 
     def costs(self, x: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray]:
         """:meth:`LTVCore.costs` of the states just computed by :meth:`advance`."""
+        if self.fresh:
+            return self.done_step[0], self.done_step[1]
         if not (self.pair and self.pair_cost):
             return self.core.costs(x, u)
         z = self.z[:3]  # [x0, x1, u] after the step: x is its transpose
@@ -219,6 +290,10 @@ class BatchStep:
 
     def outside(self, x: FloatArray) -> tuple[NDArray[np.bool_], bool]:
         """:meth:`LTVCore.outside` and whether any is: zeros after one count if none is."""
+        if self.fresh:
+            if self.done_step[3]:
+                return np.zeros(x.shape[0], dtype=bool), False
+            return self.core.outside(x), True
         inside = np.abs(x) <= self.limits
         if np.count_nonzero(inside) == inside.size and not self.core.nl_outside.any():
             return np.zeros(x.shape[0], dtype=bool), False
@@ -237,6 +312,10 @@ class BatchStep:
         """:meth:`LTVCore.observe` of every sub-environment after the step."""
         core = self.core
         spec = core.spec
+        if self.fresh:  # the compiled step's, valid unless a row without noise needs clipping
+            if self.noisy or not (any_outside or not self.no_clip):
+                return self.done_step[4]
+            return core.observe(beyond=np.flatnonzero(terminated))
         if core.sensor is not None and spec.sensor_noise is not None:
             # x + s * noise, scaled, clipped in float64 and rounded once on storing: the
             # operations of LTVCore.observe, in place (a sum or product in either order)
@@ -254,6 +333,24 @@ class BatchStep:
         np.multiply(core.x, self.to_obs, out=obs[:, :core.n])
         return obs
 
+    def reward(self, cost_state: FloatArray, cost_control: FloatArray, dt: float
+               ) -> FloatArray:
+        """``-(cost_state + cost_control) dt``."""
+        if self.fresh:
+            return self.done_step[2]
+        reward = cost_state + cost_control
+        np.negative(reward, out=reward)
+        reward *= dt
+        return reward
+
+    def state(self) -> FloatArray:
+        """A copy of the core's states after the step."""
+        if self.fresh:
+            return self.done_step[5]
+        return self.core.x.copy()
+
     def time(self) -> FloatArray:
         """``t0 + k dt`` of every sub-environment (s)."""
+        if self.fresh:
+            return self.done_step[6]
         return np.asarray(self.times.take(self.core.k), dtype=np.float64)
