@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from controllers import jit
 from controllers.design.lqr import TVLQRSolution, discrete_tvlqr_stack
 from controllers.design.schedule import GainSchedule
 from controllers.protocol import unit_command
@@ -113,6 +114,10 @@ def _pitch_actions(K: NDArray[np.float64], obs: NDArray[Any], delta_max: float
     In place, the float32 observations cast to float64 by the product and the float64
     command rounded to float32 once on storing: the operations of the single call.
     """
+    if jit.ENABLED:  # the same operations, compiled (controllers.jit)
+        out = np.empty((len(K), 1), dtype=np.float32)
+        jit.pitch_actions(K, np.asarray(obs), float(delta_max), _DEG, out)
+        return out
     p = np.multiply(K, np.asarray(obs)[:, :2], dtype=np.float64)
     delta_e = p[:, 0] + p[:, 1]
     np.negative(delta_e, out=delta_e)

@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
+from controllers import jit
 from controllers.gms.clock import FloatArray
 
 __all__ = ["TVLQRSolution", "continuous_tvlqr", "discrete_tvlqr", "discrete_tvlqr_stack"]
@@ -202,6 +203,10 @@ def _riccati_2x1(Ph: FloatArray, G: FloatArray, Qd: FloatArray, r: float, P: Flo
     float operation does, so each plant's numbers are the same either way.
     """
     M, N = G.shape[:2]
+    if jit.ENABLED:  # the same operations in a compiled loop (controllers.jit)
+        jit.riccati_2x1(np.ascontiguousarray(Ph), np.ascontiguousarray(G), float(Qd[0, 0]),
+                        float(0.5 * (Qd[0, 1] + Qd[1, 0])), float(Qd[1, 1]), float(r), P, K)
+        return
     f11: Any
     p11: Any  # float or (M,) array, as the entries
     p12: Any

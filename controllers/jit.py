@@ -1,0 +1,92 @@
+r"""Optional numba kernels of the controllers (a prototype: numba is not a dependency).
+
+Each kernel does, element by element, the IEEE float64 operations of the numpy code it stands
+for, on the same operands in the same order, compiled without ``fastmath`` (so LLVM never
+contracts a product and a sum into an FMA): the same bits, in one compiled call instead of a
+numpy call per operation.
+
+* :func:`pitch_actions`: :func:`controllers.policies._pitch_actions` of a batch.
+* :func:`riccati_2x1`: the backward recursion of
+  :func:`controllers.design.lqr._riccati_2x1`, a compiled loop over the steps.
+
+Without numba (or with ``HYPERGYM_NUMBA=0``) :data:`ENABLED` is false and the numpy code runs.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+
+__all__ = ["ENABLED", "pitch_actions", "riccati_2x1"]
+
+try:
+    if os.environ.get("HYPERGYM_NUMBA", "1") == "0":
+        raise ImportError("disabled by HYPERGYM_NUMBA=0")
+    from numba import njit
+except ImportError:  # pragma: no cover - numba is optional
+    ENABLED = False
+
+    def njit(*args: Any, **kwargs: Any) -> Any:
+        """No numba: the plain Python function (never called on the hot path)."""
+        return (lambda f: f) if not args or not callable(args[0]) else args[0]
+else:
+    ENABLED = True
+
+
+@njit(cache=True)
+def pitch_actions(K: Any, obs: Any, delta_max: float, deg: float,
+                  out: Any) -> None:  # pragma: no cover - compiled
+    """``out[i, 0] = clip(-(K_i0 o_i0 + K_i1 o_i1) deg / delta_max, -1, 1)`` in float32."""
+    for i in range(K.shape[0]):
+        d = K[i, 0] * np.float64(obs[i, 0]) + K[i, 1] * np.float64(obs[i, 1])
+        d = -d
+        d = d * deg
+        d = d / delta_max
+        if d < -1.0:  # np.maximum and np.minimum: a NaN stays NaN
+            d = -1.0
+        if d > 1.0:
+            d = 1.0
+        out[i, 0] = np.float32(d)
+
+
+@njit(cache=True)
+def riccati_2x1(Ph: Any, G: Any, q11: float, q12: float, q22: float, r: float, P: Any,
+                K: Any) -> None:  # pragma: no cover - compiled
+    """The recursion of :func:`controllers.design.lqr._riccati_2x1`, plant by plant."""
+    M, N = G.shape[0], G.shape[1]
+    for i in range(M):
+        p11, p12, p22 = P[i, N, 0, 0], P[i, N, 0, 1], P[i, N, 1, 1]
+        for k in range(N - 1, -1, -1):
+            a, b, c, d = Ph[i, k, 0, 0], Ph[i, k, 0, 1], Ph[i, k, 1, 0], Ph[i, k, 1, 1]
+            g1, g2 = G[i, k, 0], G[i, k, 1]
+            pg1 = p11 * g1 + p12 * g2
+            pg2 = p12 * g1 + p22 * g2
+            gpg = g1 * pg1 + g2 * pg2
+            gpf1 = pg1 * a + pg2 * c
+            gpf2 = pg1 * b + pg2 * d
+            s = r + gpg
+            k1 = gpf1 / s
+            k2 = gpf2 / s
+            a11 = a - g1 * k1
+            a12 = b - g1 * k2
+            a21 = c - g2 * k1
+            a22 = d - g2 * k2
+            b11 = p11 * a11 + p12 * a21
+            b12 = p11 * a12 + p12 * a22
+            b21 = p12 * a11 + p22 * a21
+            b22 = p12 * a12 + p22 * a22
+            n11 = q11 + a * b11 + c * b21
+            n12 = q12 + a * b12 + c * b22
+            n21 = q12 + b * b11 + d * b21
+            n22 = q22 + b * b12 + d * b22
+            p11 = n11
+            p12 = 0.5 * (n12 + n21)
+            p22 = n22
+            K[i, k, 0, 0] = k1
+            K[i, k, 0, 1] = k2
+            P[i, k, 0, 0] = p11
+            P[i, k, 0, 1] = p12
+            P[i, k, 1, 0] = p12
+            P[i, k, 1, 1] = p22
