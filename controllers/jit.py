@@ -90,3 +90,30 @@ def riccati_2x1(Ph: Any, G: Any, q11: float, q12: float, q22: float, r: float, P
             P[i, k, 0, 1] = p12
             P[i, k, 1, 0] = p12
             P[i, k, 1, 1] = p22
+
+
+@njit(cache=True)
+def table_pitch_actions(table: Any, bits: Any, t_bits: Any, obs: Any, delta_max: float,
+                        deg: float, out: Any) -> bool:  # pragma: no cover - compiled
+    """:func:`pitch_actions` of row ``i`` with the gains ``table[k_i, i, 0]`` of its step.
+
+    ``k_i`` is the step whose time has the bits ``t_bits[i]`` (``bits``: the step times'
+    bits, increasing as the times are), as :meth:`controllers.policies.StepTimes.steps` finds
+    it; False (``out`` unusable) if a row's time is no step's.
+    """
+    n = bits.shape[0]
+    for i in range(t_bits.shape[0]):
+        # the times are positive or zero, so their bits increase with them: a binary search
+        k = np.searchsorted(bits, t_bits[i])
+        if k >= n or bits[k] != t_bits[i]:
+            return False
+        d = table[k, i, 0, 0] * np.float64(obs[i, 0]) + table[k, i, 0, 1] * np.float64(obs[i, 1])
+        d = -d
+        d = d * deg
+        d = d / delta_max
+        if d < -1.0:
+            d = -1.0
+        if d > 1.0:
+            d = 1.0
+        out[i, 0] = np.float32(d)
+    return True

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from controllers.policies import TVLQR, ScheduledFeedback, StepTimes, feedback_actions
+from controllers import jit
+from controllers.policies import _DEG, TVLQR, ScheduledFeedback, StepTimes, feedback_actions
 
 __all__ = ["JointFeedback", "act_jointly", "feedback_groups"]
 
@@ -125,6 +126,11 @@ class JointFeedback:
         self._all = np.arange(n)
         self._table: NDArray[np.float64] | None = None
         self._tried = not tabulate
+        # a pitch law (feedback_actions' scalar sum) whose step times are non-negative (their
+        # bits then increase with them): controllers.jit.table_pitch_actions
+        self._pitch = (jit.ENABLED and tabulate and self._key[0] == (1, 2)
+                       and bool(self._steps.times[0] >= 0.0) and _contiguous_1d(self._steps._bits))
+        self._delta_max = float(self._key[2][0]) if self._pitch else 0.0
 
     def _gains_table(self) -> NDArray[np.float64] | None:
         """Every row's gains at every step, ``(n_steps + 1, rows, m, n)``, or None if too big."""
@@ -152,7 +158,21 @@ class JointFeedback:
     def act(self, obs: NDArray[Any], t: NDArray[np.float64]) -> NDArray[np.float32]:
         """The actions of the rows, ``(rows, m)``, from the whole batch's ``obs`` and ``t``."""
         take = self.take
+        if self._pitch:  # the table's gains and the pitch law in one compiled call
+            table = self._gains_table()
+            ts = t[take]
+            if table is not None and type(ts) is np.ndarray and ts.dtype == np.float64:
+                o = obs[take]
+                out = np.empty((len(o), 1), dtype=np.float32)
+                if jit.table_pitch_actions(table, self._steps._bits, ts.view(np.int64), o,
+                                           self._delta_max, _DEG, out):
+                    return out
         return feedback_actions(self.gains(t[take]), obs[take], *self._key[1:])
+
+
+def _contiguous_1d(a: NDArray[Any]) -> bool:
+    """Whether ``a`` is a contiguous 1-D array."""
+    return a.ndim == 1 and bool(a.flags.c_contiguous)
 
 
 def act_jointly(controllers: list[Any], obs: NDArray[Any], t: NDArray[np.float64],
