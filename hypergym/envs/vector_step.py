@@ -93,17 +93,18 @@ class BatchStep:
         if self.jit:
             spec_noise = spec.sensor_noise if core.sensor is not None else None
             self.noisy = spec_noise is not None
-            self.s = (np.ascontiguousarray(np.broadcast_to(np.asarray(spec_noise, float), (n,)))
+            # writable copies: a read-only array would be another type (another compilation)
+            self.s = (np.array(np.broadcast_to(np.asarray(spec_noise, float), (n,)))
                       if spec_noise is not None else np.zeros(n))
             self.no_noise = np.zeros((1, n))
             self.no_gusts = np.zeros((N, 0))
             assert core.q_pair is not None and core.r_pair is not None
             self.q = (*core.q_pair, core.r_pair)
-            self.limits_c = np.ascontiguousarray(spec.limits, dtype=np.float64)
-            self.to_obs_c = np.ascontiguousarray(spec.to_obs, dtype=np.float64)
+            self.limits_c = np.array(spec.limits, dtype=np.float64)
+            self.to_obs_c = np.array(spec.to_obs, dtype=np.float64)
             self.M: FloatArray | None = None  # the nominal transitions, at the first step
             self.slots = core.slots
-            self.div = np.ascontiguousarray(core.divisors, dtype=np.float64)
+            self.div = np.array(core.divisors, dtype=np.float64)
             self.cols = (np.ascontiguousarray(core.gust_cols, dtype=np.intp) if core.gusts
                          is not None else np.zeros(0, dtype=np.intp))
         self.gen = -1
