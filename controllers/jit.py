@@ -1,4 +1,4 @@
-r"""Optional numba kernels of the controllers (a prototype: numba is not a dependency).
+r"""Compiled kernels of the controllers' batched laws, where numba is installed.
 
 Each kernel does, element by element, the IEEE float64 operations of the numpy code it stands
 for, on the same operands in the same order, compiled without ``fastmath`` (so LLVM never
@@ -6,49 +6,53 @@ contracts a product and a sum into an FMA): the same bits, in one compiled call 
 numpy call per operation.
 
 * :func:`pitch_actions`: :func:`controllers.policies._pitch_actions` of a batch.
+* :func:`table_pitch_actions`: the same law with each row's gains looked up in a table of
+  every row at every step (:class:`controllers.joint_feedback.JointFeedback`).
 * :func:`riccati_2x1`: the backward recursion of
   :func:`controllers.design.lqr._riccati_2x1`, a compiled loop over the steps.
 
-Without numba (or with ``HYPERGYM_NUMBA=0``) :data:`ENABLED` is false and the numpy code runs.
+numba is the optional ``fast`` extra (installed by ``make``). Without it, or with
+``HYPERGYM_NUMBA=0``, :data:`ENABLED` is false and the numpy code runs, with the same numbers
+(``tests/test_jit.py``). The compiled code is cached next to the module (``cache=True``): the
+first run after an install or an edit compiles it (about 2 s for the env's and these).
 """
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 import numpy as np
 
-__all__ = ["ENABLED", "pitch_actions", "riccati_2x1"]
+from hypergym.compiled import ENABLED, njit
 
-try:
-    if os.environ.get("HYPERGYM_NUMBA", "1") == "0":
-        raise ImportError("disabled by HYPERGYM_NUMBA=0")
-    from numba import njit
-except ImportError:  # pragma: no cover - numba is optional
-    ENABLED = False
+__all__ = ["ENABLED", "pitch_actions", "riccati_2x1", "table_pitch_actions"]
 
-    def njit(*args: Any, **kwargs: Any) -> Any:
-        """No numba: the plain Python function (never called on the hot path)."""
-        return (lambda f: f) if not args or not callable(args[0]) else args[0]
-else:
-    ENABLED = True
+
+
+@njit(cache=True)
+def _pitch_law(k_alpha: float, k_q: float, o_alpha: Any, o_q: Any, delta_max: float,
+               deg: float) -> Any:  # pragma: no cover - compiled
+    """One row of ``_pitch_actions``: ``clip(-(k_a o_a + k_q o_q) deg / delta_max, -1, 1)``.
+
+    The observations cast to float64, the command rounded to float32 once.
+    """
+    d = k_alpha * np.float64(o_alpha) + k_q * np.float64(o_q)
+    d = -d
+    d = d * deg
+    d = d / delta_max
+    if d < -1.0:  # np.maximum and np.minimum: a NaN stays NaN
+        d = np.float64(-1.0)
+    if d > 1.0:
+        d = np.float64(1.0)
+    return np.float32(d)
 
 
 @njit(cache=True)
 def pitch_actions(K: Any, obs: Any, delta_max: float, deg: float,
                   out: Any) -> None:  # pragma: no cover - compiled
-    """``out[i, 0] = clip(-(K_i0 o_i0 + K_i1 o_i1) deg / delta_max, -1, 1)`` in float32."""
+    """``out[i, 0]``: the pitch law of row ``i`` with its gains ``K[i] (2,)``."""
     for i in range(K.shape[0]):
-        d = K[i, 0] * np.float64(obs[i, 0]) + K[i, 1] * np.float64(obs[i, 1])
-        d = -d
-        d = d * deg
-        d = d / delta_max
-        if d < -1.0:  # np.maximum and np.minimum: a NaN stays NaN
-            d = -1.0
-        if d > 1.0:
-            d = 1.0
-        out[i, 0] = np.float32(d)
+        out[i, 0] = _pitch_law(K[i, 0], K[i, 1], obs[i, 0], obs[i, 1], delta_max, deg)
 
 
 @njit(cache=True)
@@ -107,13 +111,6 @@ def table_pitch_actions(table: Any, bits: Any, t_bits: Any, obs: Any, delta_max:
         k = np.searchsorted(bits, t_bits[i])
         if k >= n or bits[k] != t_bits[i]:
             return False
-        d = table[k, i, 0, 0] * np.float64(obs[i, 0]) + table[k, i, 0, 1] * np.float64(obs[i, 1])
-        d = -d
-        d = d * deg
-        d = d / delta_max
-        if d < -1.0:
-            d = -1.0
-        if d > 1.0:
-            d = 1.0
-        out[i, 0] = np.float32(d)
+        out[i, 0] = _pitch_law(table[k, i, 0, 0], table[k, i, 0, 1], obs[i, 0], obs[i, 1],
+                               delta_max, deg)
     return True

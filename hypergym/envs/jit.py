@@ -1,4 +1,4 @@
-r"""Optional numba kernels of the vector env's step (a prototype: numba is not a dependency).
+r"""A compiled kernel of the vector env's step, where numba is installed.
 
 Where numba imports, :func:`pair_step` does in one compiled call what
 :class:`~hypergym.envs.vector_step.BatchStep` does in some twenty numpy calls for a two-state
@@ -11,30 +11,21 @@ numpy's elementwise loops, compiled without ``fastmath`` (LLVM then never contra
 and a sum into an FMA), so the results are the same bits. The gusts' BLAS products and every
 random draw stay numpy's.
 
-Without numba (or with ``HYPERGYM_NUMBA=0``) :data:`ENABLED` is false and the numpy path runs.
+numba is the optional ``fast`` extra (installed by ``make``). Without it, or with
+``HYPERGYM_NUMBA=0``, :data:`ENABLED` is false and the numpy path runs, with the same numbers
+(``tests/test_envs_jit.py``; and the vector env is checked against the scalar one).
 """
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 import numpy as np
 
+from hypergym.compiled import ENABLED, njit
+
 __all__ = ["ENABLED", "pair_step"]
 
-try:
-    if os.environ.get("HYPERGYM_NUMBA", "1") == "0":
-        raise ImportError("disabled by HYPERGYM_NUMBA=0")
-    from numba import njit
-except ImportError:  # pragma: no cover - numba is optional
-    ENABLED = False
-
-    def njit(*args: Any, **kwargs: Any) -> Any:
-        """No numba: the plain Python function (never called on the hot path)."""
-        return (lambda f: f) if not args or not callable(args[0]) else args[0]
-else:
-    ENABLED = True
 
 
 @njit(cache=True)
