@@ -104,7 +104,7 @@ def _run(layers: list[Layer], z: FloatArray) -> FloatArray:
     for W, b, f in layers:
         z = z @ W.T
         if b is not None:
-            z = z + b
+            z += b  # in place: the product is a new array
         if f is not None:
             z = f(z)
     return z

@@ -79,11 +79,15 @@ class NormalStreams:
         self._left = 0
         """Draws that every environment has left in its block, at least: while there are, a
         draw of all of them needs no look at their positions."""
+        self._same = -1
+        """The position every environment is at, when they all are at one (their blocks were
+        refilled together): a draw of all of them is then a slice of the blocks; else -1."""
 
     def clear(self, index: NDArray[np.intp] | slice) -> None:
         """Discard the undrawn rest of the blocks of environments ``index``."""
         self._i[index] = self.steps
         self._left = 0
+        self._same = -1
 
     def next(self, rngs: Sequence[np.random.Generator],
              index: NDArray[np.intp] | None = None) -> NDArray[np.float64]:
@@ -100,9 +104,13 @@ class NormalStreams:
             return self._blocks[:, p]
         if index is None and self._left > 0:
             pos = self._i
-            out = self._blocks[self._all, pos]
+            p = self._same
+            # the same values as the indexed draw, a copy: the blocks are refilled in place
+            out = self._blocks[:, p].copy() if p >= 0 else self._blocks[self._all, pos]
             pos += 1
             self._left -= 1
+            if p >= 0:
+                self._same = p + 1
             return out
         idx = self._all if index is None else index
         pos = self._i[idx]
@@ -113,4 +121,6 @@ class NormalStreams:
         out = self._blocks[idx, pos]
         self._i[idx] = pos + 1
         self._left = self.steps - int(self._i.max()) if index is None else 0
+        first = int(self._i[0])
+        self._same = first if index is None and bool(np.all(self._i == first)) else -1
         return out
