@@ -8,6 +8,9 @@ numpy call per operation.
 * :func:`pitch_actions`: :func:`controllers.policies._pitch_actions` of a batch.
 * :func:`table_pitch_actions`: the same law with each row's gains looked up in a table of
   every row at every step (:class:`controllers.joint_feedback.JointFeedback`).
+* :func:`tanh_rows`: :func:`controllers.rl.actor.tanh` of a 2-D array (the C library's
+  ``exp``, which numpy's float64 ``exp`` also calls where it has no vectorised one of its
+  own: everywhere but on AVX-512).
 * :func:`riccati_2x1`: the backward recursion of
   :func:`controllers.design.lqr._riccati_2x1`, a compiled loop over the steps.
 
@@ -19,13 +22,14 @@ first run after an install or an edit compiles it (about 2 s for the env's and t
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from hypergym.compiled import ENABLED, njit
 
-__all__ = ["ENABLED", "pitch_actions", "riccati_2x1", "table_pitch_actions"]
+__all__ = ["ENABLED", "pitch_actions", "riccati_2x1", "table_pitch_actions", "tanh_rows"]
 
 
 
@@ -114,3 +118,17 @@ def table_pitch_actions(table: Any, bits: Any, t_bits: Any, obs: Any, delta_max:
         out[i, 0] = _pitch_law(table[k, i, 0, 0], table[k, i, 0, 1], obs[i, 0], obs[i, 1],
                                delta_max, deg)
     return True
+
+
+@njit(cache=True)
+def tanh_rows(v: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """``out = sign(v) (1 - e) / (e + 1)`` with ``e = exp(-2 |v|)``, for a 2-D ``v``.
+
+    The operations of :func:`controllers.rl.actor.tanh`, element by element.
+    """
+    n, m = v.shape
+    for i in range(n):
+        for j in range(m):
+            x = v[i, j]
+            e = math.exp(-2.0 * abs(x))
+            out[i, j] = math.copysign((1.0 - e) / (e + 1.0), x)
