@@ -67,6 +67,14 @@ def tanh(v: FloatArray) -> FloatArray:
     return np.copysign(e, v, out=e)
 
 
+def _tanh_layer(z: FloatArray) -> FloatArray:
+    """:func:`tanh` of a layer's output, a new C-contiguous 2-D float64 array: in place."""
+    if jit.ENABLED:
+        jit.tanh_rows(z, z)  # element by element: each read before it is written
+        return z
+    return tanh(z)
+
+
 def network_layers(module: Any) -> tuple[list[Layer], int | None]:
     """A torch MLP as numpy layers ``(W, b, activation)``, and its zero-state difference.
 
@@ -88,7 +96,7 @@ def network_layers(module: Any) -> tuple[list[Layer], int | None]:
     from controllers.rl.zero_offset import ZeroStateDifference
 
     acts: dict[type, Callable[[FloatArray], FloatArray]] = {
-        nn.Tanh: tanh, nn.ReLU: lambda v: np.maximum(v, 0.0)}
+        nn.Tanh: _tanh_layer, nn.ReLU: lambda v: np.maximum(v, 0.0)}
     if isinstance(module, ZeroStateDifference):
         inner, _ = network_layers(module.net)
         return inner, module.n_states
