@@ -17,7 +17,9 @@ user's run pays it:
 The serial paths share this process's nominals and imports, so both are done first and timed
 apart: the nominals of the scenarios, and the imports of torch, stable-baselines3 and
 ``torch._dynamo`` (which the first policy load imports, through the optimizer that SB3's
-``load`` builds): the first learned run would otherwise pay them alone. The ratios are given
+``load`` builds): the first learned run would otherwise pay them alone; and numba's one-time
+set-up with the compiled kernels' loads (:func:`_warm`), which the first timed path would
+otherwise pay alone. The pool's workers pay all of these inside its time. The ratios are given
 both ways: ``speedup`` of the flights alone (the serial paths' times without the nominals)
 and ``speedup_cold``, every path with the nominals as a fresh ``hypergym compare`` pays
 them (a serial path's time plus the nominals' ``nominal_s``; the pool computes its own, each
@@ -48,6 +50,30 @@ def _strip(results: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _warm() -> float:
+    """Pay numba's one-time set-up and the compiled kernels' loads once, before any timing.
+
+    The first compiled call of a process sets numba up (about 0.35 s) and each kernel's first
+    call loads it from the cache: whichever path ran first would pay that alone (the batched
+    one; the per-episode runner calls the Riccati and tanh kernels too). A short comparison of
+    both kinds of controller on the 100x-compressed Shuttle, clean and disturbed, one episode,
+    on both paths. Returns its wall time (s).
+    """
+    from controllers.compare import Scenario
+    from controllers.compare.runner import run_comparison
+    from controllers.compare.scenarios import DISTURBED
+
+    tiny = [Scenario("shuttle-x100", "shuttle", compression=100.0),
+            Scenario("shuttle-x100-disturbed", "shuttle", compression=100.0,
+                     env_kwargs=DISTURBED)]
+    t0 = time.perf_counter()
+    for batch in (True, False):
+        with tempfile.TemporaryDirectory() as tmp:
+            run_comparison(tiny, Path(tmp), episodes=1, controllers=DESIGNED + LEARNED,
+                           progress=False, batch=batch)
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     """Time both paths for each controller group; print and write the results."""
     from controllers.compare.runner import run_comparison
@@ -70,6 +96,7 @@ def main() -> None:
     import controllers.rl  # noqa: F401  (torch and stable-baselines3)
 
     import_s = time.perf_counter() - t0
+    warm_s = _warm()
     groups: list[dict[str, Any]] = []
     for label, names in (("designed", DESIGNED), ("learned", LEARNED)):
         timing: dict[str, float] = {}
@@ -94,7 +121,8 @@ def main() -> None:
                        "equal": all(_strip(found[p]) == _strip(found["per_episode"])
                                     for p in ("batched", "processes"))})
     print(f"nominals of {len(chosen)} scenarios: {nominal_s:.1f} s, imports of torch, "
-          f"stable-baselines3 and torch._dynamo: {import_s:.1f} s (once per process)")
+          f"stable-baselines3 and torch._dynamo: {import_s:.1f} s, the compiled kernels' "
+          f"set-up (a warm-up comparison): {warm_s:.1f} s (once per process)")
     for g in groups:
         print(f"{g['group']} ({', '.join(g['controllers'])}): per-episode "
               f"{g['per_episode_s']:.1f} s, batched {g['batched_s']:.1f} s "
@@ -105,6 +133,7 @@ def main() -> None:
     write_results(Path(__file__).parent / "results" / "compare_end_to_end.json",
                   {"episodes": args.episodes, "scenarios": list(SCENARIOS),
                    "workers": args.workers, "nominal_s": nominal_s, "import_s": import_s,
+                   "warm_s": warm_s,
                    "groups": groups})
 
 

@@ -379,6 +379,8 @@ class ZeroControl:
     """
 
     name = "open-loop"
+    rowwise = True
+    """Any batch acts row by row (:class:`~controllers.protocol.Controller`)."""
 
     def __init__(self, n_actions: int = 1) -> None:
         self.n_actions = int(n_actions)

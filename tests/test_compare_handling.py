@@ -214,17 +214,17 @@ def test_controllers_that_flew_together_are_linearised_as_each_alone():
 
 @pytest.mark.parametrize(("name", "n_seeds"), [("shuttle-x100", 21), ("mc-lat-fast-disturbed", 3)])
 def test_rowwise_controllers_are_linearised_on_all_samples_at_once_as_one_by_one(name, n_seeds):
-    """The learned actors and a scheduled design say ``rowwise``: every sample of every record
-    in one batch per state and sign (4,200 rows for 21 records: as large as a comparison's
-    batch of 20 seeds, where BLAS may split the rows among threads), the same gains, bit for
-    bit, as the per-episode path's single calls."""
+    """The learned actors, a scheduled design and the open loop say ``rowwise``: every sample
+    of every record in one batch per state and sign (4,200 rows for 21 records: as large as a
+    comparison's batch of 20 seeds, where BLAS may split the rows among threads), the same
+    gains, bit for bit, as the per-episode path's single calls."""
     from controllers.compare.batch import fly_group
     from hypergym.envs.row_block import RowBlock
 
     sc = (Scenario(name, "shuttle", compression=100.0) if name == "shuttle-x100" else
           Scenario(name, "minor-circle", loop="lat", r_bar=0.5, eps=1e-2,
                    env_kwargs={"randomize": True}))
-    names, seeds = ("ppo", "ppo-residual", "gms"), list(range(3, 3 + n_seeds))
+    names, seeds = ("ppo", "ppo-residual", "gms", "open-loop"), list(range(3, 3 + n_seeds))
     S = len(seeds)
     venv = sc.make_vec_env(len(names) * S)
     ctrls = [build_controllers(sc, RowBlock(venv, i * S, S), (n,))[0][0]
