@@ -15,9 +15,10 @@ numpy call per operation.
   :func:`controllers.design.lqr._riccati_2x1`, a compiled loop over the steps.
 
 numba is the optional ``fast`` extra (installed by ``make``). Without it, or with
-``HYPERGYM_NUMBA=0``, :data:`ENABLED` is false and the numpy code runs, with the same numbers
-(``tests/test_jit.py``). The compiled code is cached next to the module (``cache=True``): the
-first run after an install or an edit compiles it (about 2 s for the env's and these).
+``HYPERGYM_NUMBA=0``, :data:`hypergym.compiled.ENABLED` is false and the numpy code runs,
+with the same numbers (``tests/test_jit.py``). The compiled code is cached next to the module
+(``cache=True``): the first run after an install or an edit compiles it (about 2 s for the
+env's and these).
 """
 
 from __future__ import annotations

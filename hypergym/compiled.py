@@ -1,11 +1,11 @@
 """Whether numba compiles the optional kernels, and the decorator that does it.
 
-numba is the optional ``fast`` extra (``make`` installs it). :data:`ENABLED` is True when it
+numba is the optional ``fast`` extra (``make`` installs it). ``ENABLED`` is True when it
 imports and ``HYPERGYM_NUMBA`` is not ``0``; :data:`njit` is then numba's (``cache=True``
 writes the compiled code next to the module, so it is compiled once after an install or an
 edit), and otherwise a decorator that leaves the function as it is, for the numpy code to run
 instead. The kernels (:mod:`hypergym.envs.jit`, :mod:`controllers.jit`) and their callers test
-:data:`ENABLED` of their own module, which tests can switch off.
+``ENABLED`` of their own module, which tests can switch off.
 """
 
 from __future__ import annotations
@@ -32,4 +32,8 @@ def _load() -> tuple[bool, Callable[..., Any]]:
     return True, compiled
 
 
-ENABLED, njit = _load()
+_LOADED = _load()
+ENABLED: bool = _LOADED[0]
+"""Whether numba compiles the kernels (it imports and ``HYPERGYM_NUMBA`` is not ``0``)."""
+njit: Callable[..., Any] = _LOADED[1]
+"""numba's ``njit``, or, without it, a decorator that returns the function unchanged."""

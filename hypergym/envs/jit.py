@@ -12,8 +12,9 @@ and a sum into an FMA), so the results are the same bits. The gusts' BLAS produc
 random draw stay numpy's.
 
 numba is the optional ``fast`` extra (installed by ``make``). Without it, or with
-``HYPERGYM_NUMBA=0``, :data:`ENABLED` is false and the numpy path runs, with the same numbers
-(``tests/test_envs_jit.py``; and the vector env is checked against the scalar one).
+``HYPERGYM_NUMBA=0``, :data:`hypergym.compiled.ENABLED` is false and the numpy path runs,
+with the same numbers (``tests/test_envs_jit.py``; and the vector env is checked against the
+scalar one).
 """
 
 from __future__ import annotations
