@@ -32,7 +32,7 @@ Layer = tuple[FloatArray, FloatArray | None, Callable[[FloatArray], FloatArray] 
 
 
 def tanh(v: FloatArray) -> FloatArray:
-    """``tanh(v)`` in float64 from numpy's vectorised ``exp``: ``sign(v) (1 - e) / (1 + e)``.
+    """``tanh(v)`` in float64 through ``exp``: ``sign(v) (1 - e) / (1 + e)``.
 
     With ``e = exp(-2 |v|)`` in ``(0, 1]`` nothing overflows, and the result is odd bit for bit
     (``tanh(-v) = -tanh(v)``, zeros keep their sign). It is within 2.3e-16 of the C library's
