@@ -57,7 +57,7 @@ def test_the_compiled_step_is_the_numpy_step_bit_for_bit(kind, monkeypatch):
     assert ours == theirs
 
 
-def test_the_compiled_step_is_only_for_two_state_one_input_plants(monkeypatch):
+def test_the_compiled_step_is_only_for_two_state_one_input_plants():
     venv = Scenario("mc-lat-fast", "minor-circle", loop="lat", r_bar=0.5,
                     eps=1e-2).make_vec_env(2)
     assert venv.unwrapped._fast.jit is False
