@@ -75,6 +75,10 @@ class SeededMemo(Generic[V]):
     def __contains__(self, key: object) -> bool:
         return key in self._values
 
+    def __len__(self) -> int:
+        """How many values are held (at most ``maxsize``)."""
+        return len(self._values)
+
     def cache_clear(self) -> None:
         """Forget every value (the next call of each key builds it again)."""
         self._values.clear()

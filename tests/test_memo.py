@@ -49,11 +49,11 @@ def test_the_least_recently_used_value_goes_first():
     memo(2)
     memo(1)  # 2 is now the least recently used
     memo(3)
-    assert (1,) in memo and (3,) in memo and (2,) not in memo
+    assert (1,) in memo and (3,) in memo and (2,) not in memo and len(memo) == 2
     memo(2)
     assert calls == [(1, None), (2, None), (3, None), (2, None)]
     memo.cache_clear()
-    assert (1,) not in memo
+    assert (1,) not in memo and len(memo) == 0
 
 
 @pytest.mark.parametrize("maxsize", [0, -1, 2.0, True, "4"])

@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controllers.design.pitch import PitchSpec
+from hypergym.memo import SeededMemo
 from hypergym.models import PitchModel
 
 __all__ = ["CRITERIA_KEYS", "EPISODE_KEYS", "HALF", "HQ_KEYS", "SPEC_BAND", "SPEC_KEYS",
@@ -130,30 +131,24 @@ class PitchSpecMeter:
     def __init__(self, model: PitchModel, spec: PitchSpec, keep: int = 4) -> None:
         self.model = model
         self.spec = spec
-        self.keep = int(keep)
-        self._grids: dict[bytes, tuple[FloatArray, FloatArray, FloatArray, FloatArray,
-                                       NDArray[np.bool_]]] = {}
+        self._grids = SeededMemo(self._grid, maxsize=int(keep))
 
-    def _grid(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray,
-                                             NDArray[np.bool_]]:
-        key = t.tobytes()
-        if key in self._grids:
-            return self._grids[key]
+    def _grid(self, key: bytes) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray,
+                                          NDArray[np.bool_]]:
+        """The grid's part, for the times whose float64 bytes are ``key``."""
+        t = np.frombuffer(key, dtype=np.float64)
         model, spec = self.model, self.spec
         sig = spec.sigma(model, t)
         wd = spec.omega_n(model, t) * math.sqrt(1 - spec.zeta**2)
         Z = -model.A(t)[:, 0, 0]
         spec_env = np.exp(-np.concatenate([[0.0], np.cumsum(0.5 * (sig[1:] + sig[:-1])
                                                             * np.diff(t))]))
-        window = spec_env >= 1e-3
-        if len(self._grids) >= self.keep:
-            self._grids.pop(next(iter(self._grids)))
-        self._grids[key] = (sig, wd, Z, spec_env, window)
-        return sig, wd, Z, spec_env, window
+        return sig, wd, Z, spec_env, spec_env >= 1e-3
 
     def deviation(self, rec: EpisodeRecord) -> float:
         """``max |ln((E / E_0) / spec)|`` over the window (module notes; NaN if undefined)."""
-        sig, wd, Z, spec_env, window = self._grid(np.asarray(rec.t, dtype=np.float64))
+        t = np.ascontiguousarray(rec.t, dtype=np.float64)
+        sig, wd, Z, spec_env, window = self._grids(t.tobytes())
         a, dq = rec.x[:, 0], rec.x[:, 1]
         E = np.sqrt(a**2 + ((dq - Z * a + sig * a) / wd) ** 2)
         if E[0] == 0 or not window.any():

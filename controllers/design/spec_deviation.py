@@ -40,6 +40,7 @@ from controllers.design.placement import balance
 from controllers.design.schedule import GainSchedule
 from controllers.gms.clock import FloatArray
 from controllers.gms.modal import modal_family
+from hypergym.memo import SeededMemo
 
 __all__ = ["SpecDeviation", "SpecMeter", "interference_bound", "other_pair_forcing",
            "spec_deviation"]
@@ -129,12 +130,11 @@ class SpecMeter:
         self.floor = float(floor)
         self.min_fraction = float(min_fraction)
         self.keep = int(keep)
-        self._bases: dict[bytes, tuple[Any, FloatArray, FloatArray]] = {}
+        self._bases = SeededMemo(self._basis, maxsize=self.keep)
 
-    def _basis(self, tt: FloatArray) -> tuple[Any, FloatArray, FloatArray]:
-        key = tt.tobytes()
-        if key in self._bases:
-            return self._bases[key]
+    def _basis(self, key: bytes) -> tuple[Any, FloatArray, FloatArray]:
+        """The grid's part, for the times whose float64 bytes are ``key``."""
+        tt = np.frombuffer(key, dtype=np.float64)
         d = self.schedule.design
         assert isinstance(d, LoopDesign)
         A, B = d.ltv.matrices(tt, d.loop)
@@ -145,9 +145,6 @@ class SpecMeter:
         fam = modal_family(tt, Acl, output=[fast, fast, slow, slow], reference=d.targets(tt))
         s0 = 1.0 / balance(Acl[:1])[0]
         spec = np.exp(-cumulative_trapezoid(d.sigma(tt), tt, axis=0, initial=0.0))
-        if len(self._bases) >= self.keep:
-            self._bases.pop(next(iter(self._bases)))
-        self._bases[key] = (fam, s0, spec)
         return fam, s0, spec
 
     def __call__(self, t: ArrayLike, x: ArrayLike) -> SpecDeviation:
@@ -160,7 +157,7 @@ class SpecMeter:
             raise ValueError(f"x has shape {xx.shape}, expected {(tt.size, 4)}")
         d = self.schedule.design
         assert isinstance(d, LoopDesign)
-        fam, s0, spec = self._basis(tt)
+        fam, s0, spec = self._bases(np.ascontiguousarray(tt).tobytes())
         z_all = fam.amplitudes(xx)
         z = z_all[:, [0, 2]]
         size = 2 * np.abs(z[0]) * np.linalg.norm(fam.right[0][:, [0, 2]] * s0[:, None],
