@@ -1,0 +1,228 @@
+"""``hypergym compare --all`` for the designed controllers, per-episode against batched.
+
+    MPLBACKEND=Agg python benchmarks/compare_all.py --runner per-episode   # hours; resumable
+    MPLBACKEND=Agg python benchmarks/compare_all.py --runner batched
+    MPLBACKEND=Agg python benchmarks/compare_all.py --report
+
+The per-episode runner takes hours on ``--all`` (five or more: the 6-DoF entry alone flies
+14,374 steps of three RK4 sub-steps an episode, one row at a time), longer than one working
+session, so this benchmark times ``--all`` in units and can stop and resume between them:
+
+* the scenarios of ``--all`` (the main scenarios, then the sweeps, each name once, in the
+  order ``hypergym compare --all`` flies them; the model-mismatch scenarios flown on the
+  nonlinear equations last), 20 episodes, the designed controllers (:data:`DESIGNED`),
+  serial, each unit flown by :func:`controllers.compare.runner.run_comparison` into an empty
+  folder: its nominal, designs, flights, metrics and cache writes are inside its time, as in
+  a user's run;
+* ``batched`` (the default runner): a unit is a scenario, every controller through one
+  vector env, as ``hypergym compare`` flies it;
+* ``per-episode`` (``--per-episode``: one episode at a time through the scalar env): a unit
+  is a scenario and one controller, the scenario's time the sum of its controllers'. A
+  scenario's nominal and designs are cached in the process, so only its first controller
+  pays them, as in one run of the whole scenario;
+* after each unit its time and a digest of each controller's episode files are written
+  atomically to ``benchmarks/results/compare_all.json``; a run started again skips the
+  units it holds. The units run in one process share its caches (a circle's profile serves
+  every point of its eps sweep), as in one ``--all`` run; a resumed run pays again the
+  caches of the units before it, which the file records (``sessions``: the units timed in
+  each process);
+* ``--part i/n`` shares the units among ``n`` processes (every ``n``-th from the ``i``-th),
+  each with its own results file, merged by ``--report``. Each part pays a scenario's
+  nominal and shared designs once, so ``n`` parts overstate the per-episode time by at most
+  ``n - 1`` times the batched runner's (which includes them); and parts run side by side
+  share the machine's caches and memory bandwidth, which the closing figures measure by
+  timing a few units again alone.
+
+``--report`` prints the totals, the ratio on the scenarios timed both ways, any controller
+whose episodes differ between the runners (there should be none) and the slowest
+scenarios. The whole ``--all`` command of the batched runner is timed by the CLI itself
+(``hypergym compare --all``), not here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+DESIGNED = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
+RUNNERS = ("per-episode", "batched")
+RESULTS = Path(__file__).parent / "results" / "compare_all.json"
+
+
+def _digests(out: Path, scenario: str) -> dict[str, str]:
+    """SHA-256 of each controller's episode files (seed order) of ``scenario`` in ``out``."""
+    found = {}
+    for folder in sorted((out / "episodes" / scenario).iterdir()):
+        h = hashlib.sha256()
+        for f in sorted(folder.glob("*.json"), key=lambda f: int(f.stem)):
+            h.update(f.stem.encode() + b"\0" + f.read_bytes())
+        found[folder.name] = h.hexdigest()
+    return found
+
+
+def _load(path: Path) -> dict[str, Any]:
+    """The timings so far, or an empty record (a corrupt file is named and set aside)."""
+    from controllers.files import CorruptFileError, read_json
+
+    empty: dict[str, Any] = {"episodes": None, "controllers": list(DESIGNED),
+                             "runners": {r: {} for r in RUNNERS}, "sessions": []}
+    if not path.exists():
+        return empty
+    try:
+        data: dict[str, Any] = read_json(path, ("runners", "sessions"))
+    except CorruptFileError as exc:
+        aside = path.with_suffix(".corrupt.json")
+        os.replace(path, aside)
+        print(f"{exc}: moved to {aside}, starting again")
+        return empty
+    return data
+
+
+def _scenarios(only: str | None = None) -> list[Any]:
+    """The scenarios of ``--all``, each name once, the nonlinear ones last (module notes).
+
+    ``only``: comma-separated shell patterns of the names to keep (all by default).
+    """
+    from fnmatch import fnmatch
+
+    from controllers.compare.scenarios import scenarios
+
+    main_sc, sweep = scenarios(full=True)
+    seen: set[str] = set()
+    out = []
+    for sc in main_sc + sweep:
+        keep = only is None or any(fnmatch(sc.name, p) for p in only.split(","))
+        if keep and sc.name not in seen:
+            seen.add(sc.name)
+            out.append(sc)
+    return sorted(out, key=lambda sc: sc.fidelity == "nonlinear")  # stable: the CLI's order
+
+
+def _units(runner: str, only: str | None) -> list[tuple[Any, tuple[str, ...]]]:
+    """The units of ``runner``: each scenario with its controllers (module notes)."""
+    if runner == "batched":
+        return [(sc, DESIGNED) for sc in _scenarios(only)]
+    return [(sc, (c,)) for sc in _scenarios(only) for c in DESIGNED]
+
+
+def _key(name: str, controllers: tuple[str, ...]) -> str:
+    return name if len(controllers) > 1 else f"{name}/{controllers[0]}"
+
+
+def run(runner: str, episodes: int, path: Path, only: str | None = None,
+        part: tuple[int, int] = (1, 1)) -> None:
+    """Time every unit not yet timed for ``runner``, saving after each one.
+
+    ``part = (i, n)``: only every ``n``-th unit from the ``i``-th (1-based), for ``n``
+    processes sharing the work (module notes).
+    """
+    from tqdm import tqdm
+
+    from controllers.compare.runner import run_comparison
+    from controllers.files import atomic_write_json
+
+    data = _load(path)
+    if data["episodes"] not in (None, episodes):
+        raise SystemExit(f"{path} holds timings of {data['episodes']} episodes, not "
+                         f"{episodes}: move it aside to start again")
+    data["episodes"] = episodes
+    done: dict[str, Any] = data["runners"][runner]
+    i, n = part
+    todo = [(sc, cs) for sc, cs in _units(runner, only)[i - 1::n]
+            if _key(sc.name, cs) not in done]
+    session: dict[str, Any] = {"runner": runner, "started": time.strftime("%Y-%m-%d %H:%M:%S"),
+                               "part": f"{i}/{n}", "units": []}
+    data["sessions"].append(session)
+    bar = tqdm(todo, desc=runner, unit="unit")
+    for sc, cs in bar:
+        key = _key(sc.name, cs)
+        bar.set_postfix_str(key)
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            run_comparison([sc], Path(tmp) / "out", episodes=episodes, controllers=cs,
+                           progress=False, batch=runner == "batched")
+            seconds = time.perf_counter() - t0
+            digests = _digests(Path(tmp) / "out", sc.name)
+        done[key] = {"scenario": sc.name, "seconds": seconds, "digests": digests}
+        session["units"].append(key)
+        atomic_write_json(path, data)
+    report(_merged(path.parent))
+
+
+def _merged(folder: Path) -> dict[str, Any]:
+    """The units of every results file of this benchmark in ``folder`` (all parts)."""
+    data: dict[str, Any] = {"runners": {r: {} for r in RUNNERS}}
+    for f in sorted(folder.glob("compare_all*.json")):
+        if not f.name.endswith(".corrupt.json"):
+            for r, units in _load(f)["runners"].items():
+                data["runners"][r].update(units)
+    return data
+
+
+def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[str, Any]]:
+    """Per scenario whose units are all timed: its seconds and controllers' digests."""
+    out: dict[str, dict[str, Any]] = {}
+    for unit in units.values():
+        entry = out.setdefault(unit["scenario"], {"seconds": 0.0, "digests": {}})
+        entry["seconds"] += unit["seconds"]
+        entry["digests"].update(unit["digests"])
+    return {k: v for k, v in out.items() if len(v["digests"]) == n_controllers}
+
+
+def report(data: dict[str, Any]) -> None:
+    """Print the totals, the ratio, any episodes that differ and the slowest scenarios."""
+    names = [sc.name for sc in _scenarios()]
+    per, bat = (_by_scenario(data["runners"][r], len(DESIGNED)) for r in RUNNERS)
+    for r, got in zip(RUNNERS, (per, bat), strict=True):
+        total = sum(v["seconds"] for v in got.values())
+        print(f"{r}: {len(got)}/{len(names)} scenarios complete, {total:.1f} s")
+    both = [n for n in names if n in per and n in bat]
+    if not both:
+        return
+    tp = sum(per[n]["seconds"] for n in both)
+    tb = sum(bat[n]["seconds"] for n in both)
+    differ = [f"{n}/{c}" for n in both for c in DESIGNED
+              if per[n]["digests"][c] != bat[n]["digests"][c]]
+    print(f"on the {len(both)} scenarios timed both ways: per-episode {tp:.1f} s, batched "
+          f"{tb:.1f} s, {tp / tb:.2f}x; episodes differ for {len(differ)}: {differ}")
+    for n in sorted(both, key=lambda n: -per[n]["seconds"])[:10]:
+        print(f"  {n}: {per[n]['seconds']:.1f} s / {bat[n]['seconds']:.1f} s "
+              f"({per[n]['seconds'] / bat[n]['seconds']:.1f}x)")
+
+
+def main() -> None:
+    """Parse the options and run or report."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runner", choices=RUNNERS)
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--results", type=Path, default=None,
+                        help="results file (default: benchmarks/results/compare_all.json, "
+                             "or compare_all.part<i>of<n>.json with --part)")
+    parser.add_argument("--part", default="1/1",
+                        help="i/n: every n-th unit from the i-th, for n processes sharing "
+                             "the work, each with its own results file (default: 1/1)")
+    parser.add_argument("--only", default=None,
+                        help="comma-separated shell patterns of scenario names (default: all)")
+    parser.add_argument("--report", action="store_true")
+    args = parser.parse_args()
+    try:
+        i, n = (int(v) for v in args.part.split("/"))
+    except ValueError:
+        parser.error(f"--part {args.part!r}: expected i/n, e.g. 1/2")
+    if not 1 <= i <= n:
+        parser.error(f"--part {args.part!r}: i must lie in 1..n")
+    path = args.results or (RESULTS if n == 1 else RESULTS.with_name(
+        f"compare_all.part{i}of{n}.json"))
+    if args.report or args.runner is None:
+        report(_merged(path.parent))
+        return
+    run(args.runner, args.episodes, path, args.only, (i, n))
+
+
+if __name__ == "__main__":
+    main()
