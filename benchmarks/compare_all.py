@@ -26,12 +26,14 @@ session, so this benchmark times ``--all`` in units and can stop and resume betw
   every point of its eps sweep), as in one ``--all`` run; a resumed run pays again the
   caches of the units before it, which the file records (``sessions``: the units timed in
   each process);
-* ``--part i/n`` shares the units among ``n`` processes (every ``n``-th from the ``i``-th),
-  each with its own results file, merged by ``--report``. Each part pays a scenario's
-  nominal and shared designs once, so ``n`` parts overstate the per-episode time by at most
-  ``n - 1`` times the batched runner's (which includes them); and parts run side by side
-  share the machine's caches and memory bandwidth, which the closing figures measure by
-  timing a few units again alone.
+* ``--worker NAME`` shares the units among processes: each takes the next unit that no
+  results file holds and no live process has claimed (an exclusive claim file naming its
+  process, in ``compare_all.claims/``; a dead process's claim is taken over), and writes to
+  ``compare_all.NAME.json``; ``--report`` merges every file. Each process pays the nominal
+  and shared designs of the scenarios it touches, so ``n`` processes overstate the
+  per-episode time by at most ``n - 1`` times the batched runner's (which includes them);
+  and processes side by side share the machine's caches and memory bandwidth, which the
+  closing figures measure by timing a few units again alone.
 
 ``--report`` prints the totals, the ratio on the scenarios timed both ways, any controller
 whose episodes differ between the runners (there should be none) and the slowest
@@ -114,12 +116,35 @@ def _key(name: str, controllers: tuple[str, ...]) -> str:
     return name if len(controllers) > 1 else f"{name}/{controllers[0]}"
 
 
+def _claim(claims: Path, key: str) -> bool:
+    """Claim unit ``key`` for this process, unless a live process holds it."""
+    claims.mkdir(parents=True, exist_ok=True)
+    f = claims / (key.replace("/", "__") + ".claim")
+    for _ in range(2):
+        try:
+            fd = os.open(f, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(f.read_text() or "0")
+                os.kill(pid, 0)
+            except (ProcessLookupError, ValueError):  # its process is gone: take it over
+                f.unlink(missing_ok=True)
+                continue
+            except FileNotFoundError:
+                continue
+            return False
+        with os.fdopen(fd, "w") as fh:
+            fh.write(str(os.getpid()))
+        return True
+    return False
+
+
 def run(runner: str, episodes: int, path: Path, only: str | None = None,
-        part: tuple[int, int] = (1, 1)) -> None:
+        shared: bool = False) -> None:
     """Time every unit not yet timed for ``runner``, saving after each one.
 
-    ``part = (i, n)``: only every ``n``-th unit from the ``i``-th (1-based), for ``n``
-    processes sharing the work (module notes).
+    ``shared``: take only the units no results file holds and no live process has claimed
+    (``--worker``, module notes).
     """
     from tqdm import tqdm
 
@@ -132,15 +157,17 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
                          f"{episodes}: move it aside to start again")
     data["episodes"] = episodes
     done: dict[str, Any] = data["runners"][runner]
-    i, n = part
-    todo = [(sc, cs) for sc, cs in _units(runner, only)[i - 1::n]
-            if _key(sc.name, cs) not in done]
+    claims = path.parent / "compare_all.claims"
+    todo = [(sc, cs) for sc, cs in _units(runner, only) if _key(sc.name, cs) not in done]
     session: dict[str, Any] = {"runner": runner, "started": time.strftime("%Y-%m-%d %H:%M:%S"),
-                               "part": f"{i}/{n}", "units": []}
+                               "file": path.name, "units": []}
     data["sessions"].append(session)
     bar = tqdm(todo, desc=runner, unit="unit")
     for sc, cs in bar:
         key = _key(sc.name, cs)
+        if shared and (key in _merged(path.parent)["runners"][runner]
+                       or not _claim(claims, key)):
+            continue
         bar.set_postfix_str(key)
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
@@ -155,7 +182,7 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
 
 
 def _merged(folder: Path) -> dict[str, Any]:
-    """The units of every results file of this benchmark in ``folder`` (all parts)."""
+    """The units of every results file of this benchmark in ``folder`` (all workers)."""
     data: dict[str, Any] = {"runners": {r: {} for r in RUNNERS}}
     for f in sorted(folder.glob("compare_all*.json")):
         if not f.name.endswith(".corrupt.json"):
@@ -202,26 +229,22 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--results", type=Path, default=None,
                         help="results file (default: benchmarks/results/compare_all.json, "
-                             "or compare_all.part<i>of<n>.json with --part)")
-    parser.add_argument("--part", default="1/1",
-                        help="i/n: every n-th unit from the i-th, for n processes sharing "
-                             "the work, each with its own results file (default: 1/1)")
+                             "or compare_all.NAME.json with --worker)")
+    parser.add_argument("--worker", default=None,
+                        help="share the units with other processes run with their own "
+                             "--worker names (module notes)")
     parser.add_argument("--only", default=None,
                         help="comma-separated shell patterns of scenario names (default: all)")
     parser.add_argument("--report", action="store_true")
     args = parser.parse_args()
-    try:
-        i, n = (int(v) for v in args.part.split("/"))
-    except ValueError:
-        parser.error(f"--part {args.part!r}: expected i/n, e.g. 1/2")
-    if not 1 <= i <= n:
-        parser.error(f"--part {args.part!r}: i must lie in 1..n")
-    path = args.results or (RESULTS if n == 1 else RESULTS.with_name(
-        f"compare_all.part{i}of{n}.json"))
+    if args.worker is not None and not args.worker.replace("-", "").isalnum():
+        parser.error(f"--worker {args.worker!r}: letters, digits and dashes only")
+    path = args.results or (RESULTS if args.worker is None else RESULTS.with_name(
+        f"compare_all.{args.worker}.json"))
     if args.report or args.runner is None:
         report(_merged(path.parent))
         return
-    run(args.runner, args.episodes, path, args.only, (i, n))
+    run(args.runner, args.episodes, path, args.only, shared=args.worker is not None)
 
 
 if __name__ == "__main__":
