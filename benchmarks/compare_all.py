@@ -54,6 +54,8 @@ from typing import Any
 DESIGNED = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
 RUNNERS = ("per-episode", "batched")
 RESULTS = Path(__file__).parent / "results" / "compare_all.json"
+EPISODES = 20
+"""Episodes per scenario and controller, as ``--all`` flies."""
 
 
 def _digests(out: Path, scenario: str) -> dict[str, str]:
@@ -105,15 +107,33 @@ def _scenarios(only: str | None = None) -> list[Any]:
     return sorted(out, key=lambda sc: sc.fidelity == "nonlinear")  # stable: the CLI's order
 
 
-def _units(runner: str, only: str | None) -> list[tuple[Any, tuple[str, ...]]]:
-    """The units of ``runner``: each scenario with its controllers (module notes)."""
+SPLIT = {"entry-lat-6dof": 5}
+"""Seeds per per-episode unit of the scenarios whose units would outlast a working session
+(``entry-lat-6dof``: about 100 s an episode, one controller's 20 episodes over half an
+hour); their episode files are kept in the results, so that each controller's digest is
+taken over all its seeds, as for a unit of all of them."""
+
+
+def _units(runner: str, only: str | None, episodes: int
+           ) -> list[tuple[Any, tuple[str, ...], int, int]]:
+    """The units of ``runner``: scenario, controllers, first seed, seeds (module notes)."""
     if runner == "batched":
-        return [(sc, DESIGNED) for sc in _scenarios(only)]
-    return [(sc, (c,)) for sc in _scenarios(only) for c in DESIGNED]
+        return [(sc, DESIGNED, 0, episodes) for sc in _scenarios(only)]
+    out: list[tuple[Any, tuple[str, ...], int, int]] = []
+    for sc in _scenarios(only):
+        step = SPLIT.get(sc.name, episodes)
+        out += [(sc, (c,), s0, min(step, episodes - s0)) for c in DESIGNED
+                for s0 in range(0, episodes, step)]
+    return out
 
 
-def _key(name: str, controllers: tuple[str, ...]) -> str:
-    return name if len(controllers) > 1 else f"{name}/{controllers[0]}"
+def _key(name: str, controllers: tuple[str, ...], seed0: int = 0, n: int = 0,
+         episodes: int = 0) -> str:
+    if len(controllers) > 1:
+        return name
+    if n == episodes:
+        return f"{name}/{controllers[0]}"
+    return f"{name}/{controllers[0]}/seeds{seed0}-{seed0 + n - 1}"
 
 
 def _claim(claims: Path, key: str) -> bool:
@@ -158,24 +178,32 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
     data["episodes"] = episodes
     done: dict[str, Any] = data["runners"][runner]
     claims = path.parent / "compare_all.claims"
-    todo = [(sc, cs) for sc, cs in _units(runner, only) if _key(sc.name, cs) not in done]
+    todo = [(sc, cs, s0, n) for sc, cs, s0, n in _units(runner, only, episodes)
+            if _key(sc.name, cs, s0, n, episodes) not in done]
     session: dict[str, Any] = {"runner": runner, "started": time.strftime("%Y-%m-%d %H:%M:%S"),
                                "file": path.name, "units": []}
     data["sessions"].append(session)
     bar = tqdm(todo, desc=runner, unit="unit")
-    for sc, cs in bar:
-        key = _key(sc.name, cs)
+    for sc, cs, s0, n in bar:
+        key = _key(sc.name, cs, s0, n, episodes)
         if shared and (key in _merged(path.parent)["runners"][runner]
                        or not _claim(claims, key)):
             continue
         bar.set_postfix_str(key)
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            run_comparison([sc], Path(tmp) / "out", episodes=episodes, controllers=cs,
+            run_comparison([sc], Path(tmp) / "out", episodes=n, seed0=s0, controllers=cs,
                            progress=False, batch=runner == "batched")
             seconds = time.perf_counter() - t0
-            digests = _digests(Path(tmp) / "out", sc.name)
-        done[key] = {"scenario": sc.name, "seconds": seconds, "digests": digests}
+            unit: dict[str, Any] = {"scenario": sc.name, "seconds": seconds}
+            if n == episodes:
+                unit["digests"] = _digests(Path(tmp) / "out", sc.name)
+            else:  # a chunk of seeds: its files, digested with the others' (_by_scenario)
+                folder = Path(tmp) / "out" / "episodes" / sc.name / cs[0]
+                unit["controller"] = cs[0]
+                unit["episodes"] = episodes
+                unit["files"] = {f.stem: f.read_text() for f in folder.glob("*.json")}
+        done[key] = unit
         session["units"].append(key)
         atomic_write_json(path, data)
     report(_merged(path.parent))
@@ -192,18 +220,37 @@ def _merged(folder: Path) -> dict[str, Any]:
 
 
 def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[str, Any]]:
-    """Per scenario whose units are all timed: its seconds and controllers' digests."""
+    """Per scenario whose units are all timed: its seconds and controllers' digests.
+
+    The files of a controller's seed chunks are digested together once all its episodes are
+    in, as :func:`_digests` digests a unit of all of them.
+    """
     out: dict[str, dict[str, Any]] = {}
+    files: dict[tuple[str, str], dict[str, str]] = {}
+    wanted: dict[tuple[str, str], int] = {}
     for unit in units.values():
         entry = out.setdefault(unit["scenario"], {"seconds": 0.0, "digests": {}})
         entry["seconds"] += unit["seconds"]
-        entry["digests"].update(unit["digests"])
+        entry["digests"].update(unit.get("digests", {}))
+        if "files" in unit:
+            pair = (unit["scenario"], unit["controller"])
+            files.setdefault(pair, {}).update(unit["files"])
+            wanted[pair] = unit["episodes"]
+    for (name, controller), got in files.items():
+        if len(got) == wanted[(name, controller)]:
+            h = hashlib.sha256()
+            for stem in sorted(got, key=int):
+                h.update(stem.encode() + b"\0" + got[stem].encode())
+            out[name]["digests"][controller] = h.hexdigest()
     return {k: v for k, v in out.items() if len(v["digests"]) == n_controllers}
 
 
-def report(data: dict[str, Any]) -> None:
-    """Print the totals, the ratio, any episodes that differ and the slowest scenarios."""
-    names = [sc.name for sc in _scenarios()]
+def report(data: dict[str, Any], plot: Path | None = None) -> None:
+    """Print the totals and ratios (all, linear, nonlinear), any episodes that differ and the
+    slowest scenarios; with ``plot``, draw every scenario's two times there (PNG)."""
+    scs = _scenarios()
+    names = [sc.name for sc in scs]
+    nonlinear = {sc.name for sc in scs if sc.fidelity == "nonlinear"}
     per, bat = (_by_scenario(data["runners"][r], len(DESIGNED)) for r in RUNNERS)
     for r, got in zip(RUNNERS, (per, bat), strict=True):
         total = sum(v["seconds"] for v in got.values())
@@ -211,22 +258,55 @@ def report(data: dict[str, Any]) -> None:
     both = [n for n in names if n in per and n in bat]
     if not both:
         return
-    tp = sum(per[n]["seconds"] for n in both)
-    tb = sum(bat[n]["seconds"] for n in both)
     differ = [f"{n}/{c}" for n in both for c in DESIGNED
               if per[n]["digests"][c] != bat[n]["digests"][c]]
-    print(f"on the {len(both)} scenarios timed both ways: per-episode {tp:.1f} s, batched "
-          f"{tb:.1f} s, {tp / tb:.2f}x; episodes differ for {len(differ)}: {differ}")
+    print(f"episodes differ between the runners for {len(differ)} of {len(both) * len(DESIGNED)} "
+          f"(scenario, controller) pairs: {differ}")
+    for label, subset in (("all", both), ("linear", [n for n in both if n not in nonlinear]),
+                          ("nonlinear", [n for n in both if n in nonlinear])):
+        if subset:
+            tp = sum(per[n]["seconds"] for n in subset)
+            tb = sum(bat[n]["seconds"] for n in subset)
+            print(f"{label}: {len(subset)} scenarios timed both ways, per-episode {tp:.1f} s, "
+                  f"batched {tb:.1f} s, {tp / tb:.2f}x")
     for n in sorted(both, key=lambda n: -per[n]["seconds"])[:10]:
         print(f"  {n}: {per[n]['seconds']:.1f} s / {bat[n]['seconds']:.1f} s "
               f"({per[n]['seconds'] / bat[n]['seconds']:.1f}x)")
+    if plot is not None:
+        _plot(plot, both, per, bat, nonlinear)
+
+
+def _plot(path: Path, names: list[str], per: dict[str, Any], bat: dict[str, Any],
+          nonlinear: set[str]) -> None:
+    """Each scenario's per-episode time against its batched time, log-log, with 10x and 20x."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for label, pick, marker in (("linear (LTV)", False, "o"), ("nonlinear", True, "s")):
+        sel = [n for n in names if (n in nonlinear) == pick]
+        if sel:
+            ax.scatter([bat[n]["seconds"] for n in sel], [per[n]["seconds"] for n in sel],
+                       marker=marker, label=f"{label}: {len(sel)}", alpha=0.7)
+    lo = min(bat[n]["seconds"] for n in names) / 1.5
+    hi = max(bat[n]["seconds"] for n in names) * 1.5
+    for ratio, style in ((1.0, ":"), (10.0, "--"), (20.0, "-")):
+        ax.plot([lo, hi], [ratio * lo, ratio * hi], style, color="grey", lw=0.8)
+        ax.annotate(f"{ratio:g}x", (hi, ratio * hi), fontsize=8, ha="right", va="bottom")
+    ax.set(xscale="log", yscale="log", xlabel="batched (s)", ylabel="per-episode (s)",
+           title="hypergym compare --all, designed controllers: time per scenario")
+    ax.legend()
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(f"figure: {path}")
 
 
 def main() -> None:
     """Parse the options and run or report."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runner", choices=RUNNERS)
-    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--episodes", type=int, default=EPISODES)
     parser.add_argument("--results", type=Path, default=None,
                         help="results file (default: benchmarks/results/compare_all.json, "
                              "or compare_all.NAME.json with --worker)")
@@ -236,13 +316,15 @@ def main() -> None:
     parser.add_argument("--only", default=None,
                         help="comma-separated shell patterns of scenario names (default: all)")
     parser.add_argument("--report", action="store_true")
+    parser.add_argument("--plot", type=Path, default=None,
+                        help="with --report: draw each scenario's two times into this PNG")
     args = parser.parse_args()
     if args.worker is not None and not args.worker.replace("-", "").isalnum():
         parser.error(f"--worker {args.worker!r}: letters, digits and dashes only")
     path = args.results or (RESULTS if args.worker is None else RESULTS.with_name(
         f"compare_all.{args.worker}.json"))
     if args.report or args.runner is None:
-        report(_merged(path.parent))
+        report(_merged(path.parent), args.plot)
         return
     run(args.runner, args.episodes, path, args.only, shared=args.worker is not None)
 
