@@ -114,16 +114,20 @@ hour); their episode files are kept in the results, so that each controller's di
 taken over all its seeds, as for a unit of all of them."""
 
 
-def _units(runner: str, only: str | None, episodes: int
+def _units(runner: str, only: str | None, episodes: int,
+           controllers: tuple[str, ...] = DESIGNED
            ) -> list[tuple[Any, tuple[str, ...], int, int]]:
-    """The units of ``runner``: scenario, controllers, first seed, seeds (module notes)."""
+    """The units of ``runner``: scenario, controllers, first seed, seeds (module notes).
+
+    ``controllers``: the per-episode units of these only (a batched unit flies them all).
+    """
     if runner == "batched":
         return [(sc, DESIGNED, 0, episodes) for sc in _scenarios(only)]
     out: list[tuple[Any, tuple[str, ...], int, int]] = []
     for sc in _scenarios(only):
         step = SPLIT.get(sc.name, episodes)
         out += [(sc, (c,), s0, min(step, episodes - s0)) for c in DESIGNED
-                for s0 in range(0, episodes, step)]
+                if c in controllers for s0 in range(0, episodes, step)]
     return out
 
 
@@ -160,7 +164,7 @@ def _claim(claims: Path, key: str) -> bool:
 
 
 def run(runner: str, episodes: int, path: Path, only: str | None = None,
-        shared: bool = False) -> None:
+        shared: bool = False, controllers: tuple[str, ...] = DESIGNED) -> None:
     """Time every unit not yet timed for ``runner``, saving after each one.
 
     ``shared``: take only the units no results file holds and no live process has claimed
@@ -178,7 +182,7 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
     data["episodes"] = episodes
     done: dict[str, Any] = data["runners"][runner]
     claims = path.parent / "compare_all.claims"
-    todo = [(sc, cs, s0, n) for sc, cs, s0, n in _units(runner, only, episodes)
+    todo = [(sc, cs, s0, n) for sc, cs, s0, n in _units(runner, only, episodes, controllers)
             if _key(sc.name, cs, s0, n, episodes) not in done]
     session: dict[str, Any] = {"runner": runner, "started": time.strftime("%Y-%m-%d %H:%M:%S"),
                                "file": path.name, "units": []}
@@ -245,6 +249,15 @@ def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[st
     return {k: v for k, v in out.items() if len(v["digests"]) == n_controllers}
 
 
+def _partial(units: dict[str, Any]) -> dict[str, tuple[float, int]]:
+    """Per scenario, the seconds and number of the units timed so far."""
+    out: dict[str, tuple[float, int]] = {}
+    for unit in units.values():
+        t, k = out.get(unit["scenario"], (0.0, 0))
+        out[unit["scenario"]] = (t + unit["seconds"], k + 1)
+    return out
+
+
 def report(data: dict[str, Any], plot: Path | None = None) -> None:
     """Print the totals and ratios (all, linear, nonlinear), any episodes that differ and the
     slowest scenarios; with ``plot``, draw every scenario's two times there (PNG)."""
@@ -269,6 +282,16 @@ def report(data: dict[str, Any], plot: Path | None = None) -> None:
             tb = sum(bat[n]["seconds"] for n in subset)
             print(f"{label}: {len(subset)} scenarios timed both ways, per-episode {tp:.1f} s, "
                   f"batched {tb:.1f} s, {tp / tb:.2f}x")
+    partial = {n: u for n, u in _partial(data["runners"]["per-episode"]).items()
+               if n not in per and n in bat}
+    if partial and len(both) + len(partial) == len(names):
+        # the missing units can only add to the per-episode time: a lower bound of the ratio
+        tp = sum(per[n]["seconds"] for n in both) + sum(u[0] for u in partial.values())
+        tb = sum(bat[n]["seconds"] for n in names)
+        print(f"all of --all, the units not yet timed left out: per-episode at least "
+              f"{tp:.1f} s, batched {tb:.1f} s, at least {tp / tb:.2f}x ("
+              + ", ".join(f"{n}: {k} of its units, {t:.1f} s" for n, (t, k) in partial.items())
+              + ")")
     for n in sorted(both, key=lambda n: -per[n]["seconds"])[:10]:
         print(f"  {n}: {per[n]['seconds']:.1f} s / {bat[n]['seconds']:.1f} s "
               f"({per[n]['seconds'] / bat[n]['seconds']:.1f}x)")
@@ -315,6 +338,9 @@ def main() -> None:
                              "--worker names (module notes)")
     parser.add_argument("--only", default=None,
                         help="comma-separated shell patterns of scenario names (default: all)")
+    parser.add_argument("--controllers", default=None,
+                        help="comma-separated: the per-episode units of these controllers "
+                             "only, e.g. to time a few units again alone (default: all)")
     parser.add_argument("--report", action="store_true")
     parser.add_argument("--plot", type=Path, default=None,
                         help="with --report: draw each scenario's two times into this PNG")
@@ -326,7 +352,12 @@ def main() -> None:
     if args.report or args.runner is None:
         report(_merged(path.parent), args.plot)
         return
-    run(args.runner, args.episodes, path, args.only, shared=args.worker is not None)
+    chosen = DESIGNED if args.controllers is None else tuple(args.controllers.split(","))
+    unknown = sorted(set(chosen) - set(DESIGNED))
+    if unknown:
+        parser.error(f"--controllers: unknown {unknown}; choose from {list(DESIGNED)}")
+    run(args.runner, args.episodes, path, args.only, shared=args.worker is not None,
+        controllers=chosen)
 
 
 if __name__ == "__main__":
