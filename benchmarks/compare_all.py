@@ -1,4 +1,4 @@
-"""``hypergym compare --all`` for the designed controllers, per-episode against batched.
+"""``hypergym compare --all``, per-episode against batched, for the designed or learned controllers.
 
     MPLBACKEND=Agg python benchmarks/compare_all.py --runner per-episode   # hours; resumable
     MPLBACKEND=Agg python benchmarks/compare_all.py --runner batched
@@ -10,10 +10,11 @@ session, so this benchmark times ``--all`` in units and can stop and resume betw
 
 * the scenarios of ``--all`` (the main scenarios, then the sweeps, each name once, in the
   order ``hypergym compare --all`` flies them; the model-mismatch scenarios flown on the
-  nonlinear equations last), 20 episodes, the designed controllers (:data:`DESIGNED`),
-  serial, each unit flown by :func:`controllers.compare.runner.run_comparison` into an empty
-  folder: its nominal, designs, flights, metrics and cache writes are inside its time, as in
-  a user's run;
+  nonlinear equations last), 20 episodes, the designed controllers (:data:`DESIGNED`) or,
+  with ``--group learned``, the learned ones (:data:`LEARNED`; a scenario without a policy
+  for them skips them, as ``hypergym compare`` does), serial, each unit flown by
+  :func:`controllers.compare.runner.run_comparison` into an empty folder: its nominal,
+  designs, flights, metrics and cache writes are inside its time, as in a user's run;
 * ``batched`` (the default runner): a unit is a scenario, every controller through one
   vector env, as ``hypergym compare`` flies it;
 * ``per-episode`` (``--per-episode``: one episode at a time through the scalar env): a unit
@@ -21,11 +22,11 @@ session, so this benchmark times ``--all`` in units and can stop and resume betw
   scenario's nominal and designs are cached in the process, so only its first controller
   pays them, as in one run of the whole scenario;
 * after each unit its time and a digest of each controller's episode files are written
-  atomically to ``benchmarks/results/compare_all.json``; a run started again skips the
-  units it holds. The units run in one process share its caches (a circle's profile serves
-  every point of its eps sweep), as in one ``--all`` run; a resumed run pays again the
-  caches of the units before it, which the file records (``sessions``: the units timed in
-  each process);
+  atomically to ``benchmarks/results/compare_all.json`` (``compare_all_learned.json``);
+  a run started again skips the units it holds. The units run in one process share its
+  caches (a circle's profile serves every point of its eps sweep), as in one ``--all``
+  run; a resumed run pays again the caches of the units before it, which the file records
+  (``sessions``: the units timed in each process);
 * ``--worker NAME`` shares the units among processes: each takes the next unit that no
   results file holds and no live process has claimed (an exclusive claim file naming its
   process, in ``compare_all.claims/``; a dead process's claim is taken over), and writes to
@@ -52,16 +53,22 @@ from pathlib import Path
 from typing import Any
 
 DESIGNED = ("tv-lqr", "gms", "gms-order0", "frozen-8", "frozen-4-nearest", "open-loop")
+LEARNED = ("ppo", "ppo-residual")
+GROUPS = {"designed": (DESIGNED, "compare_all"), "learned": (LEARNED, "compare_all_learned")}
+"""Each group's controllers and the stem of its results files."""
 RUNNERS = ("per-episode", "batched")
-RESULTS = Path(__file__).parent / "results" / "compare_all.json"
+FOLDER = Path(__file__).parent / "results"
 EPISODES = 20
 """Episodes per scenario and controller, as ``--all`` flies."""
 
 
 def _digests(out: Path, scenario: str) -> dict[str, str]:
     """SHA-256 of each controller's episode files (seed order) of ``scenario`` in ``out``."""
-    found = {}
-    for folder in sorted((out / "episodes" / scenario).iterdir()):
+    found: dict[str, str] = {}
+    root = out / "episodes" / scenario
+    if not root.is_dir():  # every controller skipped (no policy for this scenario)
+        return found
+    for folder in sorted(root.iterdir()):
         h = hashlib.sha256()
         for f in sorted(folder.glob("*.json"), key=lambda f: int(f.stem)):
             h.update(f.stem.encode() + b"\0" + f.read_bytes())
@@ -69,11 +76,11 @@ def _digests(out: Path, scenario: str) -> dict[str, str]:
     return found
 
 
-def _load(path: Path) -> dict[str, Any]:
+def _load(path: Path, controllers: tuple[str, ...] = DESIGNED) -> dict[str, Any]:
     """The timings so far, or an empty record (a corrupt file is named and set aside)."""
     from controllers.files import CorruptFileError, read_json
 
-    empty: dict[str, Any] = {"episodes": None, "controllers": list(DESIGNED),
+    empty: dict[str, Any] = {"episodes": None, "controllers": list(controllers),
                              "runners": {r: {} for r in RUNNERS}, "sessions": []}
     if not path.exists():
         return empty
@@ -119,21 +126,21 @@ def _units(runner: str, only: str | None, episodes: int,
            ) -> list[tuple[Any, tuple[str, ...], int, int]]:
     """The units of ``runner``: scenario, controllers, first seed, seeds (module notes).
 
-    ``controllers``: the per-episode units of these only (a batched unit flies them all).
+    ``controllers``: the group's (a batched unit flies them all, a per-episode unit one).
     """
     if runner == "batched":
-        return [(sc, DESIGNED, 0, episodes) for sc in _scenarios(only)]
+        return [(sc, controllers, 0, episodes) for sc in _scenarios(only)]
     out: list[tuple[Any, tuple[str, ...], int, int]] = []
     for sc in _scenarios(only):
         step = SPLIT.get(sc.name, episodes)
-        out += [(sc, (c,), s0, min(step, episodes - s0)) for c in DESIGNED
-                if c in controllers for s0 in range(0, episodes, step)]
+        out += [(sc, (c,), s0, min(step, episodes - s0)) for c in controllers
+                for s0 in range(0, episodes, step)]
     return out
 
 
 def _key(name: str, controllers: tuple[str, ...], seed0: int = 0, n: int = 0,
-         episodes: int = 0) -> str:
-    if len(controllers) > 1:
+         episodes: int = 0, batched: bool = False) -> str:
+    if batched:
         return name
     if n == episodes:
         return f"{name}/{controllers[0]}"
@@ -164,7 +171,8 @@ def _claim(claims: Path, key: str) -> bool:
 
 
 def run(runner: str, episodes: int, path: Path, only: str | None = None,
-        shared: bool = False, controllers: tuple[str, ...] = DESIGNED) -> None:
+        shared: bool = False, controllers: tuple[str, ...] = DESIGNED,
+        stem: str = "compare_all") -> None:
     """Time every unit not yet timed for ``runner``, saving after each one.
 
     ``shared``: take only the units no results file holds and no live process has claimed
@@ -175,29 +183,30 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
     from controllers.compare.runner import run_comparison
     from controllers.files import atomic_write_json
 
-    data = _load(path)
+    data = _load(path, controllers)
     if data["episodes"] not in (None, episodes):
         raise SystemExit(f"{path} holds timings of {data['episodes']} episodes, not "
                          f"{episodes}: move it aside to start again")
     data["episodes"] = episodes
     done: dict[str, Any] = data["runners"][runner]
-    claims = path.parent / "compare_all.claims"
+    claims = path.parent / f"{stem}.claims"
+    batched = runner == "batched"
     todo = [(sc, cs, s0, n) for sc, cs, s0, n in _units(runner, only, episodes, controllers)
-            if _key(sc.name, cs, s0, n, episodes) not in done]
+            if _key(sc.name, cs, s0, n, episodes, batched) not in done]
     session: dict[str, Any] = {"runner": runner, "started": time.strftime("%Y-%m-%d %H:%M:%S"),
                                "file": path.name, "units": []}
     data["sessions"].append(session)
     bar = tqdm(todo, desc=runner, unit="unit")
     for sc, cs, s0, n in bar:
-        key = _key(sc.name, cs, s0, n, episodes)
-        if shared and (key in _merged(path.parent)["runners"][runner]
+        key = _key(sc.name, cs, s0, n, episodes, batched)
+        if shared and (key in _merged(path.parent, stem)["runners"][runner]
                        or not _claim(claims, key)):
             continue
         bar.set_postfix_str(key)
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             run_comparison([sc], Path(tmp) / "out", episodes=n, seed0=s0, controllers=cs,
-                           progress=False, batch=runner == "batched")
+                           progress=False, batch=batched)
             seconds = time.perf_counter() - t0
             unit: dict[str, Any] = {"scenario": sc.name, "seconds": seconds}
             if n == episodes:
@@ -210,21 +219,26 @@ def run(runner: str, episodes: int, path: Path, only: str | None = None,
         done[key] = unit
         session["units"].append(key)
         atomic_write_json(path, data)
-    report(_merged(path.parent))
+    report(_merged(path.parent, stem), controllers)
 
 
-def _merged(folder: Path) -> dict[str, Any]:
-    """The units of every results file of this benchmark in ``folder`` (all workers)."""
+def _merged(folder: Path, stem: str) -> dict[str, Any]:
+    """The units of every results file of a group in ``folder`` (``stem.json`` and the
+    workers' ``stem.NAME.json``)."""
     data: dict[str, Any] = {"runners": {r: {} for r in RUNNERS}}
-    for f in sorted(folder.glob("compare_all*.json")):
-        if not f.name.endswith(".corrupt.json"):
+    paths = [folder / f"{stem}.json", *sorted(folder.glob(f"{stem}.*.json"))]
+    for f in paths:
+        if f.exists() and not f.name.endswith(".corrupt.json"):
             for r, units in _load(f)["runners"].items():
                 data["runners"][r].update(units)
     return data
 
 
-def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[str, Any]]:
+def _by_scenario(units: dict[str, Any], expected: dict[str, int]) -> dict[str, dict[str, Any]]:
     """Per scenario whose units are all timed: its seconds and controllers' digests.
+
+    ``expected``: the number of units of each scenario (a controller without a policy for a
+    scenario is skipped: its unit has no digest).
 
     The files of a controller's seed chunks are digested together once all its episodes are
     in, as :func:`_digests` digests a unit of all of them.
@@ -233,8 +247,9 @@ def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[st
     files: dict[tuple[str, str], dict[str, str]] = {}
     wanted: dict[tuple[str, str], int] = {}
     for unit in units.values():
-        entry = out.setdefault(unit["scenario"], {"seconds": 0.0, "digests": {}})
+        entry = out.setdefault(unit["scenario"], {"seconds": 0.0, "digests": {}, "units": 0})
         entry["seconds"] += unit["seconds"]
+        entry["units"] += 1
         entry["digests"].update(unit.get("digests", {}))
         if "files" in unit:
             pair = (unit["scenario"], unit["controller"])
@@ -246,7 +261,15 @@ def _by_scenario(units: dict[str, Any], n_controllers: int) -> dict[str, dict[st
             for stem in sorted(got, key=int):
                 h.update(stem.encode() + b"\0" + got[stem].encode())
             out[name]["digests"][controller] = h.hexdigest()
-    return {k: v for k, v in out.items() if len(v["digests"]) == n_controllers}
+    return {k: v for k, v in out.items() if v["units"] == expected.get(k)}
+
+
+def _counts(runner: str, controllers: tuple[str, ...]) -> dict[str, int]:
+    """The number of units of each scenario for ``runner``."""
+    out: dict[str, int] = {}
+    for sc, *_ in _units(runner, None, EPISODES, controllers):
+        out[sc.name] = out.get(sc.name, 0) + 1
+    return out
 
 
 def _partial(units: dict[str, Any]) -> dict[str, tuple[float, int]]:
@@ -258,23 +281,25 @@ def _partial(units: dict[str, Any]) -> dict[str, tuple[float, int]]:
     return out
 
 
-def report(data: dict[str, Any], plot: Path | None = None) -> None:
+def report(data: dict[str, Any], controllers: tuple[str, ...] = DESIGNED,
+           plot: Path | None = None) -> None:
     """Print the totals and ratios (all, linear, nonlinear), any episodes that differ and the
     slowest scenarios; with ``plot``, draw every scenario's two times there (PNG)."""
     scs = _scenarios()
     names = [sc.name for sc in scs]
     nonlinear = {sc.name for sc in scs if sc.fidelity == "nonlinear"}
-    per, bat = (_by_scenario(data["runners"][r], len(DESIGNED)) for r in RUNNERS)
+    per, bat = (_by_scenario(data["runners"][r], _counts(r, controllers)) for r in RUNNERS)
     for r, got in zip(RUNNERS, (per, bat), strict=True):
         total = sum(v["seconds"] for v in got.values())
         print(f"{r}: {len(got)}/{len(names)} scenarios complete, {total:.1f} s")
     both = [n for n in names if n in per and n in bat]
     if not both:
         return
-    differ = [f"{n}/{c}" for n in both for c in DESIGNED
-              if per[n]["digests"][c] != bat[n]["digests"][c]]
-    print(f"episodes differ between the runners for {len(differ)} of {len(both) * len(DESIGNED)} "
-          f"(scenario, controller) pairs: {differ}")
+    pairs = sorted({(n, c) for n in both for c in [*per[n]["digests"], *bat[n]["digests"]]})
+    differ = [f"{n}/{c}" for n, c in pairs
+              if per[n]["digests"].get(c) != bat[n]["digests"].get(c)]
+    print(f"episodes differ between the runners for {len(differ)} of the {len(pairs)} "
+          f"(scenario, controller) pairs flown: {differ}")
     for label, subset in (("all", both), ("linear", [n for n in both if n not in nonlinear]),
                           ("nonlinear", [n for n in both if n in nonlinear])):
         if subset:
@@ -329,35 +354,42 @@ def main() -> None:
     """Parse the options and run or report."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runner", choices=RUNNERS)
+    parser.add_argument("--group", choices=tuple(GROUPS), default="designed",
+                        help="the designed controllers (default) or the learned ones")
     parser.add_argument("--episodes", type=int, default=EPISODES)
     parser.add_argument("--results", type=Path, default=None,
-                        help="results file (default: benchmarks/results/compare_all.json, "
-                             "or compare_all.NAME.json with --worker)")
+                        help="results file (default: benchmarks/results/compare_all.json for "
+                             "the designed group, compare_all_learned.json for the learned "
+                             "one; STEM.NAME.json with --worker)")
     parser.add_argument("--worker", default=None,
                         help="share the units with other processes run with their own "
                              "--worker names (module notes)")
     parser.add_argument("--only", default=None,
                         help="comma-separated shell patterns of scenario names (default: all)")
     parser.add_argument("--controllers", default=None,
-                        help="comma-separated: the per-episode units of these controllers "
-                             "only, e.g. to time a few units again alone (default: all)")
+                        help="comma-separated: the per-episode units of these of the group's "
+                             "controllers only, e.g. to time a few units again alone "
+                             "(default: all)")
     parser.add_argument("--report", action="store_true")
     parser.add_argument("--plot", type=Path, default=None,
                         help="with --report: draw each scenario's two times into this PNG")
     args = parser.parse_args()
+    group, stem = GROUPS[args.group]
     if args.worker is not None and not args.worker.replace("-", "").isalnum():
         parser.error(f"--worker {args.worker!r}: letters, digits and dashes only")
-    path = args.results or (RESULTS if args.worker is None else RESULTS.with_name(
-        f"compare_all.{args.worker}.json"))
+    name = f"{stem}.json" if args.worker is None else f"{stem}.{args.worker}.json"
+    path = args.results or FOLDER / name
     if args.report or args.runner is None:
-        report(_merged(path.parent), args.plot)
+        report(_merged(path.parent, stem), group, args.plot)
         return
-    chosen = DESIGNED if args.controllers is None else tuple(args.controllers.split(","))
-    unknown = sorted(set(chosen) - set(DESIGNED))
+    chosen = group if args.controllers is None else tuple(args.controllers.split(","))
+    unknown = sorted(set(chosen) - set(group))
     if unknown:
-        parser.error(f"--controllers: unknown {unknown}; choose from {list(DESIGNED)}")
+        parser.error(f"--controllers: unknown {unknown}; choose from {list(group)}")
+    if args.runner == "batched" and chosen != group:
+        parser.error("--controllers is for per-episode units (a batched unit flies the group)")
     run(args.runner, args.episodes, path, args.only, shared=args.worker is not None,
-        controllers=chosen)
+        controllers=chosen, stem=stem)
 
 
 if __name__ == "__main__":
