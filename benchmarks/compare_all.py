@@ -62,18 +62,21 @@ EPISODES = 20
 """Episodes per scenario and controller, as ``--all`` flies."""
 
 
+def _digest(files: dict[str, bytes]) -> str:
+    """SHA-256 of one controller's episode files, ``{seed: bytes}``, in seed order."""
+    h = hashlib.sha256()
+    for stem in sorted(files, key=int):
+        h.update(stem.encode() + b"\0" + files[stem])
+    return h.hexdigest()
+
+
 def _digests(out: Path, scenario: str) -> dict[str, str]:
-    """SHA-256 of each controller's episode files (seed order) of ``scenario`` in ``out``."""
-    found: dict[str, str] = {}
+    """:func:`_digest` of each controller's episode files of ``scenario`` in ``out``."""
     root = out / "episodes" / scenario
     if not root.is_dir():  # every controller skipped (no policy for this scenario)
-        return found
-    for folder in sorted(root.iterdir()):
-        h = hashlib.sha256()
-        for f in sorted(folder.glob("*.json"), key=lambda f: int(f.stem)):
-            h.update(f.stem.encode() + b"\0" + f.read_bytes())
-        found[folder.name] = h.hexdigest()
-    return found
+        return {}
+    return {folder.name: _digest({f.stem: f.read_bytes() for f in folder.glob("*.json")})
+            for folder in sorted(root.iterdir())}
 
 
 def _load(path: Path, controllers: tuple[str, ...] = DESIGNED) -> dict[str, Any]:
@@ -257,10 +260,7 @@ def _by_scenario(units: dict[str, Any], expected: dict[str, int]) -> dict[str, d
             wanted[pair] = unit["episodes"]
     for (name, controller), got in files.items():
         if len(got) == wanted[(name, controller)]:
-            h = hashlib.sha256()
-            for stem in sorted(got, key=int):
-                h.update(stem.encode() + b"\0" + got[stem].encode())
-            out[name]["digests"][controller] = h.hexdigest()
+            out[name]["digests"][controller] = _digest({k: v.encode() for k, v in got.items()})
     return {k: v for k, v in out.items() if v["units"] == expected.get(k)}
 
 
